@@ -1,0 +1,42 @@
+// Shared by every shader module (prepended by src/shaders.rs).
+
+struct SceneVertex {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) albedo: vec3<f32>,
+};
+
+// Every scene pipeline writes the image and the mask (R = light visibility, A = covered).
+struct SceneOut {
+    @location(0) color: vec4<f32>,
+    @location(1) mask: vec4<f32>,
+};
+
+// Light that reaches every surface regardless of shadows, so shadows stay readable.
+const AMBIENT: f32 = 0.22;
+
+// Lambert's cosine law with a visibility factor: the lecture's "lighting model".
+fn lambert(albedo: vec3<f32>, normal: vec3<f32>, to_light: vec3<f32>, visibility: f32) -> vec3<f32> {
+    let diffuse = max(dot(normal, to_light), 0.0) * visibility;
+    return albedo * (AMBIENT + (1.0 - AMBIENT) * diffuse);
+}
+
+// Flip a normal to the side the viewer sees (the receiver is two-sided).
+fn toward_viewer(normal: vec3<f32>, position: vec3<f32>, eye: vec3<f32>) -> vec3<f32> {
+    return select(normal, -normal, dot(normal, eye - position) < 0.0);
+}
+
+// The true (flat) normal of the triangle under this fragment, from screen-space
+// derivatives; it is what the reference ray caster uses, so the "faces the light"
+// test of the mask matches it exactly, unlike the smooth shading normal.
+fn face_normal(position: vec3<f32>, eye: vec3<f32>) -> vec3<f32> {
+    let n = normalize(cross(dpdx(position), dpdy(position)));
+    return toward_viewer(n, position, eye);
+}
+
+fn scene_out(color: vec3<f32>, visibility: f32) -> SceneOut {
+    var out: SceneOut;
+    out.color = vec4<f32>(color, 1.0);
+    out.mask = vec4<f32>(visibility, 0.0, 0.0, 1.0);
+    return out;
+}

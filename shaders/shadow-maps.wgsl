@@ -1,0 +1,152 @@
+// Shadow maps (Williams 1978, "Casting curved shadows on curved surfaces"), as the
+// lecture states them: (1) render the scene from the light into a depth texture;
+// (2) render from the camera and project the map onto the objects: a point is lit
+// when its depth seen from the light is not behind the depth stored in the map.
+
+struct Uniforms {
+    clip_from_world: mat4x4<f32>,
+    light_clip_from_world: mat4x4<f32>,
+    light_position: vec4<f32>,
+    eye_position: vec4<f32>,
+    // Unit direction the light's frustum looks along (its depth axis).
+    light_axis: vec4<f32>,
+    // World units the compared point moves toward the light (constant part) ...
+    constant_bias: f32,
+    // ... plus this many map texels' footprint times tan(angle between normal and
+    // light): slope-scaled, so it follows the map resolution.
+    slope_bias: f32,
+    // 0: one nearest sample; 1: hardware 2×2 comparison (bilinear PCF); 2: PCF N×N.
+    filter_mode: u32,
+    pcf_size: u32,
+    light_near: f32,
+    light_far: f32,
+    tan_half_fov: f32,
+    map_size: f32,
+};
+
+@group(0) @binding(0) var<uniform> u: Uniforms;
+@group(0) @binding(1) var shadow_map: texture_depth_2d;
+@group(0) @binding(2) var nearest_compare: sampler_comparison;
+@group(0) @binding(3) var linear_compare: sampler_comparison;
+
+// ---- Step 1: depth from the light -------------------------------------------------
+
+@vertex
+fn vs_depth(v: SceneVertex) -> @builtin(position) vec4<f32> {
+    return u.light_clip_from_world * vec4<f32>(v.position, 1.0);
+}
+
+// ---- Step 2: the camera pass --------------------------------------------------------
+
+struct Varyings {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) albedo: vec3<f32>,
+};
+
+@vertex
+fn vs_main(v: SceneVertex) -> Varyings {
+    var out: Varyings;
+    out.clip = u.clip_from_world * vec4<f32>(v.position, 1.0);
+    out.world = v.position;
+    out.normal = v.normal;
+    out.albedo = v.albedo;
+    return out;
+}
+
+// Percentage-closer filtering (Reeves, Salesin & Cook 1987, "Rendering antialiased
+// shadows with depth maps"): average N×N depth *comparisons*, not depths.
+fn pcf(uv: vec2<f32>, depth: f32, size: u32) -> f32 {
+    let texel = 1.0 / vec2<f32>(textureDimensions(shadow_map));
+    let r = i32(size / 2u);
+    var sum = 0.0;
+    for (var y = -r; y <= r; y++) {
+        for (var x = -r; x <= r; x++) {
+            sum += textureSampleCompareLevel(shadow_map, nearest_compare, uv + vec2<f32>(f32(x), f32(y)) * texel, depth);
+        }
+    }
+    let n = f32(2 * r + 1);
+    return sum / (n * n);
+}
+
+// How much of the light reaches `world` (1 lit, 0 shadow), per the map.
+fn visibility(world: vec3<f32>, face: vec3<f32>) -> f32 {
+    let to_light = normalize(u.light_position.xyz - world);
+    let cos_theta = dot(face, to_light);
+    if cos_theta <= 0.0 {
+        return 0.0; // facing away from the light: no map needed
+    }
+    // Bias: the map stores one depth per texel, so a lit surface is compared with
+    // its own depth taken a little beside it, in front or behind: "shadow acne".
+    // Across one texel the stored depth (measured along the light's axis) changes
+    // by the texel's footprint × sin(normal, axis) / cos(normal, ray): the slope.
+    // Move the compared point toward the light by a constant plus that much.
+    let slope = min(length(cross(face, u.light_axis.xyz)) / cos_theta, 10.0);
+    let w = (u.light_clip_from_world * vec4<f32>(world, 1.0)).w; // depth along the light's axis
+    let texel_footprint = 2.0 * w * u.tan_half_fov / u.map_size;
+    let biased = world + to_light * (u.constant_bias + u.slope_bias * texel_footprint * slope);
+    let clip = u.light_clip_from_world * vec4<f32>(biased, 1.0);
+    if clip.w <= 0.0 {
+        return 1.0;
+    }
+    let ndc = clip.xyz / clip.w;
+    if abs(ndc.x) > 1.0 || abs(ndc.y) > 1.0 || ndc.z < 0.0 || ndc.z > 1.0 {
+        return 1.0; // outside the light's frustum: the map knows nothing, call it lit
+    }
+    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+    switch u.filter_mode {
+        case 0u: {
+            return textureSampleCompareLevel(shadow_map, nearest_compare, uv, ndc.z);
+        }
+        case 1u: {
+            return textureSampleCompareLevel(shadow_map, linear_compare, uv, ndc.z);
+        }
+        default: {
+            return pcf(uv, ndc.z, u.pcf_size);
+        }
+    }
+}
+
+@fragment
+fn fs_main(in: Varyings) -> SceneOut {
+    let eye = u.eye_position.xyz;
+    let face = face_normal(in.world, eye);
+    let vis = visibility(in.world, face);
+    let normal = toward_viewer(normalize(in.normal), in.world, eye);
+    let to_light = normalize(u.light_position.xyz - in.world);
+    return scene_out(lambert(in.albedo, normal, to_light, vis), vis);
+}
+
+// ---- The depth-map inset: what the light sees ---------------------------------------
+
+struct InsetOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+};
+
+@vertex
+fn vs_inset(@builtin(vertex_index) i: u32) -> InsetOut {
+    // One triangle covering the viewport.
+    let xy = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u)) * 2.0 - 1.0;
+    var out: InsetOut;
+    out.clip = vec4<f32>(xy, 0.0, 1.0);
+    out.uv = vec2<f32>(xy.x * 0.5 + 0.5, 0.5 - xy.y * 0.5);
+    return out;
+}
+
+@fragment
+fn fs_inset(in: InsetOut) -> SceneOut {
+    let size = textureDimensions(shadow_map);
+    let texel = min(vec2<u32>(in.uv * vec2<f32>(size)), size - 1u);
+    let d = textureLoad(shadow_map, texel, 0);
+    // Back from perspective depth to distance: d = f(z − n) / (z(f − n)).
+    let n = u.light_near;
+    let f = u.light_far;
+    let z = n * f / (f - d * (f - n));
+    let shade = select(1.0 - (z - n) / (f - n), 0.0, d >= 1.0);
+    var out: SceneOut;
+    out.color = vec4<f32>(vec3<f32>(shade * 0.9 + 0.05), 1.0);
+    out.mask = vec4<f32>(0.0);
+    return out;
+}

@@ -1,0 +1,257 @@
+//! The command line: `shadowlab lessons | render | bench | app`. Bad arguments print
+//! one line and exit with code 2; no GPU adapter exits with 1.
+
+use crate::export::SceneJson;
+use crate::gpu::{read_texture_rgba8, Gpu, Target};
+use crate::i18n::Lang;
+use crate::lesson::{self, State, LESSONS};
+use crate::stage::Stage;
+use anyhow::{bail, Context};
+use std::path::PathBuf;
+use std::time::Instant;
+
+pub const USAGE: &str = "\
+shadowlab: an interactive course on real-time shadows
+
+usage:
+  shadowlab [app] [--lesson ID] [--lang en|ru]   open the desktop app
+  shadowlab lessons                              one line per lesson: id, then its --set keys
+  shadowlab render --lesson ID --out img.png [--light X,Y,Z] [--plane-normal X,Y,Z]
+                   [--res N] [--camera X,Y,Z] [--size WxH] [--set key=value]...
+                   [--mask mask.png] [--scene scene.json]
+  shadowlab bench [--lesson ID] [--frames N] [--size WxH]
+                                                 median frame times, one line per case
+";
+
+/// A usage error: exit code 2.
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+impl std::error::Error for UsageError {}
+
+fn usage(msg: impl Into<String>) -> anyhow::Error {
+    anyhow::Error::new(UsageError(msg.into()))
+}
+
+/// What to do, parsed from the arguments.
+#[derive(Debug, PartialEq)]
+pub enum Command {
+    App { lesson: Option<String>, lang: Lang },
+    Lessons,
+    Render(RenderArgs),
+    Bench { lesson: Option<String>, frames: usize, size: (u32, u32) },
+    Help,
+}
+
+#[derive(Debug, PartialEq, Default)]
+pub struct RenderArgs {
+    pub lesson: String,
+    pub out: PathBuf,
+    pub mask: Option<PathBuf>,
+    pub scene: Option<PathBuf>,
+    pub size: (u32, u32),
+    /// Settings in the state's key=value form (light, normal, res, camera, lesson keys).
+    pub settings: Vec<(String, String)>,
+}
+
+pub fn parse_size(text: &str) -> anyhow::Result<(u32, u32)> {
+    let bad = || usage(format!("--size: expected WxH such as 1280x720, got `{text}`"));
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (u32, u32) = (w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?);
+    if w == 0 || h == 0 {
+        return Err(usage(format!("--size: the image must be at least 1x1, got {w}x{h}")));
+    }
+    Ok((w, h))
+}
+
+pub fn parse(args: &[String]) -> anyhow::Result<Command> {
+    let (sub, rest) = match args.first().map(String::as_str) {
+        None => ("app", args),
+        Some(a) if a.starts_with('-') && a != "--help" && a != "-h" => ("app", args),
+        Some(a) => (a, &args[1..]),
+    };
+    let mut flags: Vec<(String, String)> = Vec::new();
+    let mut rest = rest.iter();
+    while let Some(flag) = rest.next() {
+        if flag == "--help" || flag == "-h" {
+            return Ok(Command::Help);
+        }
+        if !flag.starts_with("--") {
+            return Err(usage(format!("unexpected argument `{flag}`; try `shadowlab --help`")));
+        }
+        let v = rest.next().ok_or_else(|| usage(format!("{flag} needs a value")))?;
+        flags.push((flag.clone(), v.clone()));
+    }
+    let take = |flags: &mut Vec<(String, String)>, name: &str| -> Option<String> {
+        let i = flags.iter().position(|(f, _)| f == name)?;
+        Some(flags.remove(i).1)
+    };
+    let check_lesson = |id: &str| -> anyhow::Result<String> {
+        lesson::find(id).map(|d| d.id.to_string()).ok_or_else(|| usage(format!("unknown lesson `{id}`; lessons: {}", lesson::ids())))
+    };
+    let done = |flags: &Vec<(String, String)>| -> anyhow::Result<()> {
+        match flags.first() {
+            None => Ok(()),
+            Some((f, _)) => Err(usage(format!("unknown or repeated option `{f}` for `{sub}`; try `shadowlab --help`"))),
+        }
+    };
+    let command = match sub {
+        "help" | "--help" | "-h" => Command::Help,
+        "lessons" => {
+            done(&flags)?;
+            Command::Lessons
+        }
+        "app" => {
+            let lesson = take(&mut flags, "--lesson").map(|l| check_lesson(&l)).transpose()?;
+            let lang = match take(&mut flags, "--lang") {
+                None => Lang::En,
+                Some(code) => Lang::from_code(&code).ok_or_else(|| usage(format!("--lang: expected en or ru, got `{code}`")))?,
+            };
+            done(&flags)?;
+            Command::App { lesson, lang }
+        }
+        "render" => {
+            let lesson = check_lesson(&take(&mut flags, "--lesson").ok_or_else(|| usage("render needs --lesson ID"))?)?;
+            let out = PathBuf::from(take(&mut flags, "--out").ok_or_else(|| usage("render needs --out img.png"))?);
+            let mask = take(&mut flags, "--mask").map(PathBuf::from);
+            let scene = take(&mut flags, "--scene").map(PathBuf::from);
+            let size = take(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
+            let mut settings = Vec::new();
+            for (flag, key) in [("--light", "light"), ("--plane-normal", "normal"), ("--res", "res"), ("--camera", "camera")] {
+                if let Some(v) = take(&mut flags, flag) {
+                    settings.push((key.to_string(), v));
+                }
+            }
+            while let Some(kv) = take(&mut flags, "--set") {
+                let (k, v) = kv.split_once('=').ok_or_else(|| usage(format!("--set: expected key=value, got `{kv}`")))?;
+                settings.push((k.trim().to_string(), v.trim().to_string()));
+            }
+            done(&flags)?;
+            Command::Render(RenderArgs { lesson, out, mask, scene, size, settings })
+        }
+        "bench" => {
+            let lesson = take(&mut flags, "--lesson").map(|l| check_lesson(&l)).transpose()?;
+            let frames = match take(&mut flags, "--frames") {
+                None => 30,
+                Some(f) => f.parse::<usize>().ok().filter(|n| *n > 0).ok_or_else(|| usage(format!("--frames: expected a positive number, got `{f}`")))?,
+            };
+            let size = take(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
+            done(&flags)?;
+            Command::Bench { lesson, frames, size }
+        }
+        other => return Err(usage(format!("unknown command `{other}`; try `shadowlab --help`"))),
+    };
+    Ok(command)
+}
+
+pub fn headless_gpu() -> anyhow::Result<Gpu> {
+    pollster::block_on(Gpu::headless()).context("cannot render")
+}
+
+/// Build a state from key=value settings; print notes about adjusted values.
+pub fn state_from(gpu: &Gpu, lesson: &str, settings: &[(String, String)]) -> anyhow::Result<State> {
+    let desc = lesson::find(lesson).ok_or_else(|| usage(format!("unknown lesson `{lesson}`")))?;
+    let mut state = State::new(desc, gpu.max_texture_size());
+    let notes = state.apply_all(settings.iter().map(|(k, v)| (k.as_str(), v.as_str()))).map_err(|e| usage(e.to_string()))?;
+    for note in notes {
+        eprintln!("note: {note}");
+    }
+    Ok(state)
+}
+
+pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
+    let gpu = headless_gpu()?;
+    let state = state_from(&gpu, &args.lesson, &args.settings)?;
+    let (w, h) = args.size;
+    let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
+    let mut stage = Stage::with_state(&gpu, state);
+    stage.render(&gpu, &target);
+    let color = read_texture_rgba8(&gpu, &target.color);
+    image::save_buffer(&args.out, &color, w, h, image::ColorType::Rgba8).with_context(|| format!("writing {}", args.out.display()))?;
+    if let Some(path) = &args.mask {
+        let mask = read_texture_rgba8(&gpu, &target.mask);
+        let la: Vec<u8> = mask.chunks_exact(4).flat_map(|p| [p[0], if p[3] > 0 { 255 } else { 0 }]).collect();
+        image::save_buffer(path, &la, w, h, image::ColorType::La8).with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(path) = &args.scene {
+        let clip = stage.state.clip_from_world(w, h);
+        let light = stage.state.common.light;
+        let json = SceneJson::new(&args.lesson, stage.scene(&gpu), clip, light, w, h);
+        std::fs::write(path, serde_json::to_string(&json)?).with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(())
+}
+
+pub fn lessons() {
+    for desc in LESSONS {
+        println!("{}", desc.describe());
+    }
+}
+
+/// Median wall time of `frames` frames, each rendered and waited for.
+pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize) -> f64 {
+    let mut times = Vec::with_capacity(frames);
+    for i in 0..frames + 3 {
+        let start = Instant::now();
+        stage.render(gpu, target);
+        gpu.device.poll(wgpu::PollType::wait_indefinitely()).expect("waiting for the GPU");
+        if i >= 3 {
+            times.push(start.elapsed().as_secs_f64() * 1e3); // first three frames warm caches and pipelines
+        }
+    }
+    median(&mut times)
+}
+
+pub fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        (values[n / 2 - 1] + values[n / 2]) / 2.0
+    }
+}
+
+pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow::Result<()> {
+    let gpu = headless_gpu()?;
+    let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
+    println!("# adapter: {} ({:?}, {})", gpu.adapter_info.name, gpu.adapter_info.backend, gpu.adapter_info.driver);
+    for desc in LESSONS.iter().filter(|d| lesson.is_none_or(|l| l == d.id)) {
+        let mut stage = Stage::new(&gpu, desc);
+        let default_res = stage.state.common.res;
+        for res in [default_res, stage.state.res_cap] {
+            stage.state.common.res = res;
+            let median_ms = time_frames(&gpu, &mut stage, &target, frames);
+            println!("bench lesson={} res={res} size={w}x{h} median_ms={median_ms:.2} frames={frames}", desc.id);
+        }
+    }
+    Ok(())
+}
+
+/// Run a parsed non-app command.
+pub fn run(command: &Command) -> anyhow::Result<()> {
+    match command {
+        Command::Help => print!("{USAGE}"),
+        Command::Lessons => lessons(),
+        Command::Render(args) => render(args)?,
+        Command::Bench { lesson, frames, size } => bench(lesson.as_deref(), *frames, *size)?,
+        Command::App { .. } => bail!("the app is started by main"),
+    }
+    Ok(())
+}
+
+/// Exit code for an error: 2 for usage, 1 otherwise.
+pub fn exit_code(error: &anyhow::Error) -> i32 {
+    if error.downcast_ref::<UsageError>().is_some() {
+        2
+    } else {
+        1
+    }
+}

@@ -1,0 +1,86 @@
+use super::{scene_targets, uniform_entry, Gpu, DEPTH_FORMAT};
+use glam::{Mat4, Vec3};
+
+/// A coloured line-list vertex (wireframes: light frusta, tessellation grids).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct LineVertex {
+    pub position: [f32; 3],
+    pub color: [f32; 3],
+}
+
+impl LineVertex {
+    pub fn new(position: Vec3, color: Vec3) -> Self {
+        Self { position: position.to_array(), color: color.to_array() }
+    }
+}
+
+/// Draws world-space line lists over the scene, depth-tested, colour only (the
+/// mask is left alone: a wireframe is a teaching overlay, not a shadow).
+pub struct LineRenderer {
+    pipeline: wgpu::RenderPipeline,
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    vertices: Option<wgpu::Buffer>,
+    count: u32,
+}
+
+impl LineRenderer {
+    pub fn new(gpu: &Gpu) -> Self {
+        let module = gpu.shader("lines");
+        let layout = gpu.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("lines"), entries: &[uniform_entry(0)] });
+        let uniforms = gpu.uniform_buffer("lines uniforms", 64);
+        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("lines"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }],
+        });
+        let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("lines"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        let pipeline = gpu.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("lines"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<LineVertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                })],
+            },
+            primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &scene_targets(None, false) }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self { pipeline, uniforms, bind_group, vertices: None, count: 0 }
+    }
+
+    /// Replace the lines (pairs of vertices) and the camera.
+    pub fn set(&mut self, gpu: &Gpu, clip_from_world: Mat4, lines: &[LineVertex]) {
+        use wgpu::util::DeviceExt;
+        gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&clip_from_world.to_cols_array()));
+        self.count = lines.len() as u32;
+        self.vertices = (!lines.is_empty()).then(|| {
+            gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("lines"), contents: bytemuck::cast_slice(lines), usage: wgpu::BufferUsages::VERTEX })
+        });
+    }
+
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        if let Some(vertices) = &self.vertices {
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_vertex_buffer(0, vertices.slice(..));
+            pass.draw(0..self.count, 0..1);
+        }
+    }
+}

@@ -1,0 +1,99 @@
+//! The GPU parts every lesson shares: the device, the offscreen target, the scene's
+//! buffers, a line renderer and (native only) read-back.
+
+mod lines;
+#[cfg(not(target_arch = "wasm32"))]
+mod readback;
+mod scene_gpu;
+mod target;
+
+pub use lines::{LineRenderer, LineVertex};
+#[cfg(not(target_arch = "wasm32"))]
+pub use readback::read_texture_rgba8;
+pub use scene_gpu::{SceneGpu, SceneVertex};
+pub use target::{Target, TargetError, COLOR_FORMAT, DEPTH_FORMAT, MASK_FORMAT};
+
+/// The device a lesson renders with, whoever created it (eframe's window, the
+/// browser, or a headless test).
+#[derive(Clone)]
+pub struct Gpu {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub limits: wgpu::Limits,
+    pub adapter_info: wgpu::AdapterInfo,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    #[error("no GPU adapter found ({0}); on Debian install lavapipe: apt-get install mesa-vulkan-drivers libvulkan1")]
+    NoAdapter(String),
+    #[error("the GPU adapter refused to create a device: {0}")]
+    NoDevice(String),
+}
+
+impl Gpu {
+    pub fn new(adapter: &wgpu::Adapter, device: wgpu::Device, queue: wgpu::Queue) -> Self {
+        Self { limits: device.limits(), device, queue, adapter_info: adapter.get_info() }
+    }
+
+    /// A device without a window, for the CLI, the benchmark and the tests. Honours
+    /// `WGPU_BACKEND` and `WGPU_ADAPTER_NAME` (e.g. `WGPU_BACKEND=gl` for llvmpipe's
+    /// GLES, the closest native stand-in for WebGL2).
+    pub async fn headless() -> Result<Self, GpuError> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = instance
+            .request_adapter(&wgpu::RequestAdapterOptions { power_preference: wgpu::PowerPreference::HighPerformance, force_fallback_adapter: false, compatible_surface: None, ..Default::default() })
+            .await
+            .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("shadowlab"),
+                // The adapter's own limits, so the map size can reach what the device allows.
+                required_limits: adapter.limits(),
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| GpuError::NoDevice(e.to_string()))?;
+        Ok(Self::new(&adapter, device, queue))
+    }
+
+    pub fn max_texture_size(&self) -> u32 {
+        self.limits.max_texture_dimension_2d
+    }
+
+    /// A shader module from one of [`crate::shaders::SOURCES`].
+    pub fn shader(&self, name: &str) -> wgpu::ShaderModule {
+        let source = crate::shaders::source(name);
+        self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(name), source: wgpu::ShaderSource::Wgsl(source.into()) })
+    }
+
+    pub fn uniform_buffer(&self, label: &str, size: usize) -> wgpu::Buffer {
+        self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: size as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    }
+}
+
+/// The two colour targets every scene pipeline writes: the image and the mask.
+pub fn scene_targets(blend: Option<wgpu::BlendState>, write_mask: bool) -> [Option<wgpu::ColorTargetState>; 2] {
+    [
+        Some(wgpu::ColorTargetState { format: COLOR_FORMAT, blend, write_mask: wgpu::ColorWrites::ALL }),
+        Some(wgpu::ColorTargetState {
+            format: MASK_FORMAT,
+            blend: None,
+            write_mask: if write_mask { wgpu::ColorWrites::ALL } else { wgpu::ColorWrites::empty() },
+        }),
+    ]
+}
+
+pub fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+        count: None,
+    }
+}

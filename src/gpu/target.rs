@@ -1,0 +1,94 @@
+use super::Gpu;
+
+/// The image: what the viewport shows. Shaders write linear colour; the sRGB format encodes it.
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// The mask: R = light visibility the technique computed (1 lit, 0 shadow), A = 1
+/// where geometry was drawn. Linear, so 0.5 means half-lit.
+pub const MASK_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// Depth with stencil: the stencil lessons (projected shadows, shadow volumes) need it.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24PlusStencil8;
+
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum TargetError {
+    #[error("the image must be at least 1×1 pixels (got {0}×{1})")]
+    Empty(u32, u32),
+    #[error("{0}×{1} is larger than this device allows ({2} per side)")]
+    TooLarge(u32, u32, u32),
+}
+
+/// An offscreen frame: colour, mask and depth-stencil, all `width × height`.
+pub struct Target {
+    pub width: u32,
+    pub height: u32,
+    pub color: wgpu::Texture,
+    pub color_view: wgpu::TextureView,
+    pub mask: wgpu::Texture,
+    pub mask_view: wgpu::TextureView,
+    pub depth_view: wgpu::TextureView,
+}
+
+impl Target {
+    pub fn new(gpu: &Gpu, width: u32, height: u32) -> Result<Self, TargetError> {
+        if width == 0 || height == 0 {
+            return Err(TargetError::Empty(width, height));
+        }
+        let max = gpu.max_texture_size();
+        if width > max || height > max {
+            return Err(TargetError::TooLarge(width, height, max));
+        }
+        let make = |label, format, usage| {
+            gpu.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        use wgpu::TextureUsages as U;
+        let color = make("target colour", COLOR_FORMAT, U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC);
+        let mask = make("target mask", MASK_FORMAT, U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC);
+        let depth = make("target depth", DEPTH_FORMAT, U::RENDER_ATTACHMENT);
+        Ok(Self {
+            width,
+            height,
+            color_view: color.create_view(&Default::default()),
+            mask_view: mask.create_view(&Default::default()),
+            depth_view: depth.create_view(&Default::default()),
+            color,
+            mask,
+        })
+    }
+
+    pub fn aspect(&self) -> f32 {
+        self.width as f32 / self.height as f32
+    }
+
+    /// Colour and mask attachments, cleared: background colour, mask alpha 0.
+    pub fn cleared_attachments(&self) -> [Option<wgpu::RenderPassColorAttachment<'_>>; 2] {
+        let attach = |view, clear| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
+            })
+        };
+        [attach(&self.color_view, BACKGROUND), attach(&self.mask_view, wgpu::Color::TRANSPARENT)]
+    }
+
+    /// Depth cleared to far, stencil to 0.
+    pub fn cleared_depth(&self) -> wgpu::RenderPassDepthStencilAttachment<'_> {
+        wgpu::RenderPassDepthStencilAttachment {
+            view: &self.depth_view,
+            depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+            stencil_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0), store: wgpu::StoreOp::Store }),
+        }
+    }
+}
+
+/// Linear background colour (a dark slate, so black shadows still read as shadows).
+pub const BACKGROUND: wgpu::Color = wgpu::Color { r: 0.035, g: 0.04, b: 0.055, a: 1.0 };

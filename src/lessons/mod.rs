@@ -1,0 +1,3 @@
+//! One module per lesson; each exports its registry row as `DESC`.
+
+pub mod shadow_maps;

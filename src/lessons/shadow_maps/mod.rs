@@ -1,0 +1,329 @@
+//! # Shadow maps
+//!
+//! What the learner should see: the scene lit by one point light, the shadow drawn
+//! from a depth map rendered from the light. Lower the map size and the shadow's
+//! edges turn into stairs; set both biases to zero and lit surfaces break out in
+//! acne; raise the bias and the box's shadow lets go of its base (peter-panning).
+//! PCF softens the stairs. The inset shows the depth map, the wireframe the
+//! light's frustum.
+//!
+//! The steps match the headings of `lessons/<lang>/shadow-maps.md`:
+//! 1. render the scene from the light into a depth texture (the shadow map);
+//! 2. render from the camera, projecting the map onto the objects and comparing.
+
+mod frustum;
+
+pub use frustum::{LightFrustum, MAX_FOV_DEGREES};
+
+use crate::gpu::{scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, SceneVertex, Target, DEPTH_FORMAT};
+use crate::i18n::{tr, Lang};
+use crate::lesson::{default_receiver, Frame, Lesson, LessonDesc};
+use crate::params::{Kind, ResKnob, Spec, Value};
+use glam::Vec3;
+
+pub const FILTERS: &[(&str, crate::i18n::Tr)] = &[
+    ("none", tr("none (one sample)", "нет (одна выборка)")),
+    ("hardware", tr("hardware 2×2 comparison", "аппаратное сравнение 2×2")),
+    ("pcf", tr("PCF N×N", "PCF N×N")),
+];
+
+pub static DESC: LessonDesc = LessonDesc {
+    id: "shadow-maps",
+    title: tr("Shadow maps", "Карты теней"),
+    res: ResKnob { label: tr("Shadow map size", "Размер карты теней"), min: 16, max: 8192, default: 1024, texture_sized: true },
+    specs: &[
+        Spec { key: "bias", label: tr("Constant bias (world units)", "Постоянное смещение (ед. сцены)"), kind: Kind::Float { min: 0.0, max: 3.0 }, default: Value::Float(0.02) },
+        Spec { key: "slope", label: tr("Slope-scaled bias (texels)", "Смещение по наклону (тексели)"), kind: Kind::Float { min: 0.0, max: 10.0 }, default: Value::Float(1.5) },
+        Spec { key: "filter", label: tr("Filtering", "Фильтрация"), kind: Kind::Choice(FILTERS), default: Value::Choice(1) },
+        Spec { key: "pcf", label: tr("PCF kernel N", "Ядро PCF N"), kind: Kind::Int { min: 1, max: 9 }, default: Value::Int(3) },
+        Spec { key: "inset", label: tr("Show the depth map", "Показать карту глубины"), kind: Kind::Bool, default: Value::Bool(true) },
+        Spec { key: "frustum", label: tr("Show the light's frustum", "Показать пирамиду света"), kind: Kind::Bool, default: Value::Bool(false) },
+    ],
+    receiver: default_receiver,
+    create: |gpu| Box::new(ShadowMaps::new(gpu)),
+    text_en: include_str!("../../../lessons/en/shadow-maps.md"),
+    text_ru: include_str!("../../../lessons/ru/shadow-maps.md"),
+};
+
+const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Uniforms {
+    clip_from_world: [f32; 16],
+    light_clip_from_world: [f32; 16],
+    light_position: [f32; 4],
+    eye_position: [f32; 4],
+    light_axis: [f32; 4],
+    constant_bias: f32,
+    slope_bias: f32,
+    filter_mode: u32,
+    pcf_size: u32,
+    light_near: f32,
+    light_far: f32,
+    tan_half_fov: f32,
+    map_size: f32,
+}
+
+// 208 bytes, as the WGSL struct: two matrices, three vec4s, two blocks of four scalars.
+const _: () = assert!(std::mem::size_of::<Uniforms>() == 208);
+
+struct ShadowMap {
+    size: u32,
+    view: wgpu::TextureView,
+    bind_group: wgpu::BindGroup,
+}
+
+pub struct ShadowMaps {
+    uniforms: wgpu::Buffer,
+    layout: wgpu::BindGroupLayout,
+    depth_bind_group: wgpu::BindGroup,
+    nearest: wgpu::Sampler,
+    linear: wgpu::Sampler,
+    depth_pipeline: wgpu::RenderPipeline,
+    main_pipeline: wgpu::RenderPipeline,
+    inset_pipeline: wgpu::RenderPipeline,
+    lines: LineRenderer,
+    map: Option<ShadowMap>,
+    frustum: Option<LightFrustum>,
+}
+
+impl ShadowMaps {
+    pub fn new(gpu: &Gpu) -> Self {
+        let device = &gpu.device;
+        let module = gpu.shader("shadow-maps");
+        let uniforms = gpu.uniform_buffer("shadow-maps uniforms", std::mem::size_of::<Uniforms>());
+
+        // The depth pass sees only the uniforms: the map it writes cannot be bound too.
+        let depth_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("shadow depth"), entries: &[uniform_entry(0)] });
+        let depth_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow depth"),
+            layout: &depth_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }],
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow-maps"),
+            entries: &[
+                uniform_entry(0),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Depth, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false },
+                    count: None,
+                },
+                sampler_entry(2),
+                sampler_entry(3),
+            ],
+        });
+        let compare_sampler = |label, filter| {
+            device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some(label),
+                mag_filter: filter,
+                min_filter: filter,
+                compare: Some(wgpu::CompareFunction::LessEqual),
+                ..Default::default()
+            })
+        };
+        let nearest = compare_sampler("nearest compare", wgpu::FilterMode::Nearest);
+        let linear = compare_sampler("linear compare", wgpu::FilterMode::Linear);
+
+        let pipeline_layout = |label, bgl: &wgpu::BindGroupLayout| device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some(label), bind_group_layouts: &[Some(bgl)], immediate_size: 0 });
+        let depth_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadow depth"),
+            layout: Some(&pipeline_layout("shadow depth", &depth_layout)),
+            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_depth"), compilation_options: Default::default(), buffers: &[Some(SceneVertex::LAYOUT)] },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: SHADOW_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: None,
+            multiview_mask: None,
+            cache: None,
+        });
+        let main_layout = pipeline_layout("shadow-maps", &layout);
+        let main_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadow-maps camera"),
+            layout: Some(&main_layout),
+            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[Some(SceneVertex::LAYOUT)] },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(scene_depth(true, wgpu::CompareFunction::Less)),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &scene_targets(None, true) }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let inset_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadow-maps inset"),
+            layout: Some(&main_layout),
+            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_inset"), compilation_options: Default::default(), buffers: &[] },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(scene_depth(false, wgpu::CompareFunction::Always)),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_inset"), compilation_options: Default::default(), targets: &scene_targets(None, false) }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self { uniforms, layout, depth_bind_group, nearest, linear, depth_pipeline, main_pipeline, inset_pipeline, lines: LineRenderer::new(gpu), map: None, frustum: None }
+    }
+
+    /// (Re)create the map when its size changes.
+    fn map(&mut self, gpu: &Gpu, size: u32) -> &ShadowMap {
+        if self.map.as_ref().is_none_or(|m| m.size != size) {
+            let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("shadow map"),
+                size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: SHADOW_FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            });
+            let view = texture.create_view(&Default::default());
+            let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("shadow-maps"),
+                layout: &self.layout,
+                entries: &[
+                    wgpu::BindGroupEntry { binding: 0, resource: self.uniforms.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
+                    wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(&self.nearest) },
+                    wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::Sampler(&self.linear) },
+                ],
+            });
+            self.map = Some(ShadowMap { size, view, bind_group });
+        }
+        self.map.as_ref().expect("just created")
+    }
+}
+
+fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry { binding, visibility: wgpu::ShaderStages::FRAGMENT, ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison), count: None }
+}
+
+pub(crate) fn scene_depth(write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState { format: DEPTH_FORMAT, depth_write_enabled: Some(write), depth_compare: Some(compare), stencil: Default::default(), bias: Default::default() }
+}
+
+/// The frustum's edges as a yellow wireframe, plus a line from the light to its aim.
+fn frustum_lines(frustum: &LightFrustum, light: Vec3) -> Vec<LineVertex> {
+    let corners = frustum.corners();
+    let color = Vec3::new(1.0, 0.85, 0.2);
+    let mut lines: Vec<LineVertex> = LightFrustum::EDGES.iter().flat_map(|&(a, b)| [LineVertex::new(corners[a], color), LineVertex::new(corners[b], color)]).collect();
+    for c in &corners[..4] {
+        lines.push(LineVertex::new(light, color * 0.6));
+        lines.push(LineVertex::new(*c, color * 0.6));
+    }
+    lines
+}
+
+impl Lesson for ShadowMaps {
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+        let state = frame.state;
+        let light = state.common.light;
+        let frustum = light_frustum(frame.scene, light);
+        self.frustum = Some(frustum);
+        let filter_mode = FILTERS.iter().position(|f| f.0 == state.choice("filter")).unwrap_or(0) as u32;
+        let uniforms = Uniforms {
+            clip_from_world: frame.clip_from_world.to_cols_array(),
+            light_clip_from_world: frustum.light_clip_from_world.to_cols_array(),
+            light_position: light.extend(1.0).to_array(),
+            eye_position: state.common.camera.eye().extend(1.0).to_array(),
+            light_axis: frustum.axis.extend(0.0).to_array(),
+            constant_bias: state.float("bias"),
+            slope_bias: state.float("slope"),
+            filter_mode,
+            pcf_size: state.int("pcf").max(1) as u32,
+            light_near: frustum.near,
+            light_far: frustum.far,
+            tan_half_fov: (frustum.fov_y * 0.5).tan(),
+            map_size: state.common.res as f32,
+        };
+        gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let show_frustum = state.flag("frustum");
+        if show_frustum {
+            self.lines.set(gpu, frame.clip_from_world, &frustum_lines(&frustum, light));
+        }
+        let size = state.common.res;
+        self.map(gpu, size);
+        let map = self.map.as_ref().expect("created above");
+
+        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-maps") });
+        {
+            // Step 1: the scene from the light, depth only.
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("shadow map"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &map.view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                    stencil_ops: None,
+                }),
+                ..Default::default()
+            });
+            pass.set_pipeline(&self.depth_pipeline);
+            pass.set_bind_group(0, &self.depth_bind_group, &[]);
+            frame.scene_gpu.draw_all(&mut pass);
+        }
+        {
+            // Step 2: the camera pass compares against the map.
+            let attachments = target.cleared_attachments();
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("camera"),
+                color_attachments: &attachments,
+                depth_stencil_attachment: Some(target.cleared_depth()),
+                ..Default::default()
+            });
+            pass.set_pipeline(&self.main_pipeline);
+            pass.set_bind_group(0, &map.bind_group, &[]);
+            frame.scene_gpu.draw_all(&mut pass);
+            if show_frustum {
+                self.lines.draw(&mut pass);
+            }
+            if state.flag("inset") {
+                let side = (target.width.min(target.height) as f32 * 0.3).floor().max(1.0);
+                let margin = (side * 0.04).floor();
+                pass.set_viewport(target.width as f32 - side - margin, margin, side, side, 0.0, 1.0);
+                pass.set_pipeline(&self.inset_pipeline);
+                pass.set_bind_group(0, &map.bind_group, &[]);
+                pass.draw(0..3, 0..1);
+            }
+        }
+        gpu.queue.submit([encoder.finish()]);
+    }
+
+    fn status(&self, lang: Lang) -> Vec<String> {
+        let mut lines = Vec::new();
+        if let Some(map) = &self.map {
+            let mib = (map.size as f64).powi(2) * 4.0 / (1024.0 * 1024.0);
+            lines.push(match lang {
+                Lang::En => format!("Map: {0}×{0} depth texels, {mib:.1} MiB", map.size),
+                Lang::Ru => format!("Карта: {0}×{0} текселей глубины, {mib:.1} МиБ", map.size),
+            });
+        }
+        if let Some(f) = &self.frustum {
+            lines.push(match lang {
+                Lang::En => format!("Light frustum: {:.0}° wide, near {:.2}, far {:.2}", f.fov_y.to_degrees(), f.near, f.far),
+                Lang::Ru => format!("Пирамида света: {:.0}°, ближняя {:.2}, дальняя {:.2}", f.fov_y.to_degrees(), f.near, f.far),
+            });
+            if f.clipped {
+                lines.push(match lang {
+                    Lang::En => format!("The light is too close: part of the scene is outside the one {MAX_FOV_DEGREES}° map and counts as lit."),
+                    Lang::Ru => format!("Свет слишком близко: часть сцены вне карты {MAX_FOV_DEGREES}° и считается освещённой."),
+                });
+            }
+        }
+        lines
+    }
+}
+
+/// The light's view matrix for a state, as the lesson uses it (for the overview and tests).
+pub fn light_frustum(scene: &crate::scene::Scene, light: Vec3) -> LightFrustum {
+    let points: Vec<Vec3> = scene.meshes.iter().flat_map(|m| m.positions.iter().copied()).collect();
+    LightFrustum::fit(light, &points)
+}
+

@@ -1,0 +1,32 @@
+//! shadowlab: an interactive course on real-time shadows, after the lecture
+//! "Interactive computer graphics, part 4-1: shadows". One lesson per technique;
+//! each renders with wgpu into a texture, so the same code runs in the desktop
+//! app, in the browser and headless in tests.
+//!
+//! Pure math (scene, camera, ray caster, parameters) is apart from GPU code
+//! (`gpu`, `lessons`), which is apart from UI (`ui`, `app`).
+
+pub mod camera;
+pub mod gpu;
+pub mod i18n;
+pub mod lesson;
+pub mod lessons;
+pub mod params;
+pub mod raycast;
+pub mod reference;
+pub mod scene;
+pub mod shaders;
+pub mod stage;
+
+pub use lesson::{Lesson, LessonDesc, State, LESSONS};
+pub use stage::Stage;
+
+#[cfg(not(target_arch = "wasm32"))]
+pub mod cli;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod export;
+pub mod app;
+pub mod markdown;
+pub mod ui;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod measure;

@@ -1,0 +1,51 @@
+//! Render a state headless and compare its mask with the ray-traced truth: the one
+//! code path behind the tests' thresholds, `shadowlab render` checks and the
+//! overview's error figures.
+
+use crate::gpu::{read_texture_rgba8, Gpu, Target};
+use crate::lesson::State;
+use crate::reference::{MaskStats, Truth, TruthMesh, Verdict};
+use crate::scene::Role;
+use crate::stage::Stage;
+
+pub struct Measurement {
+    pub width: u32,
+    pub height: u32,
+    /// sRGB RGBA8, what the viewport shows.
+    pub color: Vec<u8>,
+    /// RGBA8: R = visibility, A = covered.
+    pub mask: Vec<u8>,
+    pub truth: Truth,
+    pub stats: MaskStats,
+    pub verdicts: Vec<Verdict>,
+}
+
+/// Render `state` at `width × height`, read back, ray-trace the same view, compare
+/// (on the pixels whose true surface has role `only`, or all).
+pub fn measure(gpu: &Gpu, state: State, width: u32, height: u32, only: Option<Role>) -> Measurement {
+    let target = Target::new(gpu, width, height).expect("a valid test size");
+    let mut stage = Stage::with_state(gpu, state);
+    stage.render(gpu, &target);
+    let color = read_texture_rgba8(gpu, &target.color);
+    let mask = read_texture_rgba8(gpu, &target.mask);
+    let clip = stage.state.clip_from_world(width, height);
+    let light = stage.state.common.light;
+    let truth = Truth::compute(&TruthMesh::from_scene(stage.scene(gpu)), clip, light, width, height);
+    let (stats, verdicts) = MaskStats::compare(&mask, &truth, only);
+    Measurement { width, height, color, mask, truth, stats, verdicts }
+}
+
+/// The verdicts as an image: agree = the mask's grey, false shadow = red, missed
+/// shadow = blue, background = black.
+pub fn heatmap(m: &Measurement) -> Vec<u8> {
+    m.verdicts
+        .iter()
+        .zip(m.mask.chunks_exact(4))
+        .flat_map(|(v, px)| match v {
+            Verdict::Uncovered => [0, 0, 0, 255],
+            Verdict::Agree => [px[0] / 2 + 40, px[0] / 2 + 40, px[0] / 2 + 40, 255],
+            Verdict::FalseShadow => [255, 40, 40, 255],
+            Verdict::MissedShadow => [40, 120, 255, 255],
+        })
+        .collect()
+}

@@ -1,0 +1,196 @@
+//! Ground truth: which pixels are really lit. A CPU ray caster over exactly the
+//! triangles a lesson draws (the same data `scene.json` holds), with the pixel
+//! centres the GPU uses. Every technique's test compares its mask with this.
+
+use crate::raycast::Bvh;
+use crate::scene::{Role, Scene};
+use glam::{Mat4, Vec3, Vec4};
+
+/// World-space triangles grouped by mesh, as drawn.
+#[derive(Clone, Debug)]
+pub struct TruthMesh {
+    pub role: Role,
+    pub triangles: Vec<[Vec3; 3]>,
+}
+
+impl TruthMesh {
+    pub fn from_scene(scene: &Scene) -> Vec<TruthMesh> {
+        scene.meshes.iter().map(|m| TruthMesh { role: m.role, triangles: m.triangles().collect() }).collect()
+    }
+}
+
+/// What the ray caster found for one pixel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelTruth {
+    /// Index of the mesh seen through this pixel, `None` for background.
+    pub mesh: Option<u16>,
+    pub role: Option<Role>,
+    /// The light is visible from the surface point: the surface faces the light and
+    /// nothing lies on the segment between them.
+    pub lit: bool,
+}
+
+pub struct Truth {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<PixelTruth>,
+}
+
+/// Offset of shadow-ray origins along the normal, in world units. The scene is
+/// about 10 units across, so 1e-3 is far above f32 round-off (~1e-6) and far
+/// below a pixel's footprint (~1e-2 at the default view).
+const SURFACE_EPSILON: f32 = 1e-3;
+
+/// Whether `light` is visible from `point` on a surface with geometric normal
+/// `normal` (either orientation) seen from `viewer`.
+pub fn light_visible(bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3, light: Vec3) -> bool {
+    let n = if normal.dot(viewer - point) < 0.0 { -normal } else { normal };
+    if n.dot(light - point) <= 0.0 {
+        return false; // the surface faces away from the light: attached shadow
+    }
+    let origin = point + n * SURFACE_EPSILON;
+    !bvh.any_hit(origin, light - origin, 0.0, 1.0 - 1e-5)
+}
+
+impl Truth {
+    /// Ray-trace a `width × height` image. Pixel (i, j) has its centre at NDC
+    /// x = (i + 0.5)/W·2 − 1, y = 1 − (j + 0.5)/H·2, exactly as the rasteriser samples.
+    pub fn compute(meshes: &[TruthMesh], clip_from_world: Mat4, light: Vec3, width: u32, height: u32) -> Truth {
+        let mut triangles = Vec::new();
+        let mut owner = Vec::new();
+        for (k, mesh) in meshes.iter().enumerate() {
+            triangles.extend_from_slice(&mesh.triangles);
+            owner.extend(std::iter::repeat_n(k as u16, mesh.triangles.len()));
+        }
+        let bvh = Bvh::new(triangles);
+        let world_from_clip = clip_from_world.inverse();
+        let unproject = |x: f32, y: f32, z: f32| {
+            let p = world_from_clip * Vec4::new(x, y, z, 1.0);
+            p.truncate() / p.w
+        };
+        let mut pixels = Vec::with_capacity((width * height) as usize);
+        for j in 0..height {
+            for i in 0..width {
+                let x = (i as f32 + 0.5) / width as f32 * 2.0 - 1.0;
+                let y = 1.0 - (j as f32 + 0.5) / height as f32 * 2.0;
+                let (near, far) = (unproject(x, y, 0.0), unproject(x, y, 1.0));
+                let dir = far - near;
+                let pixel = match bvh.closest_hit(near, dir, 0.0, 1.0) {
+                    None => PixelTruth { mesh: None, role: None, lit: false },
+                    Some(hit) => {
+                        let tri = bvh.triangles()[hit.triangle];
+                        let point = near + dir * hit.t;
+                        let normal = (tri[1] - tri[0]).cross(tri[2] - tri[0]).normalize();
+                        let mesh = owner[hit.triangle];
+                        PixelTruth {
+                            mesh: Some(mesh),
+                            role: Some(meshes[mesh as usize].role),
+                            lit: light_visible(&bvh, point, normal, near, light),
+                        }
+                    }
+                };
+                pixels.push(pixel);
+            }
+        }
+        Truth { width, height, pixels }
+    }
+}
+
+/// How a technique's mask agrees with the truth.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MaskStats {
+    /// Pixels covered both in the mask and in the truth (the ones compared).
+    pub covered: usize,
+    pub agree: usize,
+    /// Truly lit, but the technique says shadow (acne, over-large shadows).
+    pub false_shadow: usize,
+    /// Truly in shadow, but the technique says lit (peter-panning, missing shadows).
+    pub missed_shadow: usize,
+    /// Covered in one and not the other: silhouette rasterisation, not shadows.
+    pub coverage_mismatch: usize,
+}
+
+/// Per-pixel verdict of a comparison, for heatmaps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    Uncovered,
+    Agree,
+    FalseShadow,
+    MissedShadow,
+}
+
+impl MaskStats {
+    pub fn agreement(&self) -> f64 {
+        if self.covered == 0 {
+            0.0
+        } else {
+            self.agree as f64 / self.covered as f64
+        }
+    }
+
+    /// Compare an RGBA8 mask (R = visibility, A > 0 where covered) with the truth.
+    /// A pixel counts as lit at visibility ≥ 0.5. `only` restricts the comparison to
+    /// the pixels whose true surface has that role (e.g. the receiver).
+    pub fn compare(mask_rgba: &[u8], truth: &Truth, only: Option<Role>) -> (MaskStats, Vec<Verdict>) {
+        assert_eq!(mask_rgba.len(), truth.pixels.len() * 4, "mask and truth differ in size");
+        let mut stats = MaskStats::default();
+        let mut verdicts = Vec::with_capacity(truth.pixels.len());
+        for (px, t) in mask_rgba.chunks_exact(4).zip(&truth.pixels) {
+            let covered = px[3] > 0;
+            let wanted = only.is_none() || t.role == only;
+            let verdict = match (covered, t.mesh.is_some()) {
+                (true, true) if wanted => {
+                    stats.covered += 1;
+                    let lit = px[0] >= 128;
+                    match (lit, t.lit) {
+                        (a, b) if a == b => {
+                            stats.agree += 1;
+                            Verdict::Agree
+                        }
+                        (false, true) => {
+                            stats.false_shadow += 1;
+                            Verdict::FalseShadow
+                        }
+                        _ => {
+                            stats.missed_shadow += 1;
+                            Verdict::MissedShadow
+                        }
+                    }
+                }
+                (a, b) => {
+                    if a != b && wanted {
+                        stats.coverage_mismatch += 1;
+                    }
+                    Verdict::Uncovered
+                }
+            };
+            verdicts.push(verdict);
+        }
+        (stats, verdicts)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::ReceiverDesc;
+
+    /// A light straight above the sphere: the receiver point under the sphere is in
+    /// shadow, a far corner is lit, the sphere's top is lit and its bottom is not.
+    #[test]
+    fn truth_agrees_with_geometry() {
+        let scene = Scene::demo(ReceiverDesc::default());
+        let meshes = TruthMesh::from_scene(&scene);
+        let all: Vec<_> = meshes.iter().flat_map(|m| m.triangles.iter().copied()).collect();
+        let bvh = Bvh::new(all);
+        let sphere = scene.meshes.iter().find(|m| m.name == "sphere").unwrap();
+        let centre = sphere.positions.iter().copied().sum::<Vec3>() / sphere.positions.len() as f32;
+        let light = centre + Vec3::Y * 5.0;
+        let viewer = Vec3::new(0.0, 20.0, 0.1);
+        let below = Vec3::new(centre.x, 0.0, centre.z);
+        assert!(!light_visible(&bvh, below, Vec3::Y, viewer, light));
+        assert!(light_visible(&bvh, Vec3::new(4.5, 0.0, -4.5), Vec3::Y, viewer, light));
+        // The receiver seen from below is lit only if the light were below it too.
+        assert!(!light_visible(&bvh, Vec3::new(4.5, 0.0, -4.5), Vec3::Y, Vec3::new(4.0, -3.0, -4.0), light));
+    }
+}

@@ -1,0 +1,112 @@
+//! The egui controls: the ones every lesson has, then the lesson's own, all built
+//! from the registry row. Every change goes through [`State::apply`], the same
+//! validation the CLI and the page URL use; a refused value changes nothing and
+//! its message stays on screen.
+
+use crate::i18n::{tr, Lang, Tr};
+use crate::lesson::State;
+use crate::params::{format_vec3, Kind, Value, LIGHT_RANGE, MAX_TILT_DEGREES};
+use glam::Vec3;
+
+/// The last thing the controls have to say.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum Message {
+    #[default]
+    None,
+    Note(String),
+    Error(String),
+}
+
+pub const LIGHT: Tr = tr("Light position", "Положение источника света");
+pub const NORMAL: Tr = tr("Receiver plane normal", "Нормаль плоскости-приёмника");
+pub const TILT: Tr = tr("tilt from +Y, °", "наклон от +Y, °");
+pub const AZIMUTH: Tr = tr("azimuth, °", "азимут, °");
+pub const RESET: Tr = tr("Reset", "Сбросить");
+pub const LIMITED: Tr = tr("limited by this device to", "ограничено устройством до");
+
+/// Draw all controls; returns true when the state changed.
+pub fn controls_ui(ui: &mut egui::Ui, state: &mut State, lang: Lang, message: &mut Message) -> bool {
+    let before = state.clone();
+    let mut apply = |state: &mut State, key: &str, value: String| match state.apply(key, &value) {
+        Ok(note) => *message = note.map_or(Message::None, Message::Note),
+        Err(e) => *message = Message::Error(e.to_string()),
+    };
+
+    ui.strong(LIGHT.get(lang));
+    let mut light = state.common.light;
+    let mut moved = false;
+    for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+        moved |= ui.add(egui::Slider::new(&mut light[axis], -LIGHT_RANGE..=LIGHT_RANGE).text(*name).max_decimals(2)).changed();
+    }
+    if moved {
+        apply(state, "light", format_vec3(light));
+    }
+
+    ui.add_space(6.0);
+    ui.strong(NORMAL.get(lang));
+    let n = state.common.plane_normal;
+    let (mut tilt, mut azimuth) = (n.y.clamp(-1.0, 1.0).acos().to_degrees(), n.z.atan2(n.x).to_degrees().rem_euclid(360.0));
+    let tilted = ui.add(egui::Slider::new(&mut tilt, 0.0..=MAX_TILT_DEGREES).text(TILT.get(lang)).max_decimals(1)).changed();
+    let turned = ui.add_enabled(tilt > 0.01, egui::Slider::new(&mut azimuth, 0.0..=360.0).text(AZIMUTH.get(lang)).max_decimals(1)).changed();
+    if tilted || turned {
+        let (t, a) = (tilt.to_radians(), azimuth.to_radians());
+        apply(state, "normal", format_vec3(Vec3::new(t.sin() * a.cos(), t.cos(), t.sin() * a.sin())));
+    }
+    ui.label(format!("N = ({:.3}, {:.3}, {:.3})", n.x, n.y, n.z));
+
+    ui.add_space(6.0);
+    let knob = state.desc().res;
+    ui.strong(knob.label.get(lang));
+    let mut res = state.common.res;
+    if ui.add(egui::Slider::new(&mut res, knob.min..=state.res_cap).logarithmic(true)).changed() {
+        apply(state, "res", res.to_string());
+    }
+    if state.res_cap < knob.max {
+        ui.weak(format!("{} {}", LIMITED.get(lang), state.res_cap));
+    }
+
+    ui.add_space(6.0);
+    for (i, spec) in state.desc().specs.iter().enumerate() {
+        let value = state.values[i];
+        let label = spec.label.get(lang);
+        let changed: Option<Value> = match (spec.kind, value) {
+            (Kind::Float { min, max }, Value::Float(mut v)) => ui.add(egui::Slider::new(&mut v, min..=max).text(label).max_decimals(3)).changed().then_some(Value::Float(v)),
+            (Kind::Int { min, max }, Value::Int(mut v)) => ui.add(egui::Slider::new(&mut v, min..=max).text(label)).changed().then_some(Value::Int(v)),
+            (Kind::Bool, Value::Bool(mut v)) => ui.checkbox(&mut v, label).changed().then_some(Value::Bool(v)),
+            (Kind::Choice(options), Value::Choice(mut c)) => {
+                let mut changed = false;
+                egui::ComboBox::from_label(label).selected_text(options[c].1.get(lang)).show_ui(ui, |ui| {
+                    for (k, (_, text)) in options.iter().enumerate() {
+                        changed |= ui.selectable_value(&mut c, k, text.get(lang)).changed();
+                    }
+                });
+                changed.then_some(Value::Choice(c))
+            }
+            _ => None,
+        };
+        if let Some(v) = changed {
+            apply(state, spec.key, spec.format(v));
+        }
+    }
+
+    ui.add_space(6.0);
+    if ui.button(RESET.get(lang)).clicked() {
+        state.reset();
+        *message = Message::None;
+    }
+    match message {
+        Message::None => {}
+        Message::Note(text) => {
+            ui.colored_label(egui::Color32::from_rgb(230, 190, 80), text.as_str());
+        }
+        Message::Error(text) => {
+            ui.colored_label(egui::Color32::from_rgb(240, 110, 100), text.as_str());
+        }
+    }
+    *state != before
+}
+
+/// The current state as `key=value` pairs, for the CLI and (on the web) the URL.
+pub fn state_summary(state: &State) -> String {
+    state.to_pairs().iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(" ")
+}

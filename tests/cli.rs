@@ -1,0 +1,114 @@
+//! The CLI as a user meets it: the three files of `render`, `lessons`, and one-line
+//! errors with exit code 2 for bad input.
+
+use std::process::Command;
+
+fn shadowlab(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_shadowlab")).args(args).env("XDG_RUNTIME_DIR", std::env::temp_dir()).output().expect("run shadowlab")
+}
+
+fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn lessons_lists_ids_and_keys() {
+    let o = shadowlab(&["lessons"]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    let line = text.lines().find(|l| l.starts_with("shadow-maps ")).expect("a shadow-maps line");
+    for key in ["res=1024", "bias=", "slope=", "filter=hardware", "pcf=", "inset=", "frustum="] {
+        assert!(line.contains(key), "{key} missing from: {line}");
+    }
+}
+
+#[test]
+fn render_writes_image_mask_and_scene() {
+    let dir = std::env::temp_dir().join(format!("shadowlab-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (img, mask, scene) = (dir.join("img.png"), dir.join("mask.png"), dir.join("scene.json"));
+    let o = shadowlab(&[
+        "render", "--lesson", "shadow-maps", "--out", img.to_str().unwrap(), "--mask", mask.to_str().unwrap(), "--scene", scene.to_str().unwrap(),
+        "--size", "320x200", "--light", "1,6,2", "--res", "512", "--set", "filter=pcf", "--camera", "4,5,7",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = image::open(&img).unwrap();
+    assert_eq!((img.width(), img.height()), (320, 200));
+    let mask = image::open(&mask).unwrap();
+    assert!(matches!(mask.color(), image::ColorType::La8), "mask is grey + alpha");
+    let mask = mask.to_luma_alpha8();
+    let covered = mask.pixels().filter(|p| p.0[1] == 255).count();
+    let shadowed = mask.pixels().filter(|p| p.0[1] == 255 && p.0[0] < 128).count();
+    assert!(covered > 320 * 200 / 4 && shadowed > 100, "covered {covered}, shadowed {shadowed}");
+    assert!(mask.pixels().all(|p| p.0[1] == 0 || p.0[1] == 255));
+
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
+    assert_eq!(json["lesson"], "shadow-maps");
+    assert_eq!((json["width"].as_u64(), json["height"].as_u64()), (Some(320), Some(200)));
+    assert_eq!(json["clip_from_world"].as_array().unwrap().len(), 16);
+    assert_eq!(json["light_position"], serde_json::json!([1.0, 6.0, 2.0]));
+    let meshes = json["meshes"].as_array().unwrap();
+    assert_eq!(meshes.iter().filter(|m| m["role"] == "receiver").count(), 1);
+    assert!(meshes.iter().filter(|m| m["role"] == "occluder").count() >= 3);
+    for m in meshes {
+        let n = m["positions"].as_array().unwrap().len() as u64;
+        assert!(m["indices"].as_array().unwrap().iter().all(|i| i.as_u64().unwrap() < n));
+    }
+}
+
+/// Recompute the truth from scene.json alone and check it against the mask: the
+/// file holds everything needed.
+#[test]
+fn scene_json_is_enough_for_the_truth() {
+    let dir = std::env::temp_dir().join(format!("shadowlab-truth-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (img, mask, scene) = (dir.join("img.png"), dir.join("mask.png"), dir.join("scene.json"));
+    let o = shadowlab(&["render", "--lesson", "shadow-maps", "--out", img.to_str().unwrap(), "--mask", mask.to_str().unwrap(), "--scene", scene.to_str().unwrap(), "--size", "320x180", "--res", "2048"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let json: shadowlab::export::SceneJson = serde_json::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
+    let truth = shadowlab::reference::Truth::compute(&json.truth_meshes(), glam::Mat4::from_cols_array(&json.clip_from_world), json.light_position.into(), json.width, json.height);
+    let mask = image::open(&mask).unwrap().to_luma_alpha8();
+    let rgba: Vec<u8> = mask.pixels().flat_map(|p| [p.0[0], 0, 0, p.0[1]]).collect();
+    let (stats, _) = shadowlab::reference::MaskStats::compare(&rgba, &truth, None);
+    assert!(stats.agreement() > 0.99, "{stats:?}");
+}
+
+#[test]
+fn bad_input_is_one_line_and_exit_2() {
+    for args in [
+        vec!["render", "--lesson", "nope", "--out", "x.png"],
+        vec!["render", "--lesson", "shadow-maps"],
+        vec!["render", "--lesson", "shadow-maps", "--out", "x.png", "--plane-normal", "0,0,0"],
+        vec!["render", "--lesson", "shadow-maps", "--out", "x.png", "--light", "1,0,1"],
+        vec!["render", "--lesson", "shadow-maps", "--out", "x.png", "--light", "1,2"],
+        vec!["render", "--lesson", "shadow-maps", "--out", "x.png", "--size", "0x0"],
+        vec!["render", "--lesson", "shadow-maps", "--out", "x.png", "--size", "big"],
+        vec!["render", "--lesson", "shadow-maps", "--out", "x.png", "--set", "filter=bogus"],
+        vec!["render", "--lesson", "shadow-maps", "--out", "x.png", "--set", "nokey=1"],
+        vec!["render", "--lesson", "shadow-maps", "--out", "x.png", "--set", "novalue"],
+        vec!["render", "--lesson", "shadow-maps", "--out", "x.png", "--res", "many"],
+        vec!["render", "--lesson", "shadow-maps", "--out", "x.png", "--bogus", "1"],
+        vec!["render", "--lesson"],
+        vec!["frobnicate"],
+        vec!["bench", "--frames", "0"],
+        vec!["app", "--lang", "de"],
+    ] {
+        let o = shadowlab(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let text = stderr(&o);
+        let err: Vec<&str> = text.lines().filter(|l| l.starts_with("error: ") && !l.contains("XDG_RUNTIME_DIR")).collect();
+        assert_eq!(err.len(), 1, "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"), "{args:?}");
+    }
+    assert!(!std::path::Path::new("x.png").exists(), "a failed render wrote a file");
+}
+
+/// Clamped values are accepted with a note, not an error.
+#[test]
+fn out_of_range_values_are_clamped_with_a_note() {
+    let out = std::env::temp_dir().join(format!("shadowlab-clamp-{}.png", std::process::id()));
+    let o = shadowlab(&["render", "--lesson", "shadow-maps", "--out", out.to_str().unwrap(), "--size", "64x64", "--res", "100000", "--set", "bias=99", "--plane-normal", "1,0.01,0"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let notes = stderr(&o);
+    assert!(notes.contains("note: res") && notes.contains("note: bias") && notes.contains("note: the plane may tilt"), "{notes}");
+}
