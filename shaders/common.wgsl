@@ -34,9 +34,15 @@ fn face_normal(position: vec3<f32>, eye: vec3<f32>) -> vec3<f32> {
     return toward_viewer(n, position, eye);
 }
 
-fn scene_out(color: vec3<f32>, visibility: f32) -> SceneOut {
+// Linear to sRGB-encoded (IEC 61966-2-1): the colour target stores display values.
+fn encode_srgb(linear: vec3<f32>) -> vec3<f32> {
+    let c = clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0));
+    return select(1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055, c * 12.92, c <= vec3<f32>(0.0031308));
+}
+
+fn scene_out(linear_color: vec3<f32>, visibility: f32) -> SceneOut {
     var out: SceneOut;
-    out.color = vec4<f32>(color, 1.0);
+    out.color = vec4<f32>(encode_srgb(linear_color), 1.0);
     out.mask = vec4<f32>(visibility, 0.0, 0.0, 1.0);
     return out;
 }

@@ -146,7 +146,7 @@ fn fs_inset(in: InsetOut) -> SceneOut {
     let z = n * f / (f - d * (f - n));
     let shade = select(1.0 - (z - n) / (f - n), 0.0, d >= 1.0);
     var out: SceneOut;
-    out.color = vec4<f32>(vec3<f32>(shade * 0.9 + 0.05), 1.0);
+    out.color = vec4<f32>(vec3<f32>(shade * 0.9 + 0.05), 1.0); // display grey, not lit
     out.mask = vec4<f32>(0.0);
     return out;
 }

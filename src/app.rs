@@ -14,6 +14,40 @@ const CONTROLS: Tr = tr("Controls", "Управление");
 const DRAG_HINT: Tr = tr("Drag to orbit, scroll to zoom.", "Тяните мышью — вращение, колесо — масштаб.");
 const TOO_SMALL: Tr = tr("The viewport is too small to draw into.", "Область просмотра слишком мала для рисования.");
 
+/// Where the app runs, which decides its layout.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// The desktop window: lesson list, controls, viewport, text.
+    Desktop,
+    /// A lesson page: the text is the page's HTML; the canvas holds controls and viewport.
+    Page,
+    /// Embedded in slides: the viewport fills the canvas, controls fold away.
+    Embed,
+}
+
+/// What the surroundings want to hear about (the web page's DOM; nothing on desktop).
+pub trait Host {
+    /// A frame was rendered; `frame` counts them from 1.
+    fn rendered(&mut self, _frame: u64, _state: &State) {}
+    /// A link (web) or command line (desktop) that reproduces `state`.
+    fn share(&self, state: &State) -> String {
+        let mut cmd = format!("shadowlab render --lesson {} --out {}.png", state.lesson, state.lesson);
+        for (k, v) in state.to_pairs() {
+            cmd.push_str(&format!(" --set {k}={v}"));
+        }
+        cmd
+    }
+    /// Where the share text went, for the button's label.
+    fn share_label(&self) -> Tr {
+        tr("Copy command line", "Копировать командную строку")
+    }
+    /// A requested benchmark finished.
+    fn bench_done(&mut self, _median_ms: f64) {}
+}
+
+pub struct DesktopHost;
+impl Host for DesktopHost {}
+
 struct Viewport {
     target: Target,
     texture: egui::TextureId,
@@ -28,15 +62,67 @@ pub struct App {
     /// What the texture currently shows; a frame is rendered only when this changes.
     shown: Option<(State, u32, u32)>,
     message: Message,
+    mode: Mode,
+    host: Box<dyn Host>,
+    frames: u64,
+    show_controls: bool,
+    bench: Option<crate::bench::FrameBench>,
 }
 
 impl App {
     pub fn new(cc: &eframe::CreationContext<'_>, lesson: Option<&str>, lang: Lang) -> Result<Self, String> {
+        Self::with(cc, lesson, lang, Mode::Desktop, Box::new(DesktopHost))
+    }
+
+    pub fn with(cc: &eframe::CreationContext<'_>, lesson: Option<&str>, lang: Lang, mode: Mode, host: Box<dyn Host>) -> Result<Self, String> {
         let rs = cc.wgpu_render_state.as_ref().ok_or("eframe started without wgpu; shadowlab needs it")?;
         let gpu = Gpu::new(&rs.adapter, rs.device.clone(), rs.queue.clone());
         let desc = lesson.and_then(crate::lesson::find).unwrap_or(LESSONS[0]);
         let stage = Stage::new(&gpu, desc);
-        Ok(Self { renderer: rs.renderer.clone(), gpu, stage, lang, viewport: None, shown: None, message: Message::None })
+        Ok(Self {
+            renderer: rs.renderer.clone(),
+            gpu,
+            stage,
+            lang,
+            viewport: None,
+            shown: None,
+            message: Message::None,
+            mode,
+            host,
+            frames: 0,
+            show_controls: true,
+            bench: None,
+        })
+    }
+
+    pub fn gpu(&self) -> &Gpu {
+        &self.gpu
+    }
+
+    /// Apply settings (from a URL); refused ones are returned with their reason.
+    pub fn apply_settings(&mut self, pairs: &[(String, String)]) -> Vec<String> {
+        let mut problems = Vec::new();
+        for (k, v) in pairs {
+            match self.stage.state.apply(k, v) {
+                Ok(Some(note)) => problems.push(note),
+                Ok(None) => {}
+                Err(e) => problems.push(format!("{k}={v} ignored: {e}")),
+            }
+        }
+        problems
+    }
+
+    pub fn state(&self) -> &State {
+        &self.stage.state
+    }
+
+    pub fn set_show_controls(&mut self, show: bool) {
+        self.show_controls = show;
+    }
+
+    /// Render `frames` frames back to back and report their median to the host.
+    pub fn start_bench(&mut self, frames: usize) {
+        self.bench = Some(crate::bench::FrameBench::new(frames));
     }
 
     fn switch_lesson(&mut self, id: &str) {
@@ -97,9 +183,17 @@ impl App {
         }
         let viewport = self.viewport.as_ref().expect("created above");
         let key = (self.stage.state.clone(), w, h);
-        if self.shown.as_ref() != Some(&key) {
+        if let Some(bench) = &mut self.bench {
+            if let Some(median) = bench.step(&self.gpu, &mut self.stage, &viewport.target) {
+                self.host.bench_done(median);
+                self.bench = None;
+            }
+            ui.ctx().request_repaint();
+        } else if self.shown.as_ref() != Some(&key) {
             self.stage.render(&self.gpu, &viewport.target);
             self.shown = Some(key);
+            self.frames += 1;
+            self.host.rendered(self.frames, &self.stage.state);
         }
         let image = egui::Image::new(egui::load::SizedTexture::new(viewport.texture, size)).sense(egui::Sense::click_and_drag());
         let response = ui.add(image).on_hover_text(DRAG_HINT.get(self.lang));
@@ -117,23 +211,119 @@ impl App {
     }
 }
 
+impl App {
+    fn controls_panel_ui(&mut self, ui: &mut egui::Ui) {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            if self.mode != Mode::Desktop {
+                ui.heading(self.stage.desc().title.get(self.lang));
+            } else {
+                ui.heading(CONTROLS.get(self.lang));
+            }
+            controls_ui(ui, &mut self.stage.state, self.lang, &mut self.message);
+            ui.separator();
+            for line in self.stage.status(self.lang) {
+                ui.label(line);
+            }
+            ui.separator();
+            if ui.button(self.host.share_label().get(self.lang)).clicked() {
+                let text = self.host.share(&self.stage.state);
+                ui.ctx().copy_text(text);
+            }
+            if self.mode != Mode::Desktop {
+                ui.weak(format!("{}: {}", BACKEND.get(self.lang), backend_name(&self.gpu)));
+                ui.weak(SHORTCUTS.get(self.lang));
+            }
+        });
+    }
+
+    /// Keyboard shortcuts for slides: arrows and PgUp/PgDn move the light, [ and ]
+    /// halve and double the resolution, H hides the controls, R resets.
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        use egui::Key;
+        let step = 0.25;
+        let (moves, res_change, toggle, reset) = ctx.input(|i| {
+            let mut d = glam::Vec3::ZERO;
+            for (key, v) in [(Key::ArrowLeft, -glam::Vec3::X), (Key::ArrowRight, glam::Vec3::X), (Key::ArrowUp, -glam::Vec3::Z), (Key::ArrowDown, glam::Vec3::Z), (Key::PageUp, glam::Vec3::Y), (Key::PageDown, -glam::Vec3::Y)] {
+                if i.key_pressed(key) {
+                    d += v * step;
+                }
+            }
+            let res = if i.key_pressed(Key::CloseBracket) { 2.0 } else if i.key_pressed(Key::OpenBracket) { 0.5 } else { 1.0 };
+            (d, res, i.key_pressed(Key::H), i.key_pressed(Key::R))
+        });
+        let state = &mut self.stage.state;
+        if moves != glam::Vec3::ZERO {
+            let light = crate::params::format_vec3(state.common.light + moves);
+            if let Err(e) = state.apply("light", &light) {
+                self.message = Message::Error(e.to_string());
+            }
+        }
+        if res_change != 1.0 {
+            let res = ((state.common.res as f32 * res_change).round() as u32).max(state.desc().res.min);
+            let _ = state.apply("res", &res.min(state.res_cap).to_string());
+        }
+        if toggle {
+            self.show_controls = !self.show_controls;
+        }
+        if reset {
+            state.reset();
+        }
+    }
+}
+
+const BACKEND: Tr = tr("Backend", "Бэкенд");
+const SHORTCUTS: Tr = tr(
+    "Keys: arrows / PgUp / PgDn move the light, [ ] resolution, H controls, R reset.",
+    "Клавиши: стрелки / PgUp / PgDn — свет, [ ] — разрешение, H — панель, R — сброс.",
+);
+const SHOW_CONTROLS: Tr = tr("☰ Controls", "☰ Управление");
+
+/// "WebGPU", "WebGL2", "Vulkan"...
+pub fn backend_name(gpu: &Gpu) -> &'static str {
+    match gpu.adapter_info.backend {
+        wgpu::Backend::BrowserWebGpu => "WebGPU",
+        wgpu::Backend::Gl if cfg!(target_arch = "wasm32") => "WebGL2",
+        wgpu::Backend::Gl => "OpenGL ES",
+        wgpu::Backend::Vulkan => "Vulkan",
+        wgpu::Backend::Metal => "Metal",
+        wgpu::Backend::Dx12 => "Direct3D 12",
+        _ => "other",
+    }
+}
+
 impl eframe::App for App {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        egui::Panel::top("top").show(ui, |ui| self.top_bar_ui(ui));
-        egui::Panel::left("controls").default_size(310.0).resizable(true).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                ui.heading(CONTROLS.get(self.lang));
-                controls_ui(ui, &mut self.stage.state, self.lang, &mut self.message);
-                ui.separator();
-                for line in self.stage.status(self.lang) {
-                    ui.label(line);
+        match self.mode {
+            Mode::Desktop => {
+                egui::Panel::top("top").show(ui, |ui| self.top_bar_ui(ui));
+                egui::Panel::left("controls").default_size(310.0).resizable(true).show(ui, |ui| self.controls_panel_ui(ui));
+                egui::Panel::right("text").default_size(440.0).resizable(true).show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| markdown_ui(ui, self.stage.desc().text(self.lang)));
+                });
+            }
+            Mode::Page | Mode::Embed => {
+                self.shortcuts(ui.ctx());
+                if self.show_controls {
+                    egui::Panel::left("controls").default_size(290.0).resizable(true).show(ui, |ui| self.controls_panel_ui(ui));
                 }
-            });
+            }
+        }
+        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
+            if self.mode != Mode::Desktop && !self.show_controls {
+                // A small button to bring the controls back, over the viewport.
+                egui::Area::new(egui::Id::unique("show-controls")).fixed_pos(ui.max_rect().min + egui::vec2(8.0, 8.0)).order(egui::Order::Foreground).show(ui.ctx(), |ui| {
+                    if ui.button(SHOW_CONTROLS.get(self.lang)).clicked() {
+                        self.show_controls = true;
+                    }
+                });
+            }
+            self.viewport_ui(ui)
         });
-        egui::Panel::right("text").default_size(440.0).resizable(true).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| markdown_ui(ui, self.stage.desc().text(self.lang)));
-        });
-        egui::CentralPanel::default().show(ui, |ui| self.viewport_ui(ui));
+        // Keep pumping wgpu callbacks (the benchmark's completion signals).
+        let _ = self.gpu.device.poll(wgpu::PollType::Poll);
     }
 }
 

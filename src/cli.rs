@@ -204,19 +204,7 @@ pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize)
             times.push(start.elapsed().as_secs_f64() * 1e3); // first three frames warm caches and pipelines
         }
     }
-    median(&mut times)
-}
-
-pub fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n == 0 {
-        f64::NAN
-    } else if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        (values[n / 2 - 1] + values[n / 2]) / 2.0
-    }
+    crate::bench::median(&mut times)
 }
 
 pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow::Result<()> {

@@ -6,6 +6,7 @@
 //! Pure math (scene, camera, ray caster, parameters) is apart from GPU code
 //! (`gpu`, `lessons`), which is apart from UI (`ui`, `app`).
 
+pub mod bench;
 pub mod camera;
 pub mod gpu;
 pub mod i18n;
@@ -30,3 +31,5 @@ pub mod markdown;
 pub mod ui;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod measure;
+#[cfg(target_arch = "wasm32")]
+pub mod web;

@@ -278,7 +278,8 @@ mod tests {
         assert!(note.is_some());
         // Tilting the plane under a low light is refused too.
         let low = Common { light: Vec3::new(10.0, 0.5, 0.0), ..c };
-        assert!(low.check_normal(Vec3::new(0.9, 0.3, 0.0)).is_err());
+        assert!(low.check_normal(Vec3::new(-0.9, 0.3, 0.0)).is_err());
+        assert!(low.check_normal(Vec3::new(0.9, 0.3, 0.0)).is_ok());
     }
 
     #[test]

@@ -105,8 +105,3 @@ pub fn controls_ui(ui: &mut egui::Ui, state: &mut State, lang: Lang, message: &m
     }
     *state != before
 }
-
-/// The current state as `key=value` pairs, for the CLI and (on the web) the URL.
-pub fn state_summary(state: &State) -> String {
-    state.to_pairs().iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(" ")
-}

@@ -1,7 +1,11 @@
 use super::Gpu;
 
-/// The image: what the viewport shows. Shaders write linear colour; the sRGB format encodes it.
-pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// The image: what the viewport shows, sRGB-encoded bytes. Shaders light in linear
+/// space and encode at the end (`scene_out` in common.wgsl) rather than using an
+/// `…Srgb` format: egui samples textures as gamma-encoded, and WebGL2 cannot view an
+/// sRGB texture as plain unorm, so plain unorm is the one format that displays the
+/// same in the window, the browser and the PNG.
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// The mask: R = light visibility the technique computed (1 lit, 0 shadow), A = 1
 /// where geometry was drawn. Linear, so 0.5 means half-lit.
 pub const MASK_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -90,5 +94,6 @@ impl Target {
     }
 }
 
-/// Linear background colour (a dark slate, so black shadows still read as shadows).
-pub const BACKGROUND: wgpu::Color = wgpu::Color { r: 0.035, g: 0.04, b: 0.055, a: 1.0 };
+/// Background: a dark slate (linear 0.035, 0.04, 0.055, sRGB-encoded here), so black
+/// shadows still read as shadows.
+pub const BACKGROUND: wgpu::Color = wgpu::Color { r: 0.206, g: 0.221, b: 0.260, a: 1.0 };

@@ -1,0 +1,155 @@
+//! The browser entry point: `new WebHandle().start(canvas, lesson, lang, mode, location.search)`
+//! from `web/shadowlab.js`. The page's URL carries the state (`?light=2,4,1&res=512`);
+//! the canvas element reports `data-backend`, `data-frame`, `data-state` and, after
+//! `?bench=N`, `data-bench-ms`.
+
+use crate::app::{backend_name, App, Host, Mode};
+use crate::i18n::{tr, Lang, Tr};
+use crate::lesson::{self, State};
+use wasm_bindgen::prelude::*;
+
+/// Keys of the URL that are about the page, not the lesson's state.
+const PAGE_KEYS: [&str; 6] = ["lesson", "lang", "embed", "bench", "scale", "controls"];
+
+fn warn(text: &str) {
+    web_sys::console::warn_1(&JsValue::from_str(text));
+}
+
+/// `?a=1&b=2,3` → pairs, percent-decoded.
+pub fn parse_query(query: &str) -> Vec<(String, String)> {
+    let decode = |s: &str| js_sys::decode_uri_component(&s.replace('+', " ")).ok().and_then(|v| v.as_string()).unwrap_or_else(|| s.to_string());
+    query
+        .trim_start_matches('?')
+        .split('&')
+        .filter(|p| !p.is_empty())
+        .map(|p| {
+            let (k, v) = p.split_once('=').unwrap_or((p, ""));
+            (decode(k), decode(v))
+        })
+        .collect()
+}
+
+fn state_query(state: &State) -> String {
+    state.to_pairs().iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join("&")
+}
+
+struct PageHost {
+    canvas_id: String,
+}
+
+impl PageHost {
+    fn canvas(&self) -> Option<web_sys::Element> {
+        web_sys::window()?.document()?.get_element_by_id(&self.canvas_id)
+    }
+}
+
+impl Host for PageHost {
+    fn rendered(&mut self, frame: u64, state: &State) {
+        if let Some(canvas) = self.canvas() {
+            let _ = canvas.set_attribute("data-frame", &frame.to_string());
+            let _ = canvas.set_attribute("data-state", &state_query(state));
+        }
+    }
+
+    fn share(&self, state: &State) -> String {
+        let location = web_sys::window().map(|w| w.location());
+        let base = location.and_then(|l| Some(format!("{}{}", l.origin().ok()?, l.pathname().ok()?))).unwrap_or_default();
+        let embed_lesson = if base.ends_with("embed.html") { format!("lesson={}&", state.lesson) } else { String::new() };
+        format!("{base}?{embed_lesson}{}", state_query(state))
+    }
+
+    fn share_label(&self) -> Tr {
+        tr("Copy link to this view", "Копировать ссылку на этот вид")
+    }
+
+    fn bench_done(&mut self, median_ms: f64) {
+        if let Some(canvas) = self.canvas() {
+            let _ = canvas.set_attribute("data-bench-ms", &format!("{median_ms:.3}"));
+        }
+    }
+}
+
+#[wasm_bindgen]
+pub struct WebHandle {
+    runner: eframe::WebRunner,
+}
+
+#[wasm_bindgen]
+impl WebHandle {
+    #[wasm_bindgen(constructor)]
+    #[allow(clippy::new_without_default)]
+    pub fn new() -> Self {
+        eframe::WebLogger::init(log::LevelFilter::Warn).ok();
+        Self { runner: eframe::WebRunner::new() }
+    }
+
+    /// Start `lesson` on `canvas`. `mode` is "page" or "embed"; `query` is the
+    /// page's `location.search`. Fails (the page shows why) when the lesson is
+    /// unknown or neither WebGPU nor WebGL2 can start.
+    pub async fn start(&self, canvas: web_sys::HtmlCanvasElement, lesson: String, lang: String, mode: String, query: String) -> Result<(), JsValue> {
+        let desc = lesson::find(&lesson).ok_or_else(|| JsValue::from_str(&format!("unknown lesson `{lesson}`; lessons: {}", lesson::ids())))?;
+        let lang = Lang::from_code(&lang).unwrap_or_default();
+        let mode = if mode == "embed" { Mode::Embed } else { Mode::Page };
+        let query = parse_query(&query);
+        let page_value = |key: &str| query.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone());
+        let settings: Vec<(String, String)> = query.iter().filter(|(k, _)| !PAGE_KEYS.contains(&k.as_str())).cloned().collect();
+        let bench = page_value("bench").and_then(|v| v.parse::<usize>().ok()).filter(|n| (1..=10_000).contains(n));
+        let scale = page_value("scale").and_then(|v| v.parse::<f32>().ok()).filter(|s| s.is_finite()).map(|s| s.clamp(0.5, 3.0));
+        let hide_controls = page_value("controls").is_some_and(|v| v == "0");
+        let canvas_id = canvas.id();
+        let element = canvas.clone();
+        self.runner
+            .start(
+                canvas,
+                eframe::WebOptions::default(),
+                Box::new(move |cc| {
+                    if let Some(scale) = scale {
+                        cc.egui_ctx.set_zoom_factor(scale);
+                    }
+                    let host = PageHost { canvas_id: canvas_id.clone() };
+                    let mut app = App::with(cc, Some(desc.id), lang, mode, Box::new(host))?;
+                    for problem in app.apply_settings(&settings) {
+                        warn(&format!("shadowlab: {problem}"));
+                    }
+                    let backend = match backend_name(app.gpu()) {
+                        "WebGPU" => "webgpu",
+                        "WebGL2" => "webgl2",
+                        other => other,
+                    };
+                    let _ = element.set_attribute("data-backend", backend);
+                    if hide_controls {
+                        app.set_show_controls(false);
+                    }
+                    if let Some(frames) = bench {
+                        app.start_bench(frames);
+                    }
+                    // A lost device (driver reset, GPU process crash) restarts the lesson.
+                    app.gpu().device.set_device_lost_callback(move |reason, message| {
+                        warn(&format!("shadowlab: GPU device lost ({reason:?}): {message}; restarting"));
+                        if let Some(window) = web_sys::window() {
+                            if let Ok(restart) = js_sys::Reflect::get(&window, &JsValue::from_str("shadowlabRestart")) {
+                                if let Some(f) = restart.dyn_ref::<js_sys::Function>() {
+                                    let _ = f.call0(&JsValue::NULL);
+                                }
+                            }
+                        }
+                    });
+                    Ok(Box::new(app))
+                }),
+            )
+            .await
+    }
+
+    /// Whether the app panicked (the page then shows the message).
+    pub fn has_panicked(&self) -> bool {
+        self.runner.has_panicked()
+    }
+
+    pub fn panic_message(&self) -> Option<String> {
+        self.runner.panic_summary().map(|s| s.message())
+    }
+
+    pub fn destroy(&self) {
+        self.runner.destroy();
+    }
+}
