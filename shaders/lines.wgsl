@@ -16,6 +16,6 @@ fn vs_main(@location(0) position: vec3<f32>, @location(1) color: vec3<f32>) -> L
 }
 
 @fragment
-fn fs_main(in: LineOut) -> SceneOut {
-    return scene_out(in.color, 0.0);
+fn fs_main(in: LineOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(encode_srgb(in.color), 1.0);
 }

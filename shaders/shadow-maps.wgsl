@@ -26,14 +26,36 @@ struct Uniforms {
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
 @group(0) @binding(1) var shadow_map: texture_depth_2d;
-@group(0) @binding(2) var nearest_compare: sampler_comparison;
-@group(0) @binding(3) var linear_compare: sampler_comparison;
+// One comparison sampler: nearest for "none" and PCF taps, linear for the hardware
+// 2×2 filter. (One, not two: WebGL2 cannot read one texture through two samplers.)
+@group(0) @binding(2) var shadow_sampler: sampler_comparison;
 
 // ---- Step 1: depth from the light -------------------------------------------------
 
 @vertex
-fn vs_depth(v: SceneVertex) -> @builtin(position) vec4<f32> {
+fn vs_depth(v: SceneVertex) -> @builtin(position) @invariant vec4<f32> {
     return u.light_clip_from_world * vec4<f32>(v.position, 1.0);
+}
+
+// The same pass when the inset is on: it also writes what the light sees as an
+// image (near bright, far dark), because WebGL2 cannot read a depth texture's texels.
+struct DepthPreview {
+    @builtin(position) @invariant clip: vec4<f32>,
+    @location(0) distance: f32,
+};
+
+@vertex
+fn vs_depth_preview(v: SceneVertex) -> DepthPreview {
+    var out: DepthPreview;
+    out.clip = u.light_clip_from_world * vec4<f32>(v.position, 1.0);
+    out.distance = out.clip.w; // depth along the light's axis
+    return out;
+}
+
+@fragment
+fn fs_depth_preview(in: DepthPreview) -> @location(0) vec4<f32> {
+    let t = clamp((in.distance - u.light_near) / (u.light_far - u.light_near), 0.0, 1.0);
+    return vec4<f32>(vec3<f32>(0.95 - 0.85 * t), 1.0); // display grey, not lit
 }
 
 // ---- Step 2: the camera pass --------------------------------------------------------
@@ -63,7 +85,7 @@ fn pcf(uv: vec2<f32>, depth: f32, size: u32) -> f32 {
     var sum = 0.0;
     for (var y = -r; y <= r; y++) {
         for (var x = -r; x <= r; x++) {
-            sum += textureSampleCompareLevel(shadow_map, nearest_compare, uv + vec2<f32>(f32(x), f32(y)) * texel, depth);
+            sum += textureSampleCompareLevel(shadow_map, shadow_sampler, uv + vec2<f32>(f32(x), f32(y)) * texel, depth);
         }
     }
     let n = f32(2 * r + 1);
@@ -95,17 +117,11 @@ fn visibility(world: vec3<f32>, face: vec3<f32>) -> f32 {
         return 1.0; // outside the light's frustum: the map knows nothing, call it lit
     }
     let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
-    switch u.filter_mode {
-        case 0u: {
-            return textureSampleCompareLevel(shadow_map, nearest_compare, uv, ndc.z);
-        }
-        case 1u: {
-            return textureSampleCompareLevel(shadow_map, linear_compare, uv, ndc.z);
-        }
-        default: {
-            return pcf(uv, ndc.z, u.pcf_size);
-        }
+    if u.filter_mode == 2u {
+        return pcf(uv, ndc.z, u.pcf_size);
     }
+    // One comparison: a single texel (nearest) or the hardware's 2×2 blend (linear).
+    return textureSampleCompareLevel(shadow_map, shadow_sampler, uv, ndc.z);
 }
 
 @fragment
@@ -116,37 +132,4 @@ fn fs_main(in: Varyings) -> SceneOut {
     let normal = toward_viewer(normalize(in.normal), in.world, eye);
     let to_light = normalize(u.light_position.xyz - in.world);
     return scene_out(lambert(in.albedo, normal, to_light, vis), vis);
-}
-
-// ---- The depth-map inset: what the light sees ---------------------------------------
-
-struct InsetOut {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) uv: vec2<f32>,
-};
-
-@vertex
-fn vs_inset(@builtin(vertex_index) i: u32) -> InsetOut {
-    // One triangle covering the viewport.
-    let xy = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u)) * 2.0 - 1.0;
-    var out: InsetOut;
-    out.clip = vec4<f32>(xy, 0.0, 1.0);
-    out.uv = vec2<f32>(xy.x * 0.5 + 0.5, 0.5 - xy.y * 0.5);
-    return out;
-}
-
-@fragment
-fn fs_inset(in: InsetOut) -> SceneOut {
-    let size = textureDimensions(shadow_map);
-    let texel = min(vec2<u32>(in.uv * vec2<f32>(size)), size - 1u);
-    let d = textureLoad(shadow_map, texel, 0);
-    // Back from perspective depth to distance: d = f(z − n) / (z(f − n)).
-    let n = u.light_near;
-    let f = u.light_far;
-    let z = n * f / (f - d * (f - n));
-    let shade = select(1.0 - (z - n) / (f - n), 0.0, d >= 1.0);
-    var out: SceneOut;
-    out.color = vec4<f32>(vec3<f32>(shade * 0.9 + 0.05), 1.0); // display grey, not lit
-    out.mask = vec4<f32>(0.0);
-    return out;
 }

@@ -76,6 +76,8 @@ impl App {
 
     pub fn with(cc: &eframe::CreationContext<'_>, lesson: Option<&str>, lang: Lang, mode: Mode, host: Box<dyn Host>) -> Result<Self, String> {
         let rs = cc.wgpu_render_state.as_ref().ok_or("eframe started without wgpu; shadowlab needs it")?;
+        // Dark everywhere: the viewport's background and the site are dark.
+        cc.egui_ctx.set_theme(egui::Theme::Dark);
         let gpu = Gpu::new(&rs.adapter, rs.device.clone(), rs.queue.clone());
         let desc = lesson.and_then(crate::lesson::find).unwrap_or(LESSONS[0]);
         let stage = Stage::new(&gpu, desc);
@@ -279,7 +281,7 @@ const SHORTCUTS: Tr = tr(
     "Keys: arrows / PgUp / PgDn move the light, [ ] resolution, H controls, R reset.",
     "Клавиши: стрелки / PgUp / PgDn — свет, [ ] — разрешение, H — панель, R — сброс.",
 );
-const SHOW_CONTROLS: Tr = tr("☰ Controls", "☰ Управление");
+const SHOW_CONTROLS: Tr = tr("Show controls (H)", "Показать панель (H)");
 
 /// "WebGPU", "WebGL2", "Vulkan"...
 pub fn backend_name(gpu: &Gpu) -> &'static str {

@@ -33,3 +33,4 @@ pub mod ui;
 pub mod measure;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
+pub mod projection;

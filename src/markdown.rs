@@ -172,6 +172,7 @@ pub fn markdown_ui(ui: &mut egui::Ui, text: &str) {
     let mut table_row: Vec<String> = Vec::new();
     let mut table: Vec<Vec<String>> = Vec::new();
     let mut in_table = false;
+    let mut in_image = false;
     let mut cell = String::new();
 
     let flush = |ui: &mut egui::Ui, job: &mut egui::text::LayoutJob| {
@@ -265,6 +266,7 @@ pub fn markdown_ui(ui: &mut egui::Ui, text: &str) {
             Event::End(TagEnd::TableHead) | Event::End(TagEnd::TableRow) => table.push(std::mem::take(&mut table_row)),
             Event::Start(Tag::TableCell) => cell.clear(),
             Event::End(TagEnd::TableCell) => table_row.push(std::mem::take(&mut cell)),
+            Event::Text(t) if in_image => job.append(&t, 0.0, format(0, 1, None, false)),
             Event::Text(t) if in_table => cell.push_str(&t),
             Event::Code(t) if in_table => cell.push_str(&t),
             Event::InlineMath(t) if in_table => cell.push_str(&tex_to_unicode(&t)),
@@ -281,6 +283,15 @@ pub fn markdown_ui(ui: &mut egui::Ui, text: &str) {
                 j.wrap.max_width = ui.available_width();
                 ui.vertical_centered(|ui| ui.label(j));
                 ui.add_space(4.0);
+            }
+            // Figures are SVG for the site; the app names them instead.
+            Event::Start(Tag::Image { .. }) => {
+                flush(ui, &mut job);
+                in_image = true;
+            }
+            Event::End(TagEnd::Image) => {
+                in_image = false;
+                flush(ui, &mut job);
             }
             Event::SoftBreak => job.append(" ", 0.0, format(bold, italic, heading, in_code)),
             Event::HardBreak => job.append("\n", 0.0, format(bold, italic, heading, in_code)),

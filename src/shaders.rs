@@ -6,7 +6,9 @@ pub const COMMON: &str = include_str!("../shaders/common.wgsl");
 
 /// (name, file contents) for every shader module.
 pub const SOURCES: &[(&str, &str)] = &[
+    ("inset", include_str!("../shaders/inset.wgsl")),
     ("lines", include_str!("../shaders/lines.wgsl")),
+    ("projected-shadows", include_str!("../shaders/projected-shadows.wgsl")),
     ("shadow-maps", include_str!("../shaders/shadow-maps.wgsl")),
 ];
 

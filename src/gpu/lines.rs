@@ -1,4 +1,4 @@
-use super::{scene_targets, uniform_entry, Gpu, DEPTH_FORMAT};
+use super::{color_target, uniform_entry, Gpu, DEPTH_FORMAT};
 use glam::{Mat4, Vec3};
 
 /// A coloured line-list vertex (wireframes: light frusta, tessellation grids).
@@ -15,8 +15,8 @@ impl LineVertex {
     }
 }
 
-/// Draws world-space line lists over the scene, depth-tested, colour only (the
-/// mask is left alone: a wireframe is a teaching overlay, not a shadow).
+/// Draws world-space line lists over the scene, depth-tested, in an overlay pass on
+/// the image only (the mask is left alone: a wireframe is a teaching overlay).
 pub struct LineRenderer {
     pipeline: wgpu::RenderPipeline,
     uniforms: wgpu::Buffer,
@@ -58,7 +58,7 @@ impl LineRenderer {
                 bias: Default::default(),
             }),
             multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &scene_targets(None, false) }),
+            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &color_target(None) }),
             multiview_mask: None,
             cache: None,
         });

@@ -77,16 +77,31 @@ impl Gpu {
     }
 }
 
-/// The two colour targets every scene pipeline writes: the image and the mask.
-pub fn scene_targets(blend: Option<wgpu::BlendState>, write_mask: bool) -> [Option<wgpu::ColorTargetState>; 2] {
+/// The two colour targets every scene pipeline writes: the image and the mask, with
+/// the same (no) blending. WebGL2 has no independent blend: a pipeline's targets
+/// must share blend state and write mask, so anything that treats the image and the
+/// mask differently (overlays, blended shadows) draws in a pass of its own with one
+/// target ([`color_target`], [`mask_target`]).
+pub fn scene_targets() -> [Option<wgpu::ColorTargetState>; 2] {
     [
-        Some(wgpu::ColorTargetState { format: COLOR_FORMAT, blend, write_mask: wgpu::ColorWrites::ALL }),
-        Some(wgpu::ColorTargetState {
-            format: MASK_FORMAT,
-            blend: None,
-            write_mask: if write_mask { wgpu::ColorWrites::ALL } else { wgpu::ColorWrites::empty() },
-        }),
+        Some(wgpu::ColorTargetState { format: COLOR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL }),
+        Some(wgpu::ColorTargetState { format: MASK_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL }),
     ]
+}
+
+/// The image alone (for a pass with only the colour attachment).
+pub fn color_target(blend: Option<wgpu::BlendState>) -> [Option<wgpu::ColorTargetState>; 1] {
+    [Some(wgpu::ColorTargetState { format: COLOR_FORMAT, blend, write_mask: wgpu::ColorWrites::ALL })]
+}
+
+/// The mask alone (for a pass with only the mask attachment).
+pub fn mask_target(blend: Option<wgpu::BlendState>, write_mask: wgpu::ColorWrites) -> [Option<wgpu::ColorTargetState>; 1] {
+    [Some(wgpu::ColorTargetState { format: MASK_FORMAT, blend, write_mask })]
+}
+
+/// Depth-stencil state of a scene pipeline on the shared target (no stencil use).
+pub fn scene_depth(write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState { format: DEPTH_FORMAT, depth_write_enabled: Some(write), depth_compare: Some(compare), stencil: Default::default(), bias: Default::default() }
 }
 
 pub fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {

@@ -60,10 +60,15 @@ impl SceneGpu {
         }
     }
 
-    /// Bind the buffers and draw every mesh.
-    pub fn draw_all(&self, pass: &mut wgpu::RenderPass<'_>) {
+    /// Bind the vertex and index buffers (then draw `meshes[i].indices`).
+    pub fn bind(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+    }
+
+    /// Bind the buffers and draw every mesh.
+    pub fn draw_all(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.bind(pass);
         pass.draw_indexed(0..self.index_count, 0, 0..1);
     }
 }

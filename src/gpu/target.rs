@@ -84,6 +84,27 @@ impl Target {
         [attach(&self.color_view, BACKGROUND), attach(&self.mask_view, wgpu::Color::TRANSPARENT)]
     }
 
+    /// A pass over one of the two images (`mask` or not), keeping what the scene pass
+    /// drew, with its depth; the stencil is kept or cleared to 0.
+    pub fn overlay_pass<'a>(&'a self, encoder: &'a mut wgpu::CommandEncoder, label: &str, mask: bool, clear_stencil: bool) -> wgpu::RenderPass<'a> {
+        let view = if mask { &self.mask_view } else { &self.color_view };
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.depth_view,
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store }),
+                stencil_ops: Some(wgpu::Operations { load: if clear_stencil { wgpu::LoadOp::Clear(0) } else { wgpu::LoadOp::Load }, store: wgpu::StoreOp::Store }),
+            }),
+            ..Default::default()
+        })
+    }
+
     /// Depth cleared to far, stencil to 0.
     pub fn cleared_depth(&self) -> wgpu::RenderPassDepthStencilAttachment<'_> {
         wgpu::RenderPassDepthStencilAttachment {

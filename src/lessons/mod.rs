@@ -1,3 +1,4 @@
 //! One module per lesson; each exports its registry row as `DESC`.
 
+pub mod projected_shadows;
 pub mod shadow_maps;

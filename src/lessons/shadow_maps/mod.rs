@@ -15,7 +15,7 @@ mod frustum;
 
 pub use frustum::{LightFrustum, MAX_FOV_DEGREES};
 
-use crate::gpu::{scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, SceneVertex, Target, DEPTH_FORMAT};
+use crate::gpu::{color_target, scene_depth, scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, SceneVertex, Target};
 use crate::i18n::{tr, Lang};
 use crate::lesson::{default_receiver, Frame, Lesson, LessonDesc};
 use crate::params::{Kind, ResKnob, Spec, Value};
@@ -46,6 +46,7 @@ pub static DESC: LessonDesc = LessonDesc {
 };
 
 const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+const PREVIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -71,16 +72,22 @@ const _: () = assert!(std::mem::size_of::<Uniforms>() == 208);
 struct ShadowMap {
     size: u32,
     view: wgpu::TextureView,
-    bind_group: wgpu::BindGroup,
+    /// With the nearest and with the linear comparison sampler.
+    bind_groups: [wgpu::BindGroup; 2],
+    /// The light's view as an image, written by the depth pass when the inset is on.
+    preview_view: wgpu::TextureView,
+    inset_bind_group: wgpu::BindGroup,
 }
 
 pub struct ShadowMaps {
     uniforms: wgpu::Buffer,
     layout: wgpu::BindGroupLayout,
+    inset_layout: wgpu::BindGroupLayout,
     depth_bind_group: wgpu::BindGroup,
     nearest: wgpu::Sampler,
     linear: wgpu::Sampler,
     depth_pipeline: wgpu::RenderPipeline,
+    depth_preview_pipeline: wgpu::RenderPipeline,
     main_pipeline: wgpu::RenderPipeline,
     inset_pipeline: wgpu::RenderPipeline,
     lines: LineRenderer,
@@ -112,9 +119,20 @@ impl ShadowMaps {
                     count: None,
                 },
                 sampler_entry(2),
-                sampler_entry(3),
             ],
         });
+        let inset_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow-maps inset"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Float { filterable: false }, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false },
+                    count: None,
+                },
+            ],
+        });
+        let inset_module = gpu.shader("inset");
         let compare_sampler = |label, filter| {
             device.create_sampler(&wgpu::SamplerDescriptor {
                 label: Some(label),
@@ -145,6 +163,28 @@ impl ShadowMaps {
             multiview_mask: None,
             cache: None,
         });
+        let depth_preview_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadow depth + preview"),
+            layout: Some(&pipeline_layout("shadow depth", &depth_layout)),
+            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_depth_preview"), compilation_options: Default::default(), buffers: &[Some(SceneVertex::LAYOUT)] },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: SHADOW_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_depth_preview"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState { format: PREVIEW_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
         let main_layout = pipeline_layout("shadow-maps", &layout);
         let main_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("shadow-maps camera"),
@@ -153,28 +193,28 @@ impl ShadowMaps {
             primitive: wgpu::PrimitiveState::default(),
             depth_stencil: Some(scene_depth(true, wgpu::CompareFunction::Less)),
             multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &scene_targets(None, true) }),
+            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &scene_targets() }),
             multiview_mask: None,
             cache: None,
         });
         let inset_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("shadow-maps inset"),
-            layout: Some(&main_layout),
-            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_inset"), compilation_options: Default::default(), buffers: &[] },
+            layout: Some(&pipeline_layout("shadow-maps inset", &inset_layout)),
+            vertex: wgpu::VertexState { module: &inset_module, entry_point: Some("vs_inset"), compilation_options: Default::default(), buffers: &[] },
             primitive: wgpu::PrimitiveState::default(),
             depth_stencil: Some(scene_depth(false, wgpu::CompareFunction::Always)),
             multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_inset"), compilation_options: Default::default(), targets: &scene_targets(None, false) }),
+            fragment: Some(wgpu::FragmentState { module: &inset_module, entry_point: Some("fs_inset"), compilation_options: Default::default(), targets: &color_target(None) }),
             multiview_mask: None,
             cache: None,
         });
-        Self { uniforms, layout, depth_bind_group, nearest, linear, depth_pipeline, main_pipeline, inset_pipeline, lines: LineRenderer::new(gpu), map: None, frustum: None }
+        Self { uniforms, layout, inset_layout, depth_bind_group, depth_preview_pipeline, nearest, linear, depth_pipeline, main_pipeline, inset_pipeline, lines: LineRenderer::new(gpu), map: None, frustum: None }
     }
 
     /// (Re)create the map when its size changes.
     fn map(&mut self, gpu: &Gpu, size: u32) -> &ShadowMap {
         if self.map.as_ref().is_none_or(|m| m.size != size) {
-            let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+            let texture_desc = wgpu::TextureDescriptor {
                 label: Some("shadow map"),
                 size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
                 mip_level_count: 1,
@@ -183,19 +223,34 @@ impl ShadowMaps {
                 format: SHADOW_FORMAT,
                 usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
                 view_formats: &[],
-            });
+            };
+            let texture = gpu.device.create_texture(&texture_desc);
             let view = texture.create_view(&Default::default());
-            let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("shadow-maps"),
-                layout: &self.layout,
-                entries: &[
-                    wgpu::BindGroupEntry { binding: 0, resource: self.uniforms.as_entire_binding() },
-                    wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
-                    wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(&self.nearest) },
-                    wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::Sampler(&self.linear) },
-                ],
+            let preview = gpu.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("shadow map preview"),
+                format: PREVIEW_FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+                ..texture_desc
             });
-            self.map = Some(ShadowMap { size, view, bind_group });
+            let preview_view = preview.create_view(&Default::default());
+            let bind_group = |sampler: &wgpu::Sampler| {
+                gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("shadow-maps"),
+                    layout: &self.layout,
+                    entries: &[
+                        wgpu::BindGroupEntry { binding: 0, resource: self.uniforms.as_entire_binding() },
+                        wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
+                        wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(sampler) },
+                    ],
+                })
+            };
+            let bind_groups = [bind_group(&self.nearest), bind_group(&self.linear)];
+            let inset_bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("shadow-maps inset"),
+                layout: &self.inset_layout,
+                entries: &[wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&preview_view) }],
+            });
+            self.map = Some(ShadowMap { size, view, bind_groups, preview_view, inset_bind_group });
         }
         self.map.as_ref().expect("just created")
     }
@@ -203,10 +258,6 @@ impl ShadowMaps {
 
 fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry { binding, visibility: wgpu::ShaderStages::FRAGMENT, ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison), count: None }
-}
-
-pub(crate) fn scene_depth(write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthStencilState {
-    wgpu::DepthStencilState { format: DEPTH_FORMAT, depth_write_enabled: Some(write), depth_compare: Some(compare), stencil: Default::default(), bias: Default::default() }
 }
 
 /// The frustum's edges as a yellow wireframe, plus a line from the light to its aim.
@@ -254,10 +305,17 @@ impl Lesson for ShadowMaps {
 
         let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-maps") });
         {
-            // Step 1: the scene from the light, depth only.
+            // Step 1: the scene from the light, depth only (and its picture for the inset).
+            let inset = state.flag("inset");
+            let preview = [inset.then(|| wgpu::RenderPassColorAttachment {
+                view: &map.preview_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color { r: 0.05, g: 0.05, b: 0.05, a: 1.0 }), store: wgpu::StoreOp::Store },
+            })];
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("shadow map"),
-                color_attachments: &[],
+                color_attachments: if inset { &preview } else { &[] },
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &map.view,
                     depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
@@ -265,7 +323,7 @@ impl Lesson for ShadowMaps {
                 }),
                 ..Default::default()
             });
-            pass.set_pipeline(&self.depth_pipeline);
+            pass.set_pipeline(if inset { &self.depth_preview_pipeline } else { &self.depth_pipeline });
             pass.set_bind_group(0, &self.depth_bind_group, &[]);
             frame.scene_gpu.draw_all(&mut pass);
         }
@@ -278,9 +336,15 @@ impl Lesson for ShadowMaps {
                 depth_stencil_attachment: Some(target.cleared_depth()),
                 ..Default::default()
             });
+            // The hardware 2×2 filter reads through the linear comparison sampler.
+            let bind_group = &map.bind_groups[(filter_mode == 1) as usize];
             pass.set_pipeline(&self.main_pipeline);
-            pass.set_bind_group(0, &map.bind_group, &[]);
+            pass.set_bind_group(0, bind_group, &[]);
             frame.scene_gpu.draw_all(&mut pass);
+        }
+        if show_frustum || state.flag("inset") {
+            // Teaching overlays, on the image only.
+            let mut pass = target.overlay_pass(&mut encoder, "overlays", false, false);
             if show_frustum {
                 self.lines.draw(&mut pass);
             }
@@ -289,7 +353,7 @@ impl Lesson for ShadowMaps {
                 let margin = (side * 0.04).floor();
                 pass.set_viewport(target.width as f32 - side - margin, margin, side, side, 0.0, 1.0);
                 pass.set_pipeline(&self.inset_pipeline);
-                pass.set_bind_group(0, &map.bind_group, &[]);
+                pass.set_bind_group(0, &map.inset_bind_group, &[]);
                 pass.draw(0..3, 0..1);
             }
         }

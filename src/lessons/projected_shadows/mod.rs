@@ -1,0 +1,359 @@
+//! # Projected (planar) shadows
+//!
+//! What the learner should see: each occluder flattened onto the receiver plane
+//! along the rays from the light, drawn dark and blended. Shrink the receiver and
+//! the shadow hangs in the air past its edge; turn off "blend once" and the parts
+//! where the flattened occluder overlaps itself come out darker. The stencil buffer
+//! fixes both. An area light (N jittered samples) softens the shadow, the lecture's
+//! "+", and makes the double blending worse without the fix.
+//!
+//! Steps, as in `lessons/<lang>/projected-shadows.md`:
+//! 1. draw the scene lit, marking the receiver's pixels in the stencil buffer;
+//! 2. for each light sample, project every occluder triangle onto the plane
+//!    (`crate::projection`), and draw it dark where the stencil test allows.
+
+use crate::gpu::{color_target, mask_target, scene_depth, scene_targets, uniform_entry, Gpu, SceneVertex, Target};
+use crate::i18n::{tr, Lang, Tr};
+use crate::lesson::{Frame, Lesson, LessonDesc, State};
+use crate::params::{Kind, ResKnob, Spec, Value};
+use crate::projection::{clip_to_shadow_slab, project, Formula};
+use crate::scene::{Plane, ReceiverDesc, Role, Scene};
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+pub const FORMULAS: &[(&str, Tr)] = &[
+    ("general", tr("3: plane through C with normal N", "3: плоскость через C с нормалью N")),
+    ("origin", tr("2: plane through the origin (corrected)", "2: плоскость через начало координат (исправленная)")),
+    ("xz", tr("1: the plane XZ", "1: плоскость XZ")),
+    ("matrix", tr("Blinn's 4×4 matrix", "матрица 4×4 Блинна")),
+    ("slide", tr("2 as printed on the slide (wrong)", "2 как на слайде (ошибочная)")),
+];
+
+pub static DESC: LessonDesc = LessonDesc {
+    id: "projected-shadows",
+    title: tr("Projected shadows", "Проекционные тени"),
+    res: ResKnob { label: tr("Area-light samples N", "Выборки протяжённого источника N"), min: 1, max: 64, default: 1, texture_sized: false },
+    specs: &[
+        Spec { key: "formula", label: tr("Formula", "Формула"), kind: Kind::Choice(FORMULAS), default: Value::Choice(0) },
+        Spec { key: "size", label: tr("Receiver size", "Размер приёмника"), kind: Kind::Float { min: 1.0, max: 20.0 }, default: Value::Float(10.0) },
+        Spec { key: "opacity", label: tr("Shadow opacity", "Непрозрачность тени"), kind: Kind::Float { min: 0.0, max: 1.0 }, default: Value::Float(0.6) },
+        Spec { key: "clip", label: tr("Fix: clip to the receiver (stencil)", "Исправление: только на приёмнике (стенсил)"), kind: Kind::Bool, default: Value::Bool(true) },
+        Spec { key: "blend-once", label: tr("Fix: blend each pixel once (stencil)", "Исправление: смешивать пиксель один раз (стенсил)"), kind: Kind::Bool, default: Value::Bool(true) },
+        Spec { key: "radius", label: tr("Area-light radius", "Радиус протяжённого источника"), kind: Kind::Float { min: 0.0, max: 2.0 }, default: Value::Float(0.6) },
+    ],
+    receiver: |state| ReceiverDesc { plane: state.common.plane(), size: state.float("size"), cells: 1 },
+    create: |gpu| Box::new(ProjectedShadows::new(gpu)),
+    text_en: include_str!("../../../lessons/en/projected-shadows.md"),
+    text_ru: include_str!("../../../lessons/ru/projected-shadows.md"),
+};
+
+/// Shadow polygons float this far above the receiver (world units): enough to win
+/// the depth test against it, far below a pixel.
+const LIFT: f32 = 2e-3;
+/// Stencil value of the receiver's pixels; light sample k tags a pixel 254 − k.
+const RECEIVER_TAG: u32 = 255;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Uniforms {
+    clip_from_world: [f32; 16],
+    light_position: [f32; 4],
+    eye_position: [f32; 4],
+    sample_alpha: f32,
+    sample_weight: f32,
+    _pad: [f32; 2],
+}
+
+/// The flattened occluders for one state, on the CPU.
+#[derive(Clone, Debug, Default)]
+pub struct ShadowGeometry {
+    /// Triangle corners on the plane, all samples one after the other.
+    pub vertices: Vec<[f32; 3]>,
+    /// Vertex range of each light sample.
+    pub samples: Vec<std::ops::Range<u32>>,
+    /// Occluder triangles wholly or partly cut away (above the light or below the plane).
+    pub clipped: usize,
+    pub light_inside: Option<&'static str>,
+}
+
+/// The light samples: the point light itself, or N points of a disk of `radius`
+/// parallel to the receiver (Vogel's golden-angle spiral: even, deterministic).
+pub fn light_samples(light: Vec3, plane: &Plane, n: u32, radius: f32) -> Vec<Vec3> {
+    if n <= 1 || radius <= 0.0 {
+        return vec![light];
+    }
+    let (u, v) = plane.tangents();
+    (0..n)
+        .map(|k| {
+            let r = radius * ((k as f32 + 0.5) / n as f32).sqrt();
+            let a = k as f32 * 2.399_963; // the golden angle, radians
+            light + (u * a.cos() + v * a.sin()) * r
+        })
+        .collect()
+}
+
+/// Project every occluder triangle for every light sample.
+pub fn shadow_geometry(scene: &Scene, formula: Formula, lights: &[Vec3]) -> ShadowGeometry {
+    let plane = scene.receiver.plane;
+    let mut g = ShadowGeometry { light_inside: light_inside(scene, lights[0]), ..Default::default() };
+    for &light in lights {
+        let start = g.vertices.len() as u32;
+        for mesh in scene.occluders() {
+            for tri in mesh.triangles() {
+                let poly = if formula == Formula::Slide { tri.to_vec() } else { clip_to_shadow_slab(tri, &plane, light, LIFT) };
+                if poly.len() != 3 || poly != tri {
+                    g.clipped += 1;
+                }
+                let Some(flat): Option<Vec<Vec3>> = poly.iter().map(|p| project(formula, *p, light, &plane)).collect() else {
+                    continue;
+                };
+                for k in 1..flat.len().saturating_sub(1) {
+                    for p in [flat[0], flat[k], flat[k + 1]] {
+                        g.vertices.push((p + plane.normal * LIFT).to_array());
+                    }
+                }
+            }
+        }
+        g.samples.push(start..g.vertices.len() as u32);
+    }
+    g
+}
+
+/// The occluder the light is inside, if any (odd number of crossings on a ray).
+fn light_inside(scene: &Scene, light: Vec3) -> Option<&'static str> {
+    scene.occluders().find_map(|mesh| {
+        let dir = Vec3::new(1.0, 0.123, 0.457);
+        let hits = mesh.triangles().filter(|t| crate::raycast::intersect_triangle(light, dir, t, 0.0).is_some()).count();
+        (hits % 2 == 1).then_some(mesh.name)
+    })
+}
+
+pub fn formula_of(state: &State) -> Formula {
+    match state.choice("formula") {
+        "origin" => Formula::Origin,
+        "xz" => Formula::Xz,
+        "matrix" => Formula::Matrix,
+        "slide" => Formula::Slide,
+        _ => Formula::General,
+    }
+}
+
+/// What the shadow geometry depends on: light, plane normal, samples, radius, formula.
+type GeometryKey = (Vec3, Vec3, u32, u32, Formula);
+
+pub struct ProjectedShadows {
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    scene_pipeline: wgpu::RenderPipeline,
+    /// Redraws the scene's stencil marks (before the mask pass).
+    stencil_pipeline: wgpu::RenderPipeline,
+    /// Indexed by (clip, blend-once): onto the image, onto the mask.
+    shadow_color: [[wgpu::RenderPipeline; 2]; 2],
+    shadow_mask: [[wgpu::RenderPipeline; 2]; 2],
+    geometry: ShadowGeometry,
+    buffer: Option<wgpu::Buffer>,
+    key: Option<GeometryKey>,
+    formula: Formula,
+    tilted: bool,
+}
+
+fn stencil(compare: wgpu::CompareFunction, pass_op: wgpu::StencilOperation) -> wgpu::StencilState {
+    let face = wgpu::StencilFaceState { compare, fail_op: wgpu::StencilOperation::Keep, depth_fail_op: wgpu::StencilOperation::Keep, pass_op };
+    wgpu::StencilState { front: face, back: face, read_mask: 0xff, write_mask: 0xff }
+}
+
+/// The stencil test of the shadow pass, per fix. With "blend once", sample k writes
+/// its tag 254 − k and passes only where the value is greater than its tag: the
+/// receiver (255) or pixels that earlier samples tagged, never its own twice.
+fn shadow_stencil(clip: bool, once: bool) -> wgpu::StencilState {
+    use wgpu::{CompareFunction as C, StencilOperation as S};
+    match (clip, once) {
+        (true, true) => stencil(C::Less, S::Replace),
+        (true, false) => stencil(C::Equal, S::Keep), // reference: the receiver's tag
+        (false, true) => stencil(C::NotEqual, S::Replace),
+        (false, false) => stencil(C::Always, S::Keep),
+    }
+}
+
+impl ProjectedShadows {
+    pub fn new(gpu: &Gpu) -> Self {
+        let device = &gpu.device;
+        let module = gpu.shader("projected-shadows");
+        let uniforms = gpu.uniform_buffer("projected uniforms", std::mem::size_of::<Uniforms>());
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("projected"), entries: &[uniform_entry(0)] });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("projected"), layout: &layout, entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }] });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("projected"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+
+        let scene_pipeline_with = |label, depth: wgpu::DepthStencilState, targets: &[Option<wgpu::ColorTargetState>]| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_scene"), compilation_options: Default::default(), buffers: &[Some(SceneVertex::LAYOUT)] },
+                primitive: Default::default(),
+                depth_stencil: Some(depth),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_scene"), compilation_options: Default::default(), targets }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let mark = stencil(wgpu::CompareFunction::Always, wgpu::StencilOperation::Replace);
+        let scene_pipeline = scene_pipeline_with("projected scene", wgpu::DepthStencilState { stencil: mark.clone(), ..scene_depth(true, wgpu::CompareFunction::Less) }, &scene_targets());
+        // The same marks again over the finished depth buffer: visible fragments pass.
+        let stencil_pipeline = scene_pipeline_with(
+            "projected stencil marks",
+            wgpu::DepthStencilState { stencil: mark, ..scene_depth(false, wgpu::CompareFunction::LessEqual) },
+            &mask_target(None, wgpu::ColorWrites::empty()),
+        );
+
+        // Image: black over what is there, alpha kept. Mask: visibility minus 1/N, alpha 1.
+        let color_blend = wgpu::BlendState {
+            color: wgpu::BlendComponent::OVER,
+            alpha: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::Zero, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
+        };
+        let mask_blend = wgpu::BlendState {
+            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::ReverseSubtract },
+            alpha: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Max },
+        };
+        let color_targets = color_target(Some(color_blend));
+        let mask_targets = mask_target(Some(mask_blend), wgpu::ColorWrites::RED | wgpu::ColorWrites::ALPHA);
+        let shadow = |clip: bool, once: bool, entry: &str, targets: &[Option<wgpu::ColorTargetState>]| {
+            let mut depth = scene_depth(false, wgpu::CompareFunction::LessEqual);
+            depth.stencil = shadow_stencil(clip, once);
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("projected shadow"),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_shadow"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout { array_stride: 12, step_mode: wgpu::VertexStepMode::Vertex, attributes: &wgpu::vertex_attr_array![0 => Float32x3] })],
+                },
+                primitive: Default::default(),
+                depth_stencil: Some(depth),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some(entry), compilation_options: Default::default(), targets }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let variants = |entry: &str, targets: &[Option<wgpu::ColorTargetState>]| [false, true].map(|clip| [false, true].map(|once| shadow(clip, once, entry, targets)));
+        let shadow_color = variants("fs_shadow_color", &color_targets);
+        let shadow_mask = variants("fs_shadow_mask", &mask_targets);
+        Self { uniforms, bind_group, scene_pipeline, stencil_pipeline, shadow_color, shadow_mask, geometry: ShadowGeometry::default(), buffer: None, key: None, formula: Formula::General, tilted: false }
+    }
+
+    fn update_geometry(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
+        let s = frame.state;
+        let key = (s.common.light, s.common.plane_normal, s.common.res, s.float("radius").to_bits(), formula_of(s));
+        if self.key == Some(key) {
+            return;
+        }
+        self.formula = formula_of(s);
+        self.tilted = s.common.plane_normal.y < 1.0 - 1e-6;
+        let lights = light_samples(s.common.light, &frame.scene.receiver.plane, s.common.res, s.float("radius"));
+        self.geometry = shadow_geometry(frame.scene, self.formula, &lights);
+        self.buffer = (!self.geometry.vertices.is_empty()).then(|| {
+            gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("projected shadows"), contents: bytemuck::cast_slice(&self.geometry.vertices), usage: wgpu::BufferUsages::VERTEX })
+        });
+        self.key = Some(key);
+    }
+}
+
+impl Lesson for ProjectedShadows {
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+        let s = frame.state;
+        self.update_geometry(gpu, frame);
+        let n = self.geometry.samples.len().max(1) as f32;
+        let opacity = s.float("opacity").clamp(0.0, 1.0);
+        let uniforms = Uniforms {
+            clip_from_world: frame.clip_from_world.to_cols_array(),
+            light_position: s.common.light.extend(1.0).to_array(),
+            eye_position: s.common.camera.eye().extend(1.0).to_array(),
+            // N samples that all cover a pixel darken it by `opacity` in all.
+            sample_alpha: 1.0 - (1.0 - opacity).powf(1.0 / n),
+            sample_weight: 1.0 / n,
+            _pad: [0.0; 2],
+        };
+        gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let (clip, once) = (s.flag("clip"), s.flag("blend-once"));
+
+        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("projected-shadows") });
+        // The receiver's visible pixels get the tag 255; occluders in front reset theirs to 0.
+        let mark_scene = |pass: &mut wgpu::RenderPass<'_>| {
+            frame.scene_gpu.bind(pass);
+            for role in [Role::Receiver, Role::Occluder] {
+                pass.set_stencil_reference(if role == Role::Receiver { RECEIVER_TAG } else { 0 });
+                for mesh in frame.scene_gpu.meshes.iter().filter(|m| m.role == role) {
+                    pass.draw_indexed(mesh.indices.clone(), 0, 0..1);
+                }
+            }
+        };
+        // Each light sample's flattened occluders, with its stencil reference.
+        let draw_shadows = |pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline, buffer: &wgpu::Buffer| {
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_vertex_buffer(0, buffer.slice(..));
+            for (k, range) in self.geometry.samples.iter().enumerate() {
+                let tag = RECEIVER_TAG - 1 - k as u32;
+                pass.set_stencil_reference(if clip && !once { RECEIVER_TAG } else { tag });
+                pass.draw(range.clone(), 0..1);
+            }
+        };
+        {
+            // Step 1: the lit scene, marking the receiver in the stencil buffer.
+            let attachments = target.cleared_attachments();
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("projected scene"),
+                color_attachments: &attachments,
+                depth_stencil_attachment: Some(target.cleared_depth()),
+                ..Default::default()
+            });
+            pass.set_pipeline(&self.scene_pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            mark_scene(&mut pass);
+        }
+        if let Some(buffer) = &self.buffer {
+            // Step 2: the flattened occluders darken the image where the stencil allows.
+            {
+                let mut pass = target.overlay_pass(&mut encoder, "projected shadows: image", false, false);
+                draw_shadows(&mut pass, &self.shadow_color[clip as usize][once as usize], buffer);
+            }
+            // The same again for the mask, from the same stencil marks.
+            let mut pass = target.overlay_pass(&mut encoder, "projected shadows: mask", true, true);
+            pass.set_pipeline(&self.stencil_pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            mark_scene(&mut pass);
+            draw_shadows(&mut pass, &self.shadow_mask[clip as usize][once as usize], buffer);
+        }
+        gpu.queue.submit([encoder.finish()]);
+    }
+
+    fn status(&self, lang: Lang) -> Vec<String> {
+        let formula = match self.formula {
+            Formula::Xz => "V = A − L,  W = V·(h1 + h2)/h2,  B = L + W",
+            Formula::Origin => "B = L + (A − L)·t,  t = −(N·L) / (N·(A − L))",
+            Formula::Slide => "W = (A − L)·(N·A)/|N|,  B = L + W",
+            Formula::General => "B = L + (A − L)·(N·(C − L)) / (N·(A − L))",
+            Formula::Matrix => "B = M·A,  M = (P·L)·I − L·Pᵀ",
+        };
+        let en = lang == Lang::En;
+        let mut lines = vec![format!("{} {formula}", if en { "In use:" } else { "Используется:" })];
+        let triangles = self.geometry.vertices.len() / 3;
+        lines.push(if en {
+            format!("{triangles} shadow triangles for {} light sample(s); {} occluder triangles cut at the light's height or the plane", self.geometry.samples.len(), self.geometry.clipped)
+        } else {
+            format!("{triangles} теневых треугольников на {} выборок света; {} треугольников обрезано по высоте света или по плоскости", self.geometry.samples.len(), self.geometry.clipped)
+        });
+        if self.formula == Formula::Xz && self.tilted {
+            lines.push(if en { "Formula 1 assumes the receiver is the plane XZ; it is tilted, so the shadow lands on XZ instead.".into() } else { "Формула 1 считает приёмник плоскостью XZ; он наклонён, и тень ложится на XZ, а не на него.".into() });
+        }
+        if self.formula == Formula::Slide {
+            lines.push(if en { "The slide's formula 2 is wrong: its points are not even on the plane (see the errata).".into() } else { "Формула 2 со слайда ошибочна: её точки даже не лежат на плоскости (см. опечатки).".into() });
+        }
+        if let Some(name) = self.geometry.light_inside {
+            lines.push(if en { format!("The light is inside the {name}: it lights nothing outside it.") } else { format!("Источник внутри объекта «{name}»: снаружи он ничего не освещает.") });
+        }
+        lines
+    }
+}

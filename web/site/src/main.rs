@@ -1,0 +1,66 @@
+//! The site builder: `cargo site build` writes `dist/` (one wasm module for the
+//! whole site, one HTML page per lesson and language, the embed page, an index);
+//! `cargo site serve [--port N]` builds it and serves it on 127.0.0.1.
+//! Everything comes from the package registries at build time; the pages load
+//! nothing from anywhere else.
+
+mod pages;
+mod serve;
+mod wasm;
+
+use anyhow::{bail, Context, Result};
+use std::path::{Path, PathBuf};
+
+const USAGE: &str = "usage: cargo site build            write dist/
+       cargo site serve [--port N] [--no-build]   build, then serve dist/ on 127.0.0.1 (default port 8080)
+       cargo site pages            rewrite only the HTML (after editing lessons/*.md)";
+
+fn main() {
+    if let Err(e) = run(std::env::args().skip(1).collect()) {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn run(args: Vec<String>) -> Result<()> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().context("the repository root")?;
+    let dist = root.join("dist");
+    match args.first().map(String::as_str) {
+        Some("build") => build(&root, &dist),
+        Some("pages") => {
+            pages::write_all(&root, &dist)?;
+            pages::compress_assets(&dist).map(|_| ())
+        }
+        Some("serve") => {
+            let (mut port, mut no_build) = (8080u16, false);
+            let mut rest = args[1..].iter();
+            while let Some(flag) = rest.next() {
+                match flag.as_str() {
+                    "--port" => {
+                        let v = rest.next().context("--port needs a number")?;
+                        port = v.parse().with_context(|| format!("--port: `{v}` is not a port number"))?;
+                    }
+                    "--no-build" => no_build = true,
+                    other => bail!("unknown option `{other}`\n{USAGE}"),
+                }
+            }
+            if !no_build {
+                build(&root, &dist)?;
+            }
+            serve::serve(&dist, port)
+        }
+        _ => bail!("{USAGE}"),
+    }
+}
+
+fn build(root: &Path, dist: &Path) -> Result<()> {
+    let wasm = wasm::compile(root)?;
+    if dist.exists() {
+        std::fs::remove_dir_all(dist).with_context(|| format!("clearing {}", dist.display()))?;
+    }
+    wasm::bindgen(&wasm, &dist.join("pkg"))?;
+    pages::write_all(root, dist)?;
+    let (raw, gz) = pages::compress_assets(dist)?;
+    eprintln!("site: wrote {} (wasm {:.2} MB, {:.2} MB gzipped)", dist.display(), raw as f64 / 1e6, gz as f64 / 1e6);
+    Ok(())
+}

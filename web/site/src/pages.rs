@@ -1,0 +1,270 @@
+//! The HTML: one page per lesson and language from `lessons/<lang>/<id>.md` (the
+//! same texts the app shows), formulas typeset as MathML at build time, the live
+//! canvas after the lesson's introduction, navigation and a language switch; plus
+//! the index and the embed page. Static files come from `web/static/`.
+
+use anyhow::{bail, Context, Result};
+use pulldown_cmark::{html, CowStr, Event, Options, Parser};
+use shadowlab::i18n::{tr, Lang, Tr};
+use shadowlab::{LessonDesc, LESSONS};
+use std::io::Write;
+use std::path::Path;
+
+const COURSE: Tr = tr("shadowlab: real-time shadows", "shadowlab: тени в реальном времени");
+const INDEX: Tr = tr("All lessons", "Все уроки");
+const PREV: Tr = tr("Previous", "Назад");
+const NEXT: Tr = tr("Next", "Далее");
+const EMBED: Tr = tr("Embed in slides", "Встроить в слайды");
+const LOADING: Tr = tr("Loading the live lesson…", "Загрузка живого урока…");
+const NO_GPU: Tr = tr(
+    "This live lesson draws with WebGPU or, failing that, WebGL2, and this browser offers neither (or has them switched off). A current Chrome, Edge, Firefox or Safari with hardware acceleration on will show it; the desktop app runs offline. The text below still explains everything.",
+    "Живой урок рисует через WebGPU или, если его нет, WebGL2, а этот браузер не даёт ни того, ни другого (или они отключены). Его покажут современные Chrome, Edge, Firefox или Safari с включённым аппаратным ускорением; настольное приложение работает без сети. Текст ниже объясняет всё и без него.",
+);
+const NOSCRIPT: Tr = tr("The live lesson needs JavaScript.", "Для живого урока нужен JavaScript.");
+
+/// TeX → MathML; a formula that does not parse fails the build (no red boxes on pages).
+fn mathml(tex: &str, display: bool) -> Result<String> {
+    let storage = pulldown_latex::Storage::new();
+    let parser = pulldown_latex::Parser::new(tex, &storage);
+    let mut config = pulldown_latex::RenderConfig::default();
+    if display {
+        config.display_mode = pulldown_latex::config::DisplayMode::Block;
+    }
+    let mut out = String::new();
+    pulldown_latex::push_mathml(&mut out, parser, config).context("rendering MathML")?;
+    if out.contains("merror") || out.contains("<mtext mathcolor") {
+        bail!("the formula `{tex}` does not parse");
+    }
+    Ok(out)
+}
+
+/// Lesson Markdown → HTML with MathML.
+pub fn markdown_to_html(text: &str) -> Result<String> {
+    let mut events = Vec::new();
+    for event in Parser::new_ext(text, Options::ENABLE_MATH | Options::ENABLE_TABLES | Options::ENABLE_STRIKETHROUGH) {
+        events.push(match event {
+            Event::InlineMath(t) => Event::InlineHtml(CowStr::from(mathml(&t, false)?)),
+            Event::DisplayMath(t) => Event::Html(CowStr::from(mathml(t.trim(), true)?)),
+            other => other,
+        });
+    }
+    let mut out = String::new();
+    html::push_html(&mut out, events.into_iter());
+    Ok(out)
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+fn other(lang: Lang) -> Lang {
+    match lang {
+        Lang::En => Lang::Ru,
+        Lang::Ru => Lang::En,
+    }
+}
+
+fn head(lang: Lang, title: &str, prefix: &str) -> String {
+    format!(
+        r#"<!doctype html>
+<html lang="{code}">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>{title}</title>
+<link rel="icon" href="data:,">
+<link rel="stylesheet" href="{prefix}style.css">
+<link rel="modulepreload" href="{prefix}pkg/shadowlab.js">
+</head>
+"#,
+        code = lang.code(),
+        title = escape(title),
+    )
+}
+
+fn nav(lang: Lang, current: Option<&str>, prefix: &str, switch_to: &str) -> String {
+    let mut links = String::new();
+    for desc in LESSONS {
+        let class = if Some(desc.id) == current { r#" aria-current="page""# } else { "" };
+        links.push_str(&format!(r#"<a href="{prefix}{}/{}.html"{class}>{}</a>"#, lang.code(), desc.id, escape(desc.title.get(lang))));
+    }
+    let o = other(lang);
+    format!(
+        r#"<header class="site"><a class="brand" href="{prefix}index.html">{}</a><nav class="lessons">{links}</nav><a class="lang" href="{switch_to}" hreflang="{}">{}</a></header>"#,
+        escape(COURSE.get(lang)),
+        o.code(),
+        o.code().to_uppercase(),
+    )
+}
+
+/// The live canvas and what the page says when it cannot run.
+fn live_block(desc: &LessonDesc, lang: Lang, mode: &str) -> String {
+    format!(
+        r#"<figure class="live {mode}">
+<canvas id="lesson-canvas" data-lesson="{id}" data-lang="{code}" data-mode="{mode}"></canvas>
+<div id="lesson-canvas-fallback" class="fallback" hidden><p>{no_gpu}</p><p class="why"></p></div>
+<figcaption id="lesson-canvas-status" class="status">{loading}</figcaption>
+<noscript><p class="fallback">{noscript}</p></noscript>
+</figure>
+"#,
+        id = desc.id,
+        code = lang.code(),
+        no_gpu = escape(NO_GPU.get(lang)),
+        loading = escape(LOADING.get(lang)),
+        noscript = escape(NOSCRIPT.get(lang)),
+    )
+}
+
+fn lesson_page(index: usize, lang: Lang) -> Result<String> {
+    let desc = LESSONS[index];
+    let body = markdown_to_html(desc.text(lang)).with_context(|| format!("lessons/{}/{}.md", lang.code(), desc.id))?;
+    // The canvas goes after the introduction: before the first second-level heading.
+    let at = body.find("<h2").unwrap_or(body.len());
+    let (intro, rest) = body.split_at(at);
+    let pager = |i: Option<usize>, label: Tr, rel: &str| match i.and_then(|i| LESSONS.get(i)) {
+        Some(d) => format!(r#"<a rel="{rel}" href="{}.html">{}: {}</a>"#, d.id, label.get(lang), escape(d.title.get(lang))),
+        None => format!(r#"<a rel="{rel}" href="../index.html">{}</a>"#, INDEX.get(lang)),
+    };
+    Ok(format!(
+        r#"{head}<body>
+{nav}
+<main class="lesson">
+<article>
+{intro}{live}<p class="embed-link"><a href="../embed.html?lesson={id}&amp;lang={code}">{embed}</a></p>
+{rest}</article>
+<nav class="pager">{prev}{next}</nav>
+</main>
+<script type="module" src="../shadowlab-page.js"></script>
+</body>
+</html>
+"#,
+        head = head(lang, &format!("{} · shadowlab", desc.title.get(lang)), "../"),
+        nav = nav(lang, Some(desc.id), "../", &format!("../{}/{}.html", other(lang).code(), desc.id)),
+        live = live_block(desc, lang, "page"),
+        id = desc.id,
+        code = lang.code(),
+        embed = EMBED.get(lang),
+        prev = pager(index.checked_sub(1), PREV, "prev"),
+        next = pager(Some(index + 1), NEXT, "next"),
+    ))
+}
+
+fn index_page() -> String {
+    let mut sections = String::new();
+    for lang in Lang::ALL {
+        let mut items = String::new();
+        for desc in LESSONS {
+            items.push_str(&format!(r#"<li><a href="{}/{}.html">{}</a> · <a class="embed" href="embed.html?lesson={}&amp;lang={}">{}</a></li>"#, lang.code(), desc.id, escape(desc.title.get(lang)), desc.id, lang.code(), EMBED.get(lang)));
+        }
+        let intro = match lang {
+            Lang::En => "An interactive course on the shadow techniques of the lecture “Interactive computer graphics, part 4-1: shadows”. Each lesson runs live in the page (WebGPU, or WebGL2 where WebGPU is missing) and is checked against a ray tracer.",
+            Lang::Ru => "Интерактивный курс по методам расчёта теней из лекции «Интерактивная компьютерная графика, часть 4-1: тени». Каждый урок работает прямо на странице (WebGPU, а где его нет — WebGL2) и проверен трассировкой лучей.",
+        };
+        sections.push_str(&format!(r#"<section lang="{}"><h2>{}</h2><p>{intro}</p><ol>{items}</ol></section>"#, lang.code(), COURSE.get(lang)));
+    }
+    format!(
+        r#"{head}<body>
+<header class="site"><span class="brand">shadowlab</span></header>
+<main class="index">{sections}</main>
+</body>
+</html>
+"#,
+        head = head(Lang::En, "shadowlab", ""),
+    )
+}
+
+fn embed_page() -> String {
+    format!(
+        r#"{head}<body class="embed">
+<canvas id="lesson-canvas" data-mode="embed"></canvas>
+<div id="lesson-canvas-fallback" class="fallback" hidden><p class="text"></p><p class="why"></p></div>
+<p id="lesson-canvas-status" class="status" hidden></p>
+<details class="help"><summary>?</summary>
+<p lang="en">Keys (click the canvas first): arrows and PgUp/PgDn move the light, [ and ] halve and double the resolution, H hides or shows the controls, R resets. URL: <code>?lesson=ID&amp;lang=en|ru&amp;scale=1.5&amp;controls=0</code> and any control, e.g. <code>&amp;light=2,4,1&amp;res=512</code>.</p>
+<p lang="ru">Клавиши (сначала щёлкните по холсту): стрелки и PgUp/PgDn двигают свет, [ и ] делят и удваивают разрешение, H прячет и показывает панель, R сбрасывает. Адрес: <code>?lesson=ID&amp;lang=en|ru&amp;scale=1.5&amp;controls=0</code> и любой регулятор, например <code>&amp;light=2,4,1&amp;res=512</code>.</p>
+</details>
+<script type="module" src="shadowlab-page.js"></script>
+</body>
+</html>
+"#,
+        head = head(Lang::En, "shadowlab", ""),
+    )
+}
+
+/// Write every page and copy the static files.
+pub fn write_all(root: &Path, dist: &Path) -> Result<()> {
+    let write = |rel: &str, text: &str| -> Result<()> {
+        let path = dist.join(rel);
+        std::fs::create_dir_all(path.parent().expect("a file in dist"))?;
+        std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))
+    };
+    for lang in Lang::ALL {
+        for i in 0..LESSONS.len() {
+            write(&format!("{}/{}.html", lang.code(), LESSONS[i].id), &lesson_page(i, lang)?)?;
+        }
+    }
+    write("index.html", &index_page())?;
+    write("embed.html", &embed_page())?;
+    // The no-backend explanation for the embed page, in both languages, read by the loader.
+    write("messages.json", &format!(r#"{{"en": {:?}, "ru": {:?}}}"#, NO_GPU.en, NO_GPU.ru))?;
+    let figures = root.join("lessons/figures");
+    std::fs::create_dir_all(dist.join("figures"))?;
+    for entry in std::fs::read_dir(&figures).with_context(|| format!("reading {}", figures.display()))? {
+        let entry = entry?;
+        std::fs::copy(entry.path(), dist.join("figures").join(entry.file_name()))?;
+    }
+    let statics = root.join("web/static");
+    for entry in std::fs::read_dir(&statics).with_context(|| format!("reading {}", statics.display()))? {
+        let entry = entry?;
+        if entry.file_type()?.is_file() {
+            std::fs::copy(entry.path(), dist.join(entry.file_name()))?;
+        }
+    }
+    Ok(())
+}
+
+/// gzip copies of the wasm and the scripts, for hosts (and our server) that serve
+/// them pre-compressed. Returns the wasm's raw and gzipped sizes.
+pub fn compress_assets(dist: &Path) -> Result<(u64, u64)> {
+    let mut sizes = (0, 0);
+    for rel in ["pkg/shadowlab_bg.wasm", "pkg/shadowlab.js", "shadowlab-page.js", "style.css"] {
+        let path = dist.join(rel);
+        let data = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
+        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+        gz.write_all(&data)?;
+        let gz = gz.finish()?;
+        std::fs::write(format!("{}.gz", path.display()), &gz)?;
+        if rel.ends_with(".wasm") {
+            sizes = (data.len() as u64, gz.len() as u64);
+        }
+    }
+    Ok(sizes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_lesson_page_renders_with_mathml() {
+        for lang in Lang::ALL {
+            for i in 0..LESSONS.len() {
+                let page = lesson_page(i, lang).unwrap();
+                assert!(page.contains(r#"<canvas id="lesson-canvas""#));
+                assert!(page.contains(&format!(r#"hreflang="{}""#, other(lang).code())));
+                if LESSONS[i].text(lang).contains('$') {
+                    assert!(page.contains("<math"), "{} {}: formulas must be MathML", LESSONS[i].id, lang.code());
+                }
+                // The canvas sits after the introduction, before the first section.
+                let canvas = page.find("<canvas").unwrap();
+                assert!(page.find("<h2").is_none_or(|h2| canvas < h2));
+            }
+        }
+    }
+
+    #[test]
+    fn a_broken_formula_fails_the_build() {
+        assert!(markdown_to_html(r"$\frac{a}{$").is_err());
+        assert!(markdown_to_html(r"$B = L + (A - L) \cdot t$").unwrap().contains("<math"));
+    }
+}

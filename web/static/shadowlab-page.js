@@ -1,0 +1,103 @@
+// Starts the live lesson on the page's <canvas id="lesson-canvas">: WebGPU when the
+// browser has it, otherwise WebGL2 (same wasm, wgpu picks), otherwise a readable
+// explanation in place of the canvas and data-backend="none". Never an uncaught error.
+import init, { WebHandle } from './pkg/shadowlab.js';
+
+const canvas = document.getElementById('lesson-canvas');
+const fallback = document.getElementById('lesson-canvas-fallback');
+const status = document.getElementById('lesson-canvas-status');
+const params = new URLSearchParams(location.search);
+const lang = canvas.dataset.lang || (params.get('lang') === 'ru' ? 'ru' : 'en');
+const lesson = canvas.dataset.lesson || params.get('lesson') || 'shadow-maps';
+const mode = canvas.dataset.mode || 'page';
+const RUNNING = {
+  en: { webgpu: 'Running on WebGPU.', webgl2: 'Running on WebGL2 (this browser has no WebGPU).' },
+  ru: { webgpu: 'Работает на WebGPU.', webgl2: 'Работает на WebGL2 (в этом браузере нет WebGPU).' },
+};
+
+async function fail(why) {
+  canvas.dataset.backend = 'none';
+  canvas.hidden = true;
+  fallback.hidden = false;
+  const text = fallback.querySelector('.text');
+  if (text) {
+    try {
+      text.textContent = (await (await fetch('messages.json')).json())[lang];
+    } catch {
+      text.textContent = 'This live lesson needs WebGPU or WebGL2.';
+    }
+  }
+  fallback.querySelector('.why').textContent = why;
+  if (status) status.hidden = true;
+}
+
+function hasWebGL2() {
+  try {
+    return !!document.createElement('canvas').getContext('webgl2');
+  } catch {
+    return false;
+  }
+}
+
+async function webgpuAdapter() {
+  if (!navigator.gpu) return null;
+  try {
+    return await navigator.gpu.requestAdapter();
+  } catch {
+    return null;
+  }
+}
+
+// The canvas is sized in device pixels (CSS size × devicePixelRatio); keep that
+// within the largest texture the device can render to.
+function clampToTextureLimit(adapter) {
+  let limit = 4096;
+  if (adapter) limit = adapter.limits.maxTextureDimension2D;
+  else {
+    try {
+      const gl = document.createElement('canvas').getContext('webgl2');
+      if (gl) limit = gl.getParameter(gl.MAX_TEXTURE_SIZE);
+    } catch {}
+  }
+  const apply = () => {
+    const css = `${Math.floor(limit / (window.devicePixelRatio || 1))}px`;
+    canvas.style.maxWidth = css;
+    canvas.style.maxHeight = css;
+  };
+  apply();
+  window.addEventListener('resize', apply);
+}
+
+let handle = null;
+
+async function start() {
+  if (handle) handle.destroy();
+  handle = new WebHandle();
+  try {
+    await handle.start(canvas, lesson, lang, mode, location.search);
+    const backend = canvas.dataset.backend;
+    if (status) status.textContent = (RUNNING[lang] || RUNNING.en)[backend] || backend;
+  } catch (e) {
+    await fail(String(e && e.message ? e.message : e));
+  }
+}
+
+async function main() {
+  const adapter = await webgpuAdapter();
+  if (!adapter && !hasWebGL2()) {
+    await fail(lang === 'ru' ? 'Нет ни WebGPU, ни WebGL2.' : 'Neither WebGPU nor WebGL2 is available.');
+    return;
+  }
+  try {
+    await init({ module_or_path: new URL('./pkg/shadowlab_bg.wasm', import.meta.url) });
+  } catch (e) {
+    await fail(String(e));
+    return;
+  }
+  clampToTextureLimit(adapter);
+  // The wasm calls this when the GPU device is lost: start over with a new one.
+  window.shadowlabRestart = () => setTimeout(start, 0);
+  await start();
+}
+
+main().catch((e) => fail(String(e)));

@@ -1,0 +1,195 @@
+// The site in a real browser (headless Chromium, Debian's), against the built dist/:
+// every lesson page in both languages on WebGPU and on WebGL2, the canvas compared
+// with the native lavapipe render of the same state, state in the URL, garbage in
+// the URL, the embed page in an iframe, the benchmark parameter, and a browser with
+// neither backend. Screenshots land in tests/out/web/.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { execFileSync } from 'node:child_process';
+import { chromium } from 'playwright-core';
+import { serve, BASE_FLAGS, BACKEND_FLAGS, CHROMIUM } from './server.mjs';
+import { decodePng } from './png.mjs';
+
+const root = path.resolve(import.meta.dirname, '../..');
+const dist = path.join(root, 'dist');
+const out = path.join(root, 'tests/out/web');
+const bin = process.env.SHADOWLAB_BIN || path.join(root, 'target/debug/shadowlab');
+fs.mkdirSync(out, { recursive: true });
+assert.ok(fs.existsSync(path.join(dist, 'index.html')), 'dist/ is missing: run `cargo site build` first');
+
+// The registry, from the CLI: every lesson it lists must have working pages.
+const lessons = execFileSync(bin, ['lessons'], { encoding: 'utf8' }).trim().split('\n').map((l) => l.split(' ')[0]);
+const IFRAME = '<!doctype html><title>slides</title><h1>A slide</h1><iframe id="embed" src="/embed.html?lesson=shadow-maps&light=1,6,1&scale=1.25" width="720" height="405"></iframe>';
+
+let base, server;
+const browsers = {};
+
+before(async () => {
+  ({ server, base } = await serve(dist, { '/iframe-test.html': IFRAME }));
+  for (const [name, flags] of Object.entries(BACKEND_FLAGS)) {
+    browsers[name] = await chromium.launch({ executablePath: CHROMIUM, args: [...BASE_FLAGS, ...flags] });
+  }
+});
+
+after(async () => {
+  for (const b of Object.values(browsers)) await b.close();
+  server.close();
+});
+
+/// Open a page, collecting console errors and uncaught exceptions.
+async function open(backend, url, viewport = { width: 1280, height: 900 }) {
+  const page = await browsers[backend].newPage({ viewport, deviceScaleFactor: 1 });
+  const problems = [];
+  const warnings = [];
+  page.on('pageerror', (e) => problems.push(`uncaught: ${e.message}`));
+  page.on('console', (m) => {
+    if (m.type() === 'error') problems.push(`console.error: ${m.text()}`);
+    if (m.type() === 'warning') warnings.push(m.text());
+  });
+  await page.goto(base + url);
+  return { page, problems, warnings };
+}
+
+async function firstFrame(frame, timeout = 120_000) {
+  await frame.waitForFunction(() => Number(document.getElementById('lesson-canvas')?.dataset.frame) >= 1, null, { timeout });
+}
+
+const attr = (frame, name) => frame.evaluate((n) => document.getElementById('lesson-canvas').getAttribute(n), name);
+
+function stateOf(query) {
+  return Object.fromEntries(query.split('&').map((kv) => kv.split('=')));
+}
+
+for (const backend of ['webgpu', 'webgl2']) {
+  for (const lang of ['en', 'ru']) {
+    for (const id of lessons) {
+      test(`${backend}: /${lang}/${id}.html loads and renders`, async () => {
+        const { page, problems } = await open(backend, `/${lang}/${id}.html`);
+        await firstFrame(page);
+        assert.equal(await attr(page, 'data-backend'), backend);
+        const status = await page.textContent('#lesson-canvas-status');
+        assert.match(status, backend === 'webgpu' ? /WebGPU/ : /WebGL2/);
+        assert.ok(await page.$('article math'), 'formulas are MathML');
+        assert.equal(await page.getAttribute('a.lang', 'href'), `../${lang === 'en' ? 'ru' : 'en'}/${id}.html`);
+        await page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-${lang}-${id}.png`) });
+        await page.close();
+        assert.deepEqual(problems, []);
+      });
+    }
+  }
+
+  // The viewport alone (controls hidden) against the native render of the same
+  // state: the same picture, and the shadowed receiver darker than the lit one.
+  for (const id of lessons) {
+    test(`${backend}: ${id} canvas matches the native render`, async () => {
+      const { page, problems } = await open(backend, `/en/${id}.html?controls=0&inset=0&light=2.5,7,3`, { width: 1000, height: 900 });
+      await firstFrame(page);
+      await page.waitForTimeout(500);
+      const shot = decodePng(await page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-${id}-viewport.png`) }));
+      const state = stateOf(await attr(page, 'data-state'));
+      await page.close();
+      assert.deepEqual(problems, []);
+      const native = path.join(out, `native-${id}.png`), mask = path.join(out, `native-${id}-mask.png`);
+      const sets = Object.entries(state).filter(([k]) => !['light', 'normal', 'res', 'camera'].includes(k)).flatMap(([k, v]) => ['--set', `${k}=${v}`]);
+      execFileSync(bin, ['render', '--lesson', id, '--out', native, '--mask', mask, '--size', `${shot.width}x${shot.height}`, '--light', state.light, '--plane-normal', state.normal, '--res', state.res, '--camera', state.camera, ...sets], { stdio: 'pipe' });
+      const img = decodePng(fs.readFileSync(native)), m = decodePng(fs.readFileSync(mask));
+      assert.equal(img.width, shot.width);
+      let diff = 0, n = 0, lit = [0, 0], dark = [0, 0];
+      for (let y = 0; y < shot.height; y++) {
+        for (let x = 0; x < shot.width; x++) {
+          if (x < 200 && y < 60) continue; // the "show controls" button
+          const i = (y * shot.width + x) * 4;
+          const lum = (shot.rgba[i] + shot.rgba[i + 1] + shot.rgba[i + 2]) / 765;
+          diff += Math.abs(lum - (img.rgba[i] + img.rgba[i + 1] + img.rgba[i + 2]) / 765);
+          n++;
+          if (m.rgba[i + 3] === 255 && m.rgba[i] > 230) { lit[0] += lum; lit[1]++; }
+          if (m.rgba[i + 3] === 255 && m.rgba[i] < 20) { dark[0] += lum; dark[1]++; }
+        }
+      }
+      const meanDiff = diff / n, litMean = lit[0] / lit[1], darkMean = dark[0] / dark[1];
+      console.log(`${backend} ${id}: mean |browser − native| ${meanDiff.toFixed(4)}, lit ${litMean.toFixed(3)}, shadow ${darkMean.toFixed(3)}`);
+      assert.ok(dark[1] > 1000 && lit[1] > 10000, 'the native mask has shadow and light');
+      assert.ok(darkMean < litMean - 0.15, `shadow ${darkMean} must be darker than light ${litMean}`);
+      assert.ok(meanDiff < 0.03, `the browser's picture differs from the native one by ${meanDiff}`);
+    });
+  }
+
+  test(`${backend}: state in the URL is reproduced`, async () => {
+    const { page, problems } = await open(backend, '/en/shadow-maps.html?light=2,4,1&normal=0,1,0&res=512&pcf=3&filter=pcf');
+    await firstFrame(page);
+    const s = stateOf(await attr(page, 'data-state'));
+    await page.close();
+    assert.deepEqual(problems, []);
+    assert.equal(s.light, '2,4,1');
+    assert.equal(s.normal, '0,1,0');
+    assert.equal(s.res, '512');
+    assert.equal(s.pcf, '3');
+    assert.equal(s.filter, 'pcf');
+  });
+
+  test(`${backend}: garbage in the URL is ignored with warnings, and it still renders`, async () => {
+    const { page, problems, warnings } = await open(backend, '/en/shadow-maps.html?light=abc&res=-99999&normal=0,0,0&filter=zzz&pcf=1e9&bench=x&scale=NaN&camera=0,0.7,0&%zz=1');
+    await firstFrame(page);
+    const s = stateOf(await attr(page, 'data-state'));
+    await page.close();
+    assert.deepEqual(problems, []);
+    assert.equal(s.light, '2.5,7,3', 'a bad light is ignored');
+    assert.equal(s.normal, '0,1,0', 'a zero normal is ignored');
+    assert.equal(s.res, '16', 'a negative size is clamped');
+    assert.equal(s.pcf, '9', 'a huge kernel is clamped');
+    assert.ok(warnings.some((w) => /light=abc ignored/.test(w)), warnings.join('\n'));
+    assert.ok(warnings.some((w) => /normal must not be zero/.test(w)), warnings.join('\n'));
+  });
+
+  test(`${backend}: the embed page works inside an iframe`, async () => {
+    const { page, problems } = await open(backend, '/iframe-test.html');
+    const frame = page.frame({ url: /embed\.html/ });
+    await firstFrame(frame);
+    assert.equal(await attr(frame, 'data-backend'), backend);
+    assert.equal(stateOf(await attr(frame, 'data-state')).light, '1,6,1');
+    await page.screenshot({ path: path.join(out, `${backend}-iframe.png`) });
+    await page.close();
+    assert.deepEqual(problems, []);
+  });
+
+  test(`${backend}: ?bench=N reports a median frame time`, async () => {
+    const { page, problems } = await open(backend, '/en/shadow-maps.html?bench=8');
+    await page.waitForFunction(() => document.getElementById('lesson-canvas')?.dataset.benchMs, null, { timeout: 120_000 });
+    const ms = Number(await attr(page, 'data-bench-ms'));
+    await page.close();
+    assert.deepEqual(problems, []);
+    assert.ok(ms > 0 && ms < 10_000, `bench ${ms}`);
+  });
+}
+
+test('an unknown lesson on the embed page is explained, not a blank box', async () => {
+  const { page, problems } = await open('webgl2', '/embed.html?lesson=nope');
+  await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.backend === 'none', null, { timeout: 60_000 });
+  assert.match(await page.textContent('#lesson-canvas-fallback'), /unknown lesson `nope`/);
+  await page.close();
+  assert.deepEqual(problems, []);
+});
+
+test('a browser with neither WebGPU nor WebGL2 gets the explanation', async () => {
+  for (const url of ['/en/shadow-maps.html', '/ru/shadow-maps.html', '/embed.html?lesson=shadow-maps']) {
+    const { page, problems } = await open('none', url);
+    await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.backend === 'none', null, { timeout: 60_000 });
+    assert.ok(await page.isVisible('#lesson-canvas-fallback'), url);
+    assert.ok(!(await page.isVisible('#lesson-canvas')), url);
+    assert.match(await page.textContent('#lesson-canvas-fallback'), /WebGPU/);
+    await page.screenshot({ path: path.join(out, `none-${url.replace(/[^a-z]+/g, '-')}.png`) });
+    await page.close();
+    assert.deepEqual(problems, []);
+  }
+});
+
+test('the index links every lesson in both languages', async () => {
+  const { page, problems } = await open('webgl2', '/index.html');
+  for (const lang of ['en', 'ru']) {
+    for (const id of lessons) assert.ok(await page.$(`a[href="${lang}/${id}.html"]`), `${lang}/${id}`);
+  }
+  await page.close();
+  assert.deepEqual(problems, []);
+});
