@@ -21,7 +21,7 @@ assert.ok(fs.existsSync(path.join(dist, 'index.html')), 'dist/ is missing: run `
 
 // The registry, from the CLI: every lesson it lists must have working pages.
 const lessons = execFileSync(bin, ['lessons'], { encoding: 'utf8' }).trim().split('\n').map((l) => l.split(' ')[0]);
-const IFRAME = '<!doctype html><title>slides</title><h1>A slide</h1><iframe id="embed" src="/embed.html?lesson=shadow-maps&light=1,6,1&scale=1.25" width="720" height="405"></iframe>';
+const IFRAME = '<!doctype html><link rel="icon" href="data:,"><title>slides</title><h1>A slide</h1><iframe id="embed" src="/embed.html?lesson=shadow-maps&light=1,6,1&scale=1.25" width="720" height="405"></iframe>';
 
 let base, server;
 const browsers = {};
