@@ -309,7 +309,8 @@ impl eframe::App for App {
             Mode::Page | Mode::Embed => {
                 self.shortcuts(ui.ctx());
                 if self.show_controls {
-                    egui::Panel::left("controls").default_size(290.0).resizable(true).show(ui, |ui| self.controls_panel_ui(ui));
+                    let width = if self.mode == Mode::Embed { 250.0 } else { 290.0 };
+                    egui::Panel::left("controls").default_size(width).resizable(true).show(ui, |ui| self.controls_panel_ui(ui));
                 }
             }
         }

@@ -95,7 +95,14 @@ impl WebHandle {
         let settings: Vec<(String, String)> = query.iter().filter(|(k, _)| !PAGE_KEYS.contains(&k.as_str())).cloned().collect();
         let bench = page_value("bench").and_then(|v| v.parse::<usize>().ok()).filter(|n| (1..=10_000).contains(n));
         let scale = page_value("scale").and_then(|v| v.parse::<f32>().ok()).filter(|s| s.is_finite()).map(|s| s.clamp(0.5, 3.0));
-        let hide_controls = page_value("controls").is_some_and(|v| v == "0");
+        // Slides are small: an embedded lesson starts with its controls folded away
+        // (H or the button brings them back) unless the canvas is wide; `controls=`
+        // overrides either way.
+        let hide_controls = match page_value("controls").as_deref() {
+            Some("0") => true,
+            Some("1") => false,
+            _ => mode == Mode::Embed && canvas.client_width() < 900,
+        };
         let canvas_id = canvas.id();
         let element = canvas.clone();
         self.runner

@@ -48,7 +48,8 @@ pub fn compile(root: &Path) -> Result<PathBuf> {
 /// JS bindings for the browser (`--target web`: an ES module with `init()`).
 pub fn bindgen(wasm: &Path, out: &Path) -> Result<()> {
     let mut b = wasm_bindgen_cli_support::Bindgen::new();
-    b.input_path(wasm).web(true)?.typescript(false).out_name("shadowlab");
+    // Names and producers are for debuggers; on the wire they are dead weight.
+    b.input_path(wasm).web(true)?.typescript(false).remove_name_section(true).remove_producers_section(true).out_name("shadowlab");
     b.generate(out).map_err(|e| anyhow::anyhow!("wasm-bindgen: {e:#}"))?;
     Ok(())
 }
