@@ -193,10 +193,16 @@ pub fn lessons() {
     }
 }
 
-/// Median wall time of `frames` frames, each rendered and waited for.
-pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize) -> f64 {
+/// Median wall time of `frames` frames, each rendered and waited for. With
+/// `moving`, the light steps back and forth every frame, so the lesson redoes
+/// whatever depends on it (visibility, projections, bakes).
+pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize, moving: bool) -> f64 {
+    let light = stage.state.common.light;
     let mut times = Vec::with_capacity(frames);
     for i in 0..frames + 3 {
+        if moving {
+            stage.state.common.light = light + glam::Vec3::X * if i % 2 == 0 { 0.05 } else { -0.05 };
+        }
         let start = Instant::now();
         stage.render(gpu, target);
         gpu.device.poll(wgpu::PollType::wait_indefinitely()).expect("waiting for the GPU");
@@ -204,6 +210,7 @@ pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize)
             times.push(start.elapsed().as_secs_f64() * 1e3); // first three frames warm caches and pipelines
         }
     }
+    stage.state.common.light = light;
     crate::bench::median(&mut times)
 }
 
@@ -216,8 +223,10 @@ pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow:
         let default_res = stage.state.common.res;
         for res in [default_res, stage.state.res_cap] {
             stage.state.common.res = res;
-            let median_ms = time_frames(&gpu, &mut stage, &target, frames);
-            println!("bench lesson={} res={res} size={w}x{h} median_ms={median_ms:.2} frames={frames}", desc.id);
+            let median_ms = time_frames(&gpu, &mut stage, &target, frames, false);
+            let moving_ms = time_frames(&gpu, &mut stage, &target, frames, true);
+            let extra: String = stage.timings().iter().map(|(k, v)| format!(" {k}={v:.2}")).collect();
+            println!("bench lesson={} res={res} size={w}x{h} median_ms={median_ms:.2} moving_light_ms={moving_ms:.2} frames={frames}{extra}", desc.id);
         }
     }
     Ok(())

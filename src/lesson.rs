@@ -9,6 +9,7 @@ use crate::params::{format_vec3, parse_vec3, Common, InputError, Kind, ResKnob, 
 use crate::scene::{ReceiverDesc, Scene};
 use glam::Mat4;
 
+
 /// A lesson's GPU side: it owns its pipelines and textures and renders a frame.
 pub trait Lesson {
     /// Render `frame` into `target`'s colour and mask attachments, and submit.
@@ -16,6 +17,11 @@ pub trait Lesson {
 
     /// Short read-only facts for the controls panel (what the current state means).
     fn status(&self, _lang: Lang) -> Vec<String> {
+        Vec::new()
+    }
+
+    /// Named CPU-side timings of the last frame's work (ms), for the benchmark.
+    fn timings(&self) -> Vec<(&'static str, f64)> {
         Vec::new()
     }
 }
@@ -73,7 +79,7 @@ pub fn default_receiver(state: &State) -> ReceiverDesc {
 }
 
 /// The course, in teaching order.
-pub static LESSONS: &[&LessonDesc] = &[&crate::lessons::projected_shadows::DESC, &crate::lessons::shadow_maps::DESC];
+pub static LESSONS: &[&LessonDesc] = &[&crate::lessons::vertex_shadows::DESC, &crate::lessons::projected_shadows::DESC, &crate::lessons::shadow_maps::DESC];
 
 pub fn find(id: &str) -> Option<&'static LessonDesc> {
     LESSONS.iter().copied().find(|l| l.id == id)
@@ -127,6 +133,13 @@ impl State {
             }
             "normal" => {
                 let (normal, note) = self.common.check_normal(parse_vec3(key, value)?)?;
+                // The lesson's other lights must stay above the new plane too.
+                let tilted = Common { plane_normal: normal, ..self.common };
+                for value in &self.values {
+                    if let Value::Point(p) = value {
+                        tilted.check_light(*p)?;
+                    }
+                }
                 self.common.plane_normal = normal;
                 Ok(note)
             }
@@ -153,7 +166,11 @@ impl State {
                     let known: Vec<&str> = COMMON_KEYS.iter().copied().chain(specs.iter().map(|s| s.key)).collect();
                     return Err(InputError::UnknownKey { key: key.into(), known: known.join(", ") });
                 };
-                let (v, note) = specs[i].parse(value)?;
+                let (mut v, mut note) = specs[i].parse(value)?;
+                if let Value::Point(p) = v {
+                    let (p, clamped) = self.common.check_light(p)?;
+                    (v, note) = (Value::Point(p), clamped);
+                }
                 self.values[i] = v;
                 Ok(note)
             }
@@ -214,6 +231,13 @@ impl State {
         match self.value(key) {
             Value::Bool(v) => v,
             other => panic!("{key} is {other:?}, not a bool"),
+        }
+    }
+
+    pub fn point(&self, key: &str) -> glam::Vec3 {
+        match self.value(key) {
+            Value::Point(p) => p,
+            other => panic!("{key} is {other:?}, not a point"),
         }
     }
 

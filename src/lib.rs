@@ -34,3 +34,4 @@ pub mod measure;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 pub mod projection;
+pub mod visibility;

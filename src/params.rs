@@ -69,6 +69,8 @@ pub enum Kind {
     Bool,
     /// Options as (key, label).
     Choice(&'static [(&'static str, Tr)]),
+    /// A light position: in the light range, above the receiver plane.
+    Point,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -77,6 +79,7 @@ pub enum Value {
     Int(i32),
     Bool(bool),
     Choice(usize),
+    Point(Vec3),
 }
 
 impl Spec {
@@ -105,6 +108,8 @@ impl Spec {
                 .position(|(k, _)| *k == text)
                 .map(|i| (Value::Choice(i), None))
                 .ok_or_else(|| bad(format!("one of {}", options.iter().map(|o| o.0).collect::<Vec<_>>().join(", ")))),
+            // The plane check needs the state: `State::apply` does it.
+            Kind::Point => Ok((Value::Point(parse_vec3(self.key, text)?), None)),
         }
     }
 
@@ -115,6 +120,7 @@ impl Spec {
             (_, Value::Bool(v)) => (if v { "1" } else { "0" }).into(),
             (Kind::Choice(options), Value::Choice(i)) => options[i].0.into(),
             (_, Value::Choice(i)) => i.to_string(),
+            (_, Value::Point(p)) => format_vec3(p),
         }
     }
 
@@ -125,6 +131,7 @@ impl Spec {
             Kind::Int { min, max } => format!("{min}..{max}"),
             Kind::Bool => "0|1".into(),
             Kind::Choice(options) => options.iter().map(|o| o.0).collect::<Vec<_>>().join("|"),
+            Kind::Point => "x,y,z above the plane".into(),
         };
         format!("{}={} ({range})", self.key, self.format(self.default))
     }

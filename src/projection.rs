@@ -14,8 +14,9 @@ pub enum Formula {
     /// Formula 2, corrected: onto a plane through the origin with normal N.
     /// B = L + (A − L)·t, t = −(N·L)/(N·(A − L)).
     Origin,
-    /// Formula 2 as the slide prints it: W = (A − L)·(N·A)/|N|. Wrong (not even
-    /// invariant to the length of N): shown to see what goes wrong.
+    /// Formula 2 as the slide prints it: W = (A − L)·(N·A)/|N|. Wrong: its points
+    /// are not on the plane, and flipping N (the same plane) moves them. Shown to
+    /// see what goes wrong.
     Slide,
     /// Formula 3: onto the plane through C with normal N.
     /// B = L + (A − L)·(N·(C − L))/(N·(A − L)).
@@ -199,14 +200,19 @@ mod tests {
         assert!(onto_xz(Vec3::new(0.0, 5.0, 0.0), Vec3::new(1.0, 4.0, 0.0)).is_none(), "above the light");
     }
 
-    /// The slide's version of formula 2 is wrong: it depends on |N| and misses the plane.
+    /// The slide's version of formula 2 is wrong: it misses the plane, and the same
+    /// plane described by −N gives another point. (Scaling N by a positive number
+    /// happens to cancel in N·A/|N|; the errata's "not invariant to scaling" holds
+    /// for a negative factor.)
     #[test]
     fn the_slide_formula_is_wrong() {
         let (a, l) = (Vec3::new(0.5, 1.0, 0.2), Vec3::new(1.0, 5.0, 1.0));
         let b1 = slide_formula(a, l, Vec3::Y);
-        let b2 = slide_formula(a, l, Vec3::Y * 3.0);
+        let b2 = slide_formula(a, l, -Vec3::Y);
         assert!(b1.y.abs() > 0.1, "not on the plane: {b1}");
-        assert!((b1 - b2).length() > 0.1, "depends on the length of N");
+        assert!((b1 - b2).length() > 0.1, "depends on the orientation of N");
+        let right = onto_plane_through_origin(a, l, Vec3::Y).unwrap();
+        assert!((right - onto_plane_through_origin(a, l, -Vec3::Y * 3.0).unwrap()).length() < 1e-5, "the correct form does not care");
     }
 
     #[test]

@@ -10,6 +10,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("lines", include_str!("../shaders/lines.wgsl")),
     ("projected-shadows", include_str!("../shaders/projected-shadows.wgsl")),
     ("shadow-maps", include_str!("../shaders/shadow-maps.wgsl")),
+    ("vertex-shadows", include_str!("../shaders/vertex-shadows.wgsl")),
 ];
 
 /// The full source of a module: the common prelude, then the file.

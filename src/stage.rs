@@ -50,4 +50,8 @@ impl Stage {
     pub fn status(&self, lang: Lang) -> Vec<String> {
         self.lesson.status(lang)
     }
+
+    pub fn timings(&self) -> Vec<(&'static str, f64)> {
+        self.lesson.timings()
+    }
 }

@@ -73,6 +73,14 @@ pub fn controls_ui(ui: &mut egui::Ui, state: &mut State, lang: Lang, message: &m
             (Kind::Float { min, max }, Value::Float(mut v)) => ui.add(egui::Slider::new(&mut v, min..=max).text(label).max_decimals(3)).changed().then_some(Value::Float(v)),
             (Kind::Int { min, max }, Value::Int(mut v)) => ui.add(egui::Slider::new(&mut v, min..=max).text(label)).changed().then_some(Value::Int(v)),
             (Kind::Bool, Value::Bool(mut v)) => ui.checkbox(&mut v, label).changed().then_some(Value::Bool(v)),
+            (Kind::Point, Value::Point(mut p)) => {
+                ui.label(label);
+                let mut moved = false;
+                for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+                    moved |= ui.add(egui::Slider::new(&mut p[axis], -LIGHT_RANGE..=LIGHT_RANGE).text(*name).max_decimals(2)).changed();
+                }
+                moved.then_some(Value::Point(p))
+            }
             (Kind::Choice(options), Value::Choice(mut c)) => {
                 let mut changed = false;
                 egui::ComboBox::from_label(label).selected_text(options[c].1.get(lang)).show_ui(ui, |ui| {

@@ -2,3 +2,4 @@
 
 pub mod projected_shadows;
 pub mod shadow_maps;
+pub mod vertex_shadows;

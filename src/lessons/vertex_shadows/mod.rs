@@ -1,0 +1,190 @@
+//! # Vertex shadows
+//!
+//! What the learner should see: shadows that exist only at vertices. Each vertex
+//! asks every light whether it can see it (a ray through a BVH, on the CPU, when a
+//! light or the geometry changes, not every frame); its colour comes from the
+//! lighting model with those answers, and the triangle is filled by Gouraud
+//! interpolation. On a coarse receiver the shadow smears across whole cells or
+//! vanishes between vertices; refine the grid (the resolution knob) and it
+//! sharpens. Two lights, each with its own switch: where one is blocked and the
+//! other not, the surface is half lit.
+
+use crate::gpu::{scene_depth, scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, SceneVertex, Target};
+use crate::i18n::{tr, Lang};
+use crate::lesson::{Frame, Lesson, LessonDesc, State};
+use crate::params::{Kind, ResKnob, Spec, Value};
+use crate::scene::{ReceiverDesc, Role, Scene};
+use crate::visibility::Occlusion;
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+use web_time::Instant;
+
+pub static DESC: LessonDesc = LessonDesc {
+    id: "vertex-shadows",
+    title: tr("Vertex shadows", "Вершинные тени"),
+    res: ResKnob { label: tr("Receiver cells per side", "Ячеек приёмника по стороне"), min: 1, max: 256, default: 16, texture_sized: false },
+    specs: &[
+        Spec { key: "light1-on", label: tr("Light 1 on", "Источник 1 включён"), kind: Kind::Bool, default: Value::Bool(true) },
+        Spec { key: "light2-on", label: tr("Light 2 on", "Источник 2 включён"), kind: Kind::Bool, default: Value::Bool(true) },
+        Spec { key: "light2", label: tr("Light 2 position", "Положение источника 2"), kind: Kind::Point, default: Value::Point(Vec3::new(-4.0, 6.0, -1.5)) },
+        Spec { key: "wireframe", label: tr("Show the receiver's vertices (wireframe)", "Показать вершины приёмника (каркас)"), kind: Kind::Bool, default: Value::Bool(true) },
+    ],
+    receiver: |state| ReceiverDesc { plane: state.common.plane(), size: 10.0, cells: state.common.res },
+    create: |gpu| Box::new(VertexShadows::new(gpu)),
+    text_en: include_str!("../../../lessons/en/vertex-shadows.md"),
+    text_ru: include_str!("../../../lessons/ru/vertex-shadows.md"),
+};
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Uniforms {
+    clip_from_world: [f32; 16],
+    light1: [f32; 4],
+    light2: [f32; 4],
+    eye_position: [f32; 4],
+}
+
+/// The lights of a state: position, and whether it is on.
+pub fn lights(state: &State) -> [(Vec3, bool); 2] {
+    [(state.common.light, state.flag("light1-on")), (state.point("light2"), state.flag("light2-on"))]
+}
+
+/// Per vertex of every mesh, in the scene's order: which of the two lights it sees.
+pub fn vertex_visibility(scene: &Scene, occlusion: &Occlusion, lights: &[(Vec3, bool); 2]) -> Vec<[f32; 2]> {
+    scene
+        .meshes
+        .iter()
+        .flat_map(|m| m.positions.iter().zip(&m.normals))
+        .map(|(p, n)| lights.map(|(light, on)| if on && occlusion.visible(*p, *n, light) { 1.0 } else { 0.0 }))
+        .collect()
+}
+
+type Key = (ReceiverDesc, [(Vec3, bool); 2]);
+
+pub struct VertexShadows {
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    pipeline: wgpu::RenderPipeline,
+    lines: LineRenderer,
+    visibility: Option<wgpu::Buffer>,
+    key: Option<Key>,
+    wire_key: Option<(ReceiverDesc, glam::Mat4)>,
+    last_ms: f64,
+    vertices: usize,
+    triangles: usize,
+}
+
+impl VertexShadows {
+    pub fn new(gpu: &Gpu) -> Self {
+        let device = &gpu.device;
+        let module = gpu.shader("vertex-shadows");
+        let uniforms = gpu.uniform_buffer("vertex-shadows uniforms", std::mem::size_of::<Uniforms>());
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("vertex-shadows"), entries: &[uniform_entry(0)] });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("vertex-shadows"), layout: &layout, entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }] });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("vertex-shadows"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("vertex-shadows"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[
+                    Some(SceneVertex::LAYOUT),
+                    Some(wgpu::VertexBufferLayout { array_stride: 8, step_mode: wgpu::VertexStepMode::Vertex, attributes: &wgpu::vertex_attr_array![3 => Float32x2] }),
+                ],
+            },
+            primitive: Default::default(),
+            depth_stencil: Some(scene_depth(true, wgpu::CompareFunction::Less)),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &scene_targets() }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self { uniforms, bind_group, pipeline, lines: LineRenderer::new(gpu), visibility: None, key: None, wire_key: None, last_ms: 0.0, vertices: 0, triangles: 0 }
+    }
+
+    /// Recompute the per-vertex visibility when a light or the geometry changed.
+    fn update_visibility(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
+        let lights = lights(frame.state);
+        let key = (frame.scene.receiver, lights);
+        if self.key == Some(key) {
+            return;
+        }
+        let start = Instant::now();
+        let occlusion = Occlusion::new(frame.scene);
+        let visibility = vertex_visibility(frame.scene, &occlusion, &lights);
+        self.last_ms = start.elapsed().as_secs_f64() * 1e3;
+        self.vertices = visibility.len();
+        self.triangles = occlusion.triangle_count();
+        self.visibility = Some(gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("vertex visibility"), contents: bytemuck::cast_slice(&visibility), usage: wgpu::BufferUsages::VERTEX }));
+        self.key = Some(key);
+    }
+
+    /// The receiver's grid lines, lifted a hair off the plane.
+    fn update_wireframe(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
+        let key = (frame.scene.receiver, frame.clip_from_world);
+        if self.wire_key == Some(key) {
+            return;
+        }
+        let receiver = frame.scene.meshes.iter().find(|m| m.role == Role::Receiver).expect("the scene has a receiver");
+        let n = frame.scene.receiver.cells as usize;
+        let lift = frame.scene.receiver.plane.normal * 2e-3;
+        let color = Vec3::new(0.25, 0.45, 0.9);
+        let at = |i: usize, j: usize| receiver.positions[j * (n + 1) + i] + lift;
+        let mut lines = Vec::with_capacity((n + 1) * 4);
+        for k in 0..=n {
+            lines.extend([LineVertex::new(at(k, 0), color), LineVertex::new(at(k, n), color), LineVertex::new(at(0, k), color), LineVertex::new(at(n, k), color)]);
+        }
+        self.lines.set(gpu, frame.clip_from_world, &lines);
+        self.wire_key = Some(key);
+    }
+}
+
+impl Lesson for VertexShadows {
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+        self.update_visibility(gpu, frame);
+        let wireframe = frame.state.flag("wireframe");
+        if wireframe {
+            self.update_wireframe(gpu, frame);
+        }
+        let [(l1, on1), (l2, on2)] = lights(frame.state);
+        let uniforms = Uniforms {
+            clip_from_world: frame.clip_from_world.to_cols_array(),
+            light1: l1.extend(on1 as u32 as f32).to_array(),
+            light2: l2.extend(on2 as u32 as f32).to_array(),
+            eye_position: frame.state.common.camera.eye().extend(1.0).to_array(),
+        };
+        gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("vertex-shadows") });
+        {
+            let attachments = target.cleared_attachments();
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("vertex-shadows"),
+                color_attachments: &attachments,
+                depth_stencil_attachment: Some(target.cleared_depth()),
+                ..Default::default()
+            });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_vertex_buffer(1, self.visibility.as_ref().expect("computed above").slice(..));
+            frame.scene_gpu.draw_all(&mut pass);
+        }
+        if wireframe {
+            let mut pass = target.overlay_pass(&mut encoder, "vertex-shadows wireframe", false, false);
+            self.lines.draw(&mut pass);
+        }
+        gpu.queue.submit([encoder.finish()]);
+    }
+
+    fn status(&self, lang: Lang) -> Vec<String> {
+        vec![match lang {
+            Lang::En => format!("Visibility: {} vertices × 2 lights in {:.1} ms (BVH over {} triangles), recomputed only when a light or the receiver changes", self.vertices, self.last_ms, self.triangles),
+            Lang::Ru => format!("Видимость: {} вершин × 2 источника за {:.1} мс (BVH по {} треугольникам), пересчёт только при изменении света или приёмника", self.vertices, self.last_ms, self.triangles),
+        }]
+    }
+
+    fn timings(&self) -> Vec<(&'static str, f64)> {
+        vec![("visibility_ms", self.last_ms)]
+    }
+}
