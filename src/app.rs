@@ -9,6 +9,9 @@ use crate::markdown::markdown_ui;
 use crate::stage::Stage;
 use crate::ui::{controls_ui, Message};
 
+/// CPU time a frame may give slow lesson work (bakes), so dragging stays smooth.
+const FRAME_BUDGET: web_time::Duration = web_time::Duration::from_millis(12);
+
 const LESSON: Tr = tr("Lesson", "Урок");
 const CONTROLS: Tr = tr("Controls", "Управление");
 const DRAG_HINT: Tr = tr("Drag to orbit, scroll to zoom.", "Тяните мышью — вращение, колесо — масштаб.");
@@ -80,7 +83,8 @@ impl App {
         cc.egui_ctx.set_theme(egui::Theme::Dark);
         let gpu = Gpu::new(&rs.adapter, rs.device.clone(), rs.queue.clone());
         let desc = lesson.and_then(crate::lesson::find).unwrap_or(LESSONS[0]);
-        let stage = Stage::new(&gpu, desc);
+        let mut stage = Stage::new(&gpu, desc);
+        stage.budget = Some(FRAME_BUDGET);
         Ok(Self {
             renderer: rs.renderer.clone(),
             gpu,
@@ -131,6 +135,7 @@ impl App {
         if let Some(desc) = crate::lesson::find(id).filter(|d| d.id != self.stage.desc().id) {
             let common = self.stage.state.common;
             self.stage = Stage::new(&self.gpu, desc);
+            self.stage.budget = Some(FRAME_BUDGET);
             // Keep where the learner put the light, plane and camera across lessons.
             let res = self.stage.state.common.res;
             self.stage.state.common = crate::params::Common { res, ..common };
@@ -193,7 +198,13 @@ impl App {
             ui.ctx().request_repaint();
         } else if self.shown.as_ref() != Some(&key) {
             self.stage.render(&self.gpu, &viewport.target);
-            self.shown = Some(key);
+            // Slow work (a bake) goes on over the next frames.
+            self.shown = if self.stage.progress().is_some() {
+                ui.ctx().request_repaint();
+                None
+            } else {
+                Some(key)
+            };
             self.frames += 1;
             self.host.rendered(self.frames, &self.stage.state);
         }
@@ -223,6 +234,9 @@ impl App {
             }
             controls_ui(ui, &mut self.stage.state, self.lang, &mut self.message);
             ui.separator();
+            if let Some(progress) = self.stage.progress() {
+                ui.add(egui::ProgressBar::new(progress).show_percentage());
+            }
             for line in self.stage.status(self.lang) {
                 ui.label(line);
             }

@@ -220,8 +220,8 @@ pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow:
     println!("# adapter: {} ({:?}, {})", gpu.adapter_info.name, gpu.adapter_info.backend, gpu.adapter_info.driver);
     for desc in LESSONS.iter().filter(|d| lesson.is_none_or(|l| l == d.id)) {
         let mut stage = Stage::new(&gpu, desc);
-        let default_res = stage.state.common.res;
-        for res in [default_res, stage.state.res_cap] {
+        let resolutions = if desc.bench_res.is_empty() { vec![stage.state.common.res, stage.state.res_cap] } else { desc.bench_res.iter().map(|r| (*r).min(stage.state.res_cap)).collect() };
+        for res in resolutions {
             stage.state.common.res = res;
             let median_ms = time_frames(&gpu, &mut stage, &target, frames, false);
             let moving_ms = time_frames(&gpu, &mut stage, &target, frames, true);

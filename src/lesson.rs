@@ -24,6 +24,11 @@ pub trait Lesson {
     fn timings(&self) -> Vec<(&'static str, f64)> {
         Vec::new()
     }
+
+    /// Work in progress (0..1) that needs more frames, e.g. a progressive bake.
+    fn progress(&self) -> Option<f32> {
+        None
+    }
 }
 
 /// Everything a lesson needs to draw one frame.
@@ -32,6 +37,15 @@ pub struct Frame<'a> {
     pub scene: &'a Scene,
     pub scene_gpu: &'a SceneGpu,
     pub clip_from_world: Mat4,
+    /// CPU time the lesson may spend on slow work (a bake) this frame; `None`:
+    /// finish it now (the CLI and the tests).
+    pub budget: Option<web_time::Duration>,
+}
+
+/// A button of a lesson: a change to its state (e.g. "re-bake now").
+pub struct Action {
+    pub label: Tr,
+    pub apply: fn(&mut State),
 }
 
 /// One row of the registry.
@@ -43,6 +57,11 @@ pub struct LessonDesc {
     /// The receiver this state asks for (lessons that tessellate or resize it say so).
     pub receiver: fn(&State) -> ReceiverDesc,
     pub create: fn(&Gpu) -> Box<dyn Lesson>,
+    /// Keeps derived values in step after every change (see light maps' "auto").
+    pub normalize: fn(&mut State),
+    pub actions: &'static [Action],
+    /// Resolutions the benchmark measures (empty: the default and the largest).
+    pub bench_res: &'static [u32],
     pub text_en: &'static str,
     pub text_ru: &'static str,
 }
@@ -73,13 +92,16 @@ impl LessonDesc {
     }
 }
 
+/// No derived values to keep in step.
+pub fn no_normalize(_: &mut State) {}
+
 /// The standard receiver: the plane of the controls, 10 units across, two triangles.
 pub fn default_receiver(state: &State) -> ReceiverDesc {
     ReceiverDesc { plane: state.common.plane(), ..ReceiverDesc::default() }
 }
 
 /// The course, in teaching order.
-pub static LESSONS: &[&LessonDesc] = &[&crate::lessons::vertex_shadows::DESC, &crate::lessons::projected_shadows::DESC, &crate::lessons::shadow_maps::DESC];
+pub static LESSONS: &[&LessonDesc] = &[&crate::lessons::vertex_shadows::DESC, &crate::lessons::projected_shadows::DESC, &crate::lessons::shadow_maps::DESC, &crate::lessons::light_maps::DESC];
 
 pub fn find(id: &str) -> Option<&'static LessonDesc> {
     LESSONS.iter().copied().find(|l| l.id == id)
@@ -120,11 +142,18 @@ impl State {
     pub fn reset(&mut self) {
         *self = State { res_cap: self.res_cap, ..State::new(self.desc(), u32::MAX) };
         self.common.res = self.common.res.min(self.res_cap);
+        (self.desc().normalize)(self);
     }
 
     /// Set one control from text. On error nothing changes; on success a note may
     /// say how the value was adjusted (clamped to range or to the device).
     pub fn apply(&mut self, key: &str, value: &str) -> Result<Option<String>, InputError> {
+        let note = self.apply_one(key, value)?;
+        (self.desc().normalize)(self);
+        Ok(note)
+    }
+
+    fn apply_one(&mut self, key: &str, value: &str) -> Result<Option<String>, InputError> {
         match key {
             "light" => {
                 let (light, note) = self.common.check_light(parse_vec3(key, value)?)?;

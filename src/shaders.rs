@@ -7,6 +7,7 @@ pub const COMMON: &str = include_str!("../shaders/common.wgsl");
 /// (name, file contents) for every shader module.
 pub const SOURCES: &[(&str, &str)] = &[
     ("inset", include_str!("../shaders/inset.wgsl")),
+    ("light-maps", include_str!("../shaders/light-maps.wgsl")),
     ("lines", include_str!("../shaders/lines.wgsl")),
     ("projected-shadows", include_str!("../shaders/projected-shadows.wgsl")),
     ("shadow-maps", include_str!("../shaders/shadow-maps.wgsl")),

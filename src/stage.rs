@@ -8,6 +8,8 @@ use crate::scene::{ReceiverDesc, Scene};
 
 pub struct Stage {
     pub state: State,
+    /// CPU time per frame for slow work (see [`Frame::budget`]); `None` in the CLI and tests.
+    pub budget: Option<web_time::Duration>,
     lesson: Box<dyn Lesson>,
     receiver: ReceiverDesc,
     scene: Scene,
@@ -23,7 +25,7 @@ impl Stage {
         let desc = state.desc();
         let receiver = (desc.receiver)(&state);
         let scene = Scene::demo(receiver);
-        Self { lesson: (desc.create)(gpu), scene_gpu: SceneGpu::new(gpu, &scene), receiver, scene, state }
+        Self { budget: None, lesson: (desc.create)(gpu), scene_gpu: SceneGpu::new(gpu, &scene), receiver, scene, state }
     }
 
     pub fn desc(&self) -> &'static LessonDesc {
@@ -43,12 +45,16 @@ impl Stage {
 
     pub fn render(&mut self, gpu: &Gpu, target: &Target) {
         self.scene(gpu);
-        let frame = Frame { state: &self.state, scene: &self.scene, scene_gpu: &self.scene_gpu, clip_from_world: self.state.clip_from_world(target.width, target.height) };
+        let frame = Frame { state: &self.state, scene: &self.scene, scene_gpu: &self.scene_gpu, clip_from_world: self.state.clip_from_world(target.width, target.height), budget: self.budget };
         self.lesson.render(gpu, &frame, target);
     }
 
     pub fn status(&self, lang: Lang) -> Vec<String> {
         self.lesson.status(lang)
+    }
+
+    pub fn progress(&self) -> Option<f32> {
+        self.lesson.progress()
     }
 
     pub fn timings(&self) -> Vec<(&'static str, f64)> {

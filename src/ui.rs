@@ -97,6 +97,12 @@ pub fn controls_ui(ui: &mut egui::Ui, state: &mut State, lang: Lang, message: &m
         }
     }
 
+    for action in state.desc().actions {
+        if ui.button(action.label.get(lang)).clicked() {
+            (action.apply)(state);
+        }
+    }
+
     ui.add_space(6.0);
     if ui.button(RESET.get(lang)).clicked() {
         state.reset();

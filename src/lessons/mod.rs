@@ -1,5 +1,6 @@
 //! One module per lesson; each exports its registry row as `DESC`.
 
+pub mod light_maps;
 pub mod projected_shadows;
 pub mod shadow_maps;
 pub mod vertex_shadows;

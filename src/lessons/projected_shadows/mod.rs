@@ -43,6 +43,9 @@ pub static DESC: LessonDesc = LessonDesc {
     ],
     receiver: |state| ReceiverDesc { plane: state.common.plane(), size: state.float("size"), cells: 1 },
     create: |gpu| Box::new(ProjectedShadows::new(gpu)),
+    normalize: crate::lesson::no_normalize,
+    actions: &[],
+    bench_res: &[],
     text_en: include_str!("../../../lessons/en/projected-shadows.md"),
     text_ru: include_str!("../../../lessons/ru/projected-shadows.md"),
 };

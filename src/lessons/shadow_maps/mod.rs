@@ -41,6 +41,9 @@ pub static DESC: LessonDesc = LessonDesc {
     ],
     receiver: default_receiver,
     create: |gpu| Box::new(ShadowMaps::new(gpu)),
+    normalize: crate::lesson::no_normalize,
+    actions: &[],
+    bench_res: &[],
     text_en: include_str!("../../../lessons/en/shadow-maps.md"),
     text_ru: include_str!("../../../lessons/ru/shadow-maps.md"),
 };

@@ -31,6 +31,9 @@ pub static DESC: LessonDesc = LessonDesc {
     ],
     receiver: |state| ReceiverDesc { plane: state.common.plane(), size: 10.0, cells: state.common.res },
     create: |gpu| Box::new(VertexShadows::new(gpu)),
+    normalize: crate::lesson::no_normalize,
+    actions: &[],
+    bench_res: &[],
     text_en: include_str!("../../../lessons/en/vertex-shadows.md"),
     text_ru: include_str!("../../../lessons/ru/vertex-shadows.md"),
 };

@@ -1,0 +1,99 @@
+//! The light-maps lesson against the ray-traced truth, on lavapipe, 640×360,
+//! default view, on the receiver (the only light-mapped surface). The bake's own
+//! progressive-vs-one-shot equality is a unit test in src/lessons/light_maps/bake.rs.
+
+mod common;
+
+use common::{gpu, save, state};
+use shadowlab::lessons::light_maps::{bake::{bake_texel, texel_centre, Bake}, bake_input};
+use shadowlab::measure::measure;
+use shadowlab::raycast::Bvh;
+use shadowlab::reference::{light_visible, TruthMesh};
+use shadowlab::scene::{ReceiverDesc, Role, Scene};
+use shadowlab::visibility::Occlusion;
+
+const W: u32 = 640;
+const H: u32 = 360;
+
+/// At every texel centre the bake says what the reference ray caster says. Exact up
+/// to float error: the two use different BVHs (occluders + a two-triangle receiver
+/// vs every drawn triangle) and offsets, so a texel grazing a silhouette may flip;
+/// we allow 0.1% and measured 0 of 65 536.
+#[test]
+fn bake_matches_the_truth_at_texel_centres() {
+    let gpu = gpu();
+    let s = state(&gpu, "light-maps", &[("res", "256")]);
+    let receiver = ReceiverDesc { plane: s.common.plane(), ..ReceiverDesc::default() };
+    let scene = Scene::demo(receiver);
+    let input = bake_input(&s, receiver);
+    let occlusion = Occlusion::new(&scene);
+    let mut bake = Bake::new(input.clone());
+    bake.step(&occlusion, None);
+    let all: Vec<_> = TruthMesh::from_scene(&scene).into_iter().flat_map(|m| m.triangles).collect();
+    let bvh = Bvh::new(all);
+    let light = s.common.light;
+    let viewer = light; // the receiver's lit side
+    let n = input.size;
+    let mut differ = 0;
+    for j in 0..n {
+        for i in 0..n {
+            let p = texel_centre(&receiver, n, i, j);
+            let truth = light_visible(&bvh, p, receiver.plane.normal, viewer, light);
+            let baked = bake.texels[(j * n + i) as usize][1] == 255;
+            differ += (truth != baked) as usize;
+            assert_eq!(bake.texels[(j * n + i) as usize], bake_texel(&occlusion, &receiver.plane, p, &input.lights));
+        }
+    }
+    eprintln!("{differ} of {} texels differ from the reference", n * n);
+    assert!(differ as f64 <= 0.001 * (n * n) as f64);
+    assert!(bake.texels.iter().filter(|t| t[1] == 0).count() > 1000, "there is shadow to compare");
+}
+
+/// The rendered mask against the per-pixel truth, at several map sizes: agreement
+/// grows with texel density. Measured: 8 → 0.9608, 32 → 0.9909, 128 → 0.9978,
+/// 1024 → 0.9997. The bar at 1024 is 0.99, above the 0.98: at 1024 texels a
+/// texel is 0.01 units, under a pixel here, so only the bilinear blend across the
+/// shadow's edge (about one pixel wide, ~1% of the receiver's pixels lie on an edge)
+/// can disagree; measured 0.03% — the bar leaves room for other rasterisers.
+#[test]
+fn agreement_grows_with_texel_density() {
+    let gpu = gpu();
+    let mut previous = 0.0;
+    for res in ["8", "32", "128", "1024"] {
+        let m = measure(&gpu, state(&gpu, "light-maps", &[("res", res)]), W, H, Some(Role::Receiver));
+        save(&format!("light-maps-{res}"), &m);
+        let a = m.stats.agreement();
+        eprintln!("{res} texels: receiver agreement {a:.4} {:?}", m.stats);
+        assert!(m.stats.covered > 50_000);
+        assert!(a > previous, "{res}: {a:.4} not above {previous:.4}");
+        previous = a;
+    }
+    assert!(previous >= 0.99, "1024 texels: {previous:.4}");
+}
+
+/// Static: move the light without re-baking and the receiver still shows the old
+/// lighting (it matches the old truth, not the new); after a re-bake, the new.
+#[test]
+fn the_bake_stays_until_rebaked() {
+    let gpu = gpu();
+    let (old, new) = ("2.5,7,3", "-3,6,2");
+    let stale = state(&gpu, "light-maps", &[("res", "512"), ("auto", "0"), ("baked-light", old), ("light", new)]);
+    assert_eq!(stale.common.light, glam::Vec3::new(-3.0, 6.0, 2.0));
+    let m = measure(&gpu, stale.clone(), W, H, Some(Role::Receiver));
+    save("light-maps-stale", &m);
+    // The same image ray-traced for the old light: the stale bake matches that one.
+    let old_light = measure(&gpu, state(&gpu, "light-maps", &[("res", "512"), ("light", old)]), W, H, Some(Role::Receiver));
+    let (stale_vs_new, stale_vs_old) = (m.stats.agreement(), agreement(&m.mask, &old_light.truth));
+    eprintln!("stale bake: {stale_vs_new:.4} against the new light, {stale_vs_old:.4} against the old one");
+    assert!(stale_vs_old > 0.99 && stale_vs_new < 0.95);
+
+    let mut fresh = stale;
+    (fresh.desc().actions[0].apply)(&mut fresh); // "Re-bake now"
+    let m = measure(&gpu, fresh, W, H, Some(Role::Receiver));
+    save("light-maps-rebaked", &m);
+    assert!(m.stats.agreement() > 0.99, "after the re-bake: {:.4}", m.stats.agreement());
+}
+
+fn agreement(mask: &[u8], truth: &shadowlab::reference::Truth) -> f64 {
+    shadowlab::reference::MaskStats::compare(mask, truth, Some(Role::Receiver)).0.agreement()
+}
