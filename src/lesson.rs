@@ -101,7 +101,7 @@ pub fn default_receiver(state: &State) -> ReceiverDesc {
 }
 
 /// The course, in teaching order.
-pub static LESSONS: &[&LessonDesc] = &[&crate::lessons::vertex_shadows::DESC, &crate::lessons::projected_shadows::DESC, &crate::lessons::shadow_maps::DESC, &crate::lessons::light_maps::DESC];
+pub static LESSONS: &[&LessonDesc] = &[&crate::lessons::vertex_shadows::DESC, &crate::lessons::projected_shadows::DESC, &crate::lessons::shadow_volumes::DESC, &crate::lessons::shadow_maps::DESC, &crate::lessons::light_maps::DESC];
 
 pub fn find(id: &str) -> Option<&'static LessonDesc> {
     LESSONS.iter().copied().find(|l| l.id == id)

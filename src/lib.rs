@@ -35,3 +35,4 @@ pub mod measure;
 pub mod web;
 pub mod projection;
 pub mod visibility;
+pub mod silhouette;

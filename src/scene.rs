@@ -95,6 +95,9 @@ pub struct ReceiverDesc {
     pub size: f32,
     /// Grid cells per side (the vertex-shadows lesson's tessellation knob).
     pub cells: u32,
+    /// The sphere's segments around (half as many rings): the shadow-volumes
+    /// lesson's cost knob. Not the receiver's, but part of what the scene is built from.
+    pub sphere_segments: u32,
 }
 
 impl Default for ReceiverDesc {
@@ -106,9 +109,14 @@ impl Default for ReceiverDesc {
             },
             size: 10.0,
             cells: 1,
+            sphere_segments: 32,
         }
     }
 }
+
+/// Where the demo's sphere floats, and its radius (lessons aim presets at it).
+pub const SPHERE_CENTRE: Vec3 = Vec3::new(1.3, 2.1, -0.6);
+pub const SPHERE_RADIUS: f32 = 0.8;
 
 /// The scene: meshes in world space plus the receiver's plane.
 #[derive(Clone, Debug)]
@@ -129,7 +137,7 @@ impl Scene {
                 Quat::from_rotation_y(0.5),
                 Vec3::new(-1.8, 0.6, 0.4),
             )),
-            uv_sphere(0.8, 32, 16).transformed(Mat4::from_translation(Vec3::new(1.3, 2.1, -0.6))),
+            uv_sphere(SPHERE_RADIUS, receiver.sphere_segments.max(4), (receiver.sphere_segments / 2).max(3)).transformed(Mat4::from_translation(SPHERE_CENTRE)),
             torus(0.85, 0.28, 40, 16).transformed(Mat4::from_rotation_translation(
                 Quat::from_rotation_x(0.9) * Quat::from_rotation_z(0.3),
                 Vec3::new(0.2, 1.6, 1.6),
@@ -298,7 +306,7 @@ mod tests {
     #[test]
     fn receiver_lies_in_its_plane_for_any_normal() {
         for normal in [Vec3::Y, Vec3::new(0.3, 1.0, -0.2).normalize(), Vec3::new(1.0, 0.2, 0.0).normalize()] {
-            let desc = ReceiverDesc { plane: Plane { point: Vec3::new(0.5, -1.0, 2.0), normal }, size: 4.0, cells: 3 };
+            let desc = ReceiverDesc { plane: Plane { point: Vec3::new(0.5, -1.0, 2.0), normal }, size: 4.0, cells: 3, ..Default::default() };
             let mesh = receiver_mesh(&desc);
             assert_eq!(mesh.positions.len(), 16);
             assert_eq!(mesh.triangle_count(), 18);

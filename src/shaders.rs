@@ -11,6 +11,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("lines", include_str!("../shaders/lines.wgsl")),
     ("projected-shadows", include_str!("../shaders/projected-shadows.wgsl")),
     ("shadow-maps", include_str!("../shaders/shadow-maps.wgsl")),
+    ("shadow-volumes", include_str!("../shaders/shadow-volumes.wgsl")),
     ("vertex-shadows", include_str!("../shaders/vertex-shadows.wgsl")),
 ];
 

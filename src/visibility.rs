@@ -75,7 +75,7 @@ mod tests {
         let mut rng = Rng(0xfeed);
         for scene_no in 0..20 {
             let normal = (Vec3::Y + rng.v(0.4)).normalize();
-            let receiver = ReceiverDesc { plane: Plane { point: Vec3::ZERO, normal }, size: 8.0, cells: 1 };
+            let receiver = ReceiverDesc { plane: Plane { point: Vec3::ZERO, normal }, size: 8.0, ..ReceiverDesc::default() };
             let mut scene = Scene::demo(receiver);
             // Replace the occluders with a random soup.
             scene.meshes.truncate(1);

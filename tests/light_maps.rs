@@ -77,7 +77,7 @@ fn agreement_grows_with_texel_density() {
 fn the_bake_stays_until_rebaked() {
     let gpu = gpu();
     let (old, new) = ("2.5,7,3", "-3,6,2");
-    let stale = state(&gpu, "light-maps", &[("res", "512"), ("auto", "0"), ("baked-light", old), ("light", new)]);
+    let stale = state(&gpu, "light-maps", &[("res", "512"), ("rebake", "0"), ("baked-light", old), ("light", new)]);
     assert_eq!(stale.common.light, glam::Vec3::new(-3.0, 6.0, 2.0));
     let m = measure(&gpu, stale.clone(), W, H, Some(Role::Receiver));
     save("light-maps-stale", &m);

@@ -44,7 +44,7 @@ fn one_light_of_two_gives_half() {
     let (l1, l2) = (s.common.light, s.point("light2"));
     let m = measure(&gpu, s.clone(), W, H, Some(Role::Receiver));
     save("vertex-shadows-two-lights", &m);
-    let scene = Scene::demo(ReceiverDesc { plane: s.common.plane(), size: 10.0, cells: 256 });
+    let scene = Scene::demo(ReceiverDesc { plane: s.common.plane(), size: 10.0, cells: 256, ..ReceiverDesc::default() });
     let clip = s.clip_from_world(W, H);
     let meshes = TruthMesh::from_scene(&scene);
     let (t1, t2) = (Truth::compute(&meshes, clip, l1, W, H), Truth::compute(&meshes, clip, l2, W, H));

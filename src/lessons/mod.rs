@@ -3,4 +3,5 @@
 pub mod light_maps;
 pub mod projected_shadows;
 pub mod shadow_maps;
+pub mod shadow_volumes;
 pub mod vertex_shadows;

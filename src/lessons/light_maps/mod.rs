@@ -29,7 +29,7 @@ pub static DESC: LessonDesc = LessonDesc {
     title: tr("Light maps", "Карты освещения"),
     res: ResKnob { label: tr("Light-map texels per side", "Текселей карты освещения по стороне"), min: 8, max: 1024, default: 128, texture_sized: true },
     specs: &[
-        Spec { key: "auto", label: tr("Re-bake automatically", "Пересчитывать автоматически"), kind: Kind::Bool, default: Value::Bool(true) },
+        Spec { key: "rebake", label: tr("Re-bake automatically", "Пересчитывать автоматически"), kind: Kind::Bool, default: Value::Bool(true) },
         Spec { key: "light1-on", label: tr("Light 1 on", "Источник 1 включён"), kind: Kind::Bool, default: Value::Bool(true) },
         Spec { key: "light2-on", label: tr("Light 2 on", "Источник 2 включён"), kind: Kind::Bool, default: Value::Bool(false) },
         Spec { key: "light2", label: tr("Light 2 position", "Положение источника 2"), kind: Kind::Point, default: Value::Point(LIGHT2) },
@@ -58,7 +58,7 @@ fn rebake(state: &mut State) {
 
 /// With "re-bake automatically" on, the baked lights follow the lights.
 fn follow_lights(state: &mut State) {
-    if state.flag("auto") {
+    if state.flag("rebake") {
         let specs = state.desc().specs;
         let find = |key: &str| specs.iter().position(|s| s.key == key).expect("light-maps specs");
         state.values[find("baked-light")] = Value::Point(state.common.light);

@@ -41,7 +41,7 @@ pub static DESC: LessonDesc = LessonDesc {
         Spec { key: "blend-once", label: tr("Fix: blend each pixel once (stencil)", "Исправление: смешивать пиксель один раз (стенсил)"), kind: Kind::Bool, default: Value::Bool(true) },
         Spec { key: "radius", label: tr("Area-light radius", "Радиус протяжённого источника"), kind: Kind::Float { min: 0.0, max: 2.0 }, default: Value::Float(0.6) },
     ],
-    receiver: |state| ReceiverDesc { plane: state.common.plane(), size: state.float("size"), cells: 1 },
+    receiver: |state| ReceiverDesc { plane: state.common.plane(), size: state.float("size"), cells: 1, ..ReceiverDesc::default() },
     create: |gpu| Box::new(ProjectedShadows::new(gpu)),
     normalize: crate::lesson::no_normalize,
     actions: &[],

@@ -29,7 +29,7 @@ pub static DESC: LessonDesc = LessonDesc {
         Spec { key: "light2", label: tr("Light 2 position", "Положение источника 2"), kind: Kind::Point, default: Value::Point(Vec3::new(-4.0, 6.0, -1.5)) },
         Spec { key: "wireframe", label: tr("Show the receiver's vertices (wireframe)", "Показать вершины приёмника (каркас)"), kind: Kind::Bool, default: Value::Bool(true) },
     ],
-    receiver: |state| ReceiverDesc { plane: state.common.plane(), size: 10.0, cells: state.common.res },
+    receiver: |state| ReceiverDesc { plane: state.common.plane(), size: 10.0, cells: state.common.res, ..ReceiverDesc::default() },
     create: |gpu| Box::new(VertexShadows::new(gpu)),
     normalize: crate::lesson::no_normalize,
     actions: &[],

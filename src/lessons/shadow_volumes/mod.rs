@@ -1,0 +1,332 @@
+//! # Stencil shadow volumes
+//!
+//! What the learner should see: correct, hard shadows from stencil counting, and
+//! the machinery: the volumes themselves (silhouette edges extruded away from the
+//! light, to infinity), the stencil count as a colour map, and the cost. Put the
+//! camera inside a volume and z-pass counting breaks (Everitt & Kilgard 2002);
+//! z-fail ("Carmack's reverse") with capped volumes stays right.
+//!
+//! Steps, as in `lessons/<lang>/shadow-volumes.md`:
+//! 1. the scene with ambient light only, depth on;
+//! 2. the volumes into the stencil buffer, depth test on, depth writes off;
+//! 3. the lit scene where the stencil is zero.
+
+use crate::gpu::{color_target, scene_depth, scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, SceneVertex, Target, COLOR_FORMAT, MASK_FORMAT};
+use crate::i18n::{tr, Lang};
+use crate::lesson::{Frame, Lesson, LessonDesc, State};
+use crate::params::{format_vec3, Kind, ResKnob, Spec, Value};
+use crate::scene::{SPHERE_CENTRE, SPHERE_RADIUS};
+use crate::silhouette::{shadow_volume, Adjacency};
+use glam::{Mat4, Vec3, Vec4};
+use wgpu::util::DeviceExt;
+
+pub const METHODS: &[(&str, crate::i18n::Tr)] = &[("zfail", tr("z-fail (Carmack's reverse), capped", "z-fail («обратный Кармак»), с крышками")), ("zpass", tr("z-pass", "z-pass"))];
+pub const VIEWS: &[(&str, crate::i18n::Tr)] = &[("free", tr("as set", "как задана")), ("inside", tr("inside the sphere's shadow volume", "внутри теневого объёма сферы"))];
+
+pub static DESC: LessonDesc = LessonDesc {
+    id: "shadow-volumes",
+    title: tr("Shadow volumes", "Теневые объёмы"),
+    // The technique has no resolution of its own (it is exact per pixel); its cost
+    // grows with the silhouette, so the knob is the sphere's tessellation.
+    res: ResKnob { label: tr("Sphere segments (volume cost)", "Сегментов сферы (цена объёма)"), min: 8, max: 512, default: 32, texture_sized: false },
+    specs: &[
+        Spec { key: "method", label: tr("Method", "Метод"), kind: Kind::Choice(METHODS), default: Value::Choice(0) },
+        Spec { key: "view", label: tr("Camera preset", "Положение камеры"), kind: Kind::Choice(VIEWS), default: Value::Choice(0) },
+        Spec { key: "show-volumes", label: tr("Show volumes and silhouettes", "Показать объёмы и силуэты"), kind: Kind::Bool, default: Value::Bool(false) },
+        Spec { key: "show-stencil", label: tr("Show the stencil count", "Показать значения стенсила"), kind: Kind::Bool, default: Value::Bool(false) },
+    ],
+    receiver: |state| crate::scene::ReceiverDesc { plane: state.common.plane(), sphere_segments: state.common.res, ..Default::default() },
+    create: |gpu| Box::new(ShadowVolumes::new(gpu)),
+    normalize: apply_view,
+    actions: &[],
+    bench_res: &[32, 512],
+    text_en: include_str!("../../../lessons/en/shadow-volumes.md"),
+    text_ru: include_str!("../../../lessons/ru/shadow-volumes.md"),
+};
+
+/// The camera just under the sphere, inside its shadow volume, looking across the
+/// scene (so both the volume's inside and the lit world beyond are in view).
+pub fn inside_view(light: Vec3) -> Option<crate::camera::OrbitCamera> {
+    let down = (SPHERE_CENTRE - light).try_normalize()?;
+    let eye = SPHERE_CENTRE + down * (SPHERE_RADIUS + 0.35);
+    crate::camera::OrbitCamera::from_eye(eye, Vec3::new(-1.5, 0.3, 1.0))
+}
+
+/// `view=inside` is a command: it moves the camera, then reads "free" again (so the
+/// learner can orbit from there, and the state's camera says where it is).
+fn apply_view(state: &mut State) {
+    if state.choice("view") == "inside" {
+        if let Some(camera) = inside_view(state.common.light) {
+            state.common.camera = camera;
+        }
+        let i = state.desc().specs.iter().position(|s| s.key == "view").expect("the view spec");
+        state.values[i] = Value::Choice(0);
+    }
+}
+
+/// How far the volumes start behind the lit surfaces (scene units): about 16 steps
+/// of the 24-bit depth buffer at 10 units from the camera, far below a pixel.
+const VOLUME_INSET: f32 = 2e-3;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Uniforms {
+    clip_from_world: [f32; 16],
+    light_position: [f32; 4],
+    eye_position: [f32; 4],
+    overlay_color: [f32; 4],
+}
+
+/// The fraction of the screen a homogeneous triangle covers, clipped to the view
+/// (near plane and the four sides): summed over a volume, its overdraw.
+pub fn screen_coverage(clip_from_world: Mat4, tri: &[Vec4; 3]) -> f32 {
+    let mut poly: Vec<Vec4> = tri.iter().map(|p| clip_from_world * *p).collect();
+    // Keep w > ε and −w ≤ x, y ≤ w.
+    let planes = [Vec4::new(0.0, 0.0, 0.0, 1.0) - Vec4::new(0.0, 0.0, 0.0, 1e-5), Vec4::new(1.0, 0.0, 0.0, 1.0), Vec4::new(-1.0, 0.0, 0.0, 1.0), Vec4::new(0.0, 1.0, 0.0, 1.0), Vec4::new(0.0, -1.0, 0.0, 1.0)];
+    for (k, plane) in planes.iter().enumerate() {
+        let d = |p: Vec4| if k == 0 { p.w - 1e-5 } else { plane.dot(p) };
+        let mut out = Vec::with_capacity(poly.len() + 2);
+        for i in 0..poly.len() {
+            let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
+            let (dp, dq) = (d(p), d(q));
+            if dp >= 0.0 {
+                out.push(p);
+            }
+            if (dp >= 0.0) != (dq >= 0.0) {
+                out.push(p + (q - p) * (dp / (dp - dq)));
+            }
+        }
+        poly = out;
+        if poly.len() < 3 {
+            return 0.0;
+        }
+    }
+    let ndc: Vec<glam::Vec2> = poly.iter().map(|p| p.truncate().truncate() / p.w).collect();
+    let twice_area: f32 = (0..ndc.len()).map(|i| ndc[i].perp_dot(ndc[(i + 1) % ndc.len()])).sum();
+    twice_area.abs() / 2.0 / 4.0 // NDC spans 2 × 2
+}
+
+struct Volumes {
+    key: (Vec3, u32, crate::scene::ReceiverDesc, bool),
+    buffer: Option<wgpu::Buffer>,
+    sides: u32,
+    caps: u32,
+    triangles: Vec<[Vec4; 3]>,
+    silhouette: Vec<LineVertex>,
+    skipped: Vec<String>,
+}
+
+pub struct ShadowVolumes {
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    ambient: wgpu::RenderPipeline,
+    lit: wgpu::RenderPipeline,
+    /// z-fail, z-pass.
+    stencil: [wgpu::RenderPipeline; 2],
+    volume_overlay: wgpu::RenderPipeline,
+    stencil_overlay: wgpu::RenderPipeline,
+    lines: LineRenderer,
+    volumes: Option<Volumes>,
+    overdraw: f32,
+}
+
+impl ShadowVolumes {
+    pub fn new(gpu: &Gpu) -> Self {
+        let device = &gpu.device;
+        let module = gpu.shader("shadow-volumes");
+        let uniforms = gpu.uniform_buffer("shadow-volumes uniforms", std::mem::size_of::<Uniforms>());
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("shadow-volumes"), entries: &[uniform_entry(0)] });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("shadow-volumes"), layout: &layout, entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }] });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("shadow-volumes"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        let volume_layout = wgpu::VertexBufferLayout { array_stride: 16, step_mode: wgpu::VertexStepMode::Vertex, attributes: &wgpu::vertex_attr_array![0 => Float32x4] };
+        let pipeline = |label: &str, vs: &str, fs: &str, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], depth: wgpu::DepthStencilState, targets: &[Option<wgpu::ColorTargetState>]| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState { module: &module, entry_point: Some(vs), compilation_options: Default::default(), buffers },
+                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+                depth_stencil: Some(depth),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some(fs), compilation_options: Default::default(), targets }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        use wgpu::{CompareFunction as C, StencilOperation as S};
+        let face = |compare, depth_fail_op, pass_op| wgpu::StencilFaceState { compare, fail_op: S::Keep, depth_fail_op, pass_op };
+        let stencil = |front, back| wgpu::StencilState { front, back, read_mask: 0xff, write_mask: 0xff };
+        let scene_buffers = [Some(SceneVertex::LAYOUT)];
+        let ambient = pipeline("volumes: ambient", "vs_scene", "fs_ambient", &scene_buffers, scene_depth(true, C::Less), &scene_targets());
+        let lit_depth = wgpu::DepthStencilState { stencil: stencil(face(C::Equal, S::Keep, S::Keep), face(C::Equal, S::Keep, S::Keep)), ..scene_depth(false, C::Equal) };
+        let lit = pipeline("volumes: lit", "vs_scene", "fs_lit", &scene_buffers, lit_depth, &scene_targets());
+        // Count into the stencil; no colour.
+        let no_color = [
+            Some(wgpu::ColorTargetState { format: COLOR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::empty() }),
+            Some(wgpu::ColorTargetState { format: MASK_FORMAT, blend: None, write_mask: wgpu::ColorWrites::empty() }),
+        ];
+        let volume_buffers = [Some(volume_layout.clone())];
+        // z-fail: count the volume faces *behind* the visible surface (depth fails):
+        // back faces +1, front faces −1. Needs closed volumes (caps).
+        let zfail = stencil(face(C::Always, S::DecrementWrap, S::Keep), face(C::Always, S::IncrementWrap, S::Keep));
+        // z-pass: count the faces *in front* of it: front +1, back −1. Breaks when
+        // the camera is inside a volume (its entry face is behind the near plane).
+        let zpass = stencil(face(C::Always, S::Keep, S::IncrementWrap), face(C::Always, S::Keep, S::DecrementWrap));
+        let count = |label, s| pipeline(label, "vs_volume", "fs_volume", &volume_buffers, wgpu::DepthStencilState { stencil: s, ..scene_depth(false, C::Less) }, &no_color);
+        let stencil_pipelines = [count("volumes: z-fail", zfail), count("volumes: z-pass", zpass)];
+        let translucent = color_target(Some(wgpu::BlendState::ALPHA_BLENDING));
+        let volume_overlay = pipeline("volumes: overlay", "vs_volume", "fs_volume_overlay", &volume_buffers, scene_depth(false, C::Less), &translucent);
+        let equal = face(C::Equal, S::Keep, S::Keep);
+        let stencil_overlay = pipeline("volumes: stencil map", "vs_fullscreen", "fs_stencil_color", &[], wgpu::DepthStencilState { stencil: stencil(equal, equal), ..scene_depth(false, C::Always) }, &translucent);
+        Self { uniforms, bind_group, ambient, lit, stencil: stencil_pipelines, volume_overlay, stencil_overlay, lines: LineRenderer::new(gpu), volumes: None, overdraw: 0.0 }
+    }
+
+    fn update_volumes(&mut self, gpu: &Gpu, frame: &Frame<'_>, zfail: bool) {
+        let light = frame.state.common.light;
+        let key = (light, frame.state.common.res, frame.scene.receiver, zfail);
+        if self.volumes.as_ref().is_some_and(|v| v.key == key) {
+            return;
+        }
+        let mut triangles = Vec::new();
+        let mut silhouette = Vec::new();
+        let mut skipped = Vec::new();
+        let (mut sides, mut caps) = (0, 0);
+        for mesh in frame.scene.occluders() {
+            let adjacency = match Adjacency::new(mesh) {
+                Ok(a) => a,
+                Err(e) => {
+                    skipped.push(e.to_string());
+                    continue;
+                }
+            };
+            let volume = shadow_volume(&adjacency, light, VOLUME_INSET);
+            sides += volume.sides.len() as u32;
+            triangles.extend_from_slice(&volume.sides);
+            if zfail {
+                caps += volume.caps.len() as u32;
+                triangles.extend_from_slice(&volume.caps);
+            }
+            for (a, b) in adjacency.silhouette(light) {
+                let c = Vec3::new(1.0, 0.9, 0.2);
+                silhouette.push(LineVertex::new(adjacency.positions[a as usize], c));
+                silhouette.push(LineVertex::new(adjacency.positions[b as usize], c));
+            }
+        }
+        let flat: Vec<[f32; 4]> = triangles.iter().flat_map(|t| t.map(|p| p.to_array())).collect();
+        let buffer = (!flat.is_empty()).then(|| gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("shadow volumes"), contents: bytemuck::cast_slice(&flat), usage: wgpu::BufferUsages::VERTEX }));
+        self.volumes = Some(Volumes { key, buffer, sides, caps, triangles, silhouette, skipped });
+    }
+}
+
+impl Lesson for ShadowVolumes {
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+        let s = frame.state;
+        let zfail = s.choice("method") == "zfail";
+        self.update_volumes(gpu, frame, zfail);
+        let clip_from_world = s.common.camera.clip_from_world_infinite(target.aspect());
+        let volumes = self.volumes.as_ref().expect("built above");
+        self.overdraw = volumes.triangles.iter().map(|t| screen_coverage(clip_from_world, t)).sum();
+        let uniforms = Uniforms {
+            clip_from_world: clip_from_world.to_cols_array(),
+            light_position: s.common.light.extend(1.0).to_array(),
+            eye_position: s.common.camera.eye().extend(1.0).to_array(),
+            overlay_color: [1.0, 0.85, 0.2, 0.12],
+        };
+        gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let (show_volumes, show_stencil) = (s.flag("show-volumes"), s.flag("show-stencil"));
+        if show_volumes {
+            self.lines.set(gpu, clip_from_world, &volumes.silhouette);
+        }
+        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-volumes") });
+        {
+            let attachments = target.cleared_attachments();
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("shadow-volumes"),
+                color_attachments: &attachments,
+                depth_stencil_attachment: Some(target.cleared_depth()),
+                ..Default::default()
+            });
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            // Step 1: ambient only, with depth.
+            pass.set_pipeline(&self.ambient);
+            frame.scene_gpu.draw_all(&mut pass);
+            // Step 2: the volumes into the stencil buffer.
+            if let Some(buffer) = &volumes.buffer {
+                pass.set_pipeline(&self.stencil[(!zfail) as usize]);
+                pass.set_vertex_buffer(0, buffer.slice(..));
+                pass.draw(0..volumes.triangles.len() as u32 * 3, 0..1);
+            }
+            // Step 3: the lit scene where the count is zero.
+            pass.set_pipeline(&self.lit);
+            pass.set_stencil_reference(0);
+            frame.scene_gpu.draw_all(&mut pass);
+        }
+        if show_volumes || show_stencil {
+            let mut pass = target.overlay_pass(&mut encoder, "shadow-volumes overlays", false, false);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            if show_stencil {
+                pass.set_pipeline(&self.stencil_overlay);
+                for (k, count) in [1u32, 2, 3, 4, 255, 254].into_iter().enumerate() {
+                    pass.set_stencil_reference(count);
+                    pass.draw(3 * k as u32..3 * k as u32 + 3, 0..1);
+                }
+            }
+            if show_volumes {
+                if let Some(buffer) = &volumes.buffer {
+                    pass.set_pipeline(&self.volume_overlay);
+                    pass.set_vertex_buffer(0, buffer.slice(..));
+                    pass.draw(0..volumes.sides * 3, 0..1);
+                }
+                self.lines.draw(&mut pass);
+            }
+        }
+        gpu.queue.submit([encoder.finish()]);
+    }
+
+    fn status(&self, lang: Lang) -> Vec<String> {
+        let Some(v) = &self.volumes else { return Vec::new() };
+        let en = lang == Lang::En;
+        let mut lines = vec![if en {
+            format!("Cost: {} volume triangles ({} sides, {} caps), covering the screen {:.1}× over (overdraw)", v.sides + v.caps, v.sides, v.caps, self.overdraw)
+        } else {
+            format!("Цена: {} треугольников объёмов ({} боковых, {} крышек), экран покрыт {:.1} раза (перерисовка)", v.sides + v.caps, v.sides, v.caps, self.overdraw)
+        }];
+        for skipped in &v.skipped {
+            lines.push(if en { format!("Skipped (no volume): {skipped}") } else { format!("Пропущен (нет объёма): {skipped}") });
+        }
+        lines
+    }
+
+    fn timings(&self) -> Vec<(&'static str, f64)> {
+        let v = self.volumes.as_ref();
+        vec![("volume_triangles", v.map_or(0.0, |v| (v.sides + v.caps) as f64)), ("overdraw", self.overdraw as f64)]
+    }
+}
+
+/// The camera preset's eye for the default light, for the docs and the tests.
+pub fn inside_eye_text() -> String {
+    inside_view(crate::params::DEFAULT_LIGHT).map(|c| format_vec3(c.eye())).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_inside_view_is_inside_the_volume_and_above_the_plane() {
+        let camera = inside_view(crate::params::DEFAULT_LIGHT).unwrap();
+        let eye = camera.eye();
+        assert!(eye.y > 0.2);
+        // On the ray from the light through the sphere's centre, beyond the sphere.
+        let d = (SPHERE_CENTRE - crate::params::DEFAULT_LIGHT).normalize();
+        let along = (eye - SPHERE_CENTRE).dot(d);
+        assert!(along > SPHERE_RADIUS && (eye - SPHERE_CENTRE - d * along).length() < 1e-3);
+    }
+
+    #[test]
+    fn coverage_of_a_full_screen_triangle() {
+        let tri = [Vec4::new(-1.0, -1.0, 0.5, 1.0), Vec4::new(3.0, -1.0, 0.5, 1.0), Vec4::new(-1.0, 3.0, 0.5, 1.0)];
+        assert!((screen_coverage(Mat4::IDENTITY, &tri) - 1.0).abs() < 1e-5);
+        let behind = tri.map(|p| Vec4::new(p.x, p.y, p.z, -1.0));
+        assert_eq!(screen_coverage(Mat4::IDENTITY, &behind), 0.0);
+    }
+}
