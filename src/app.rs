@@ -210,6 +210,14 @@ impl App {
         }
         let image = egui::Image::new(egui::load::SizedTexture::new(viewport.texture, size)).sense(egui::Sense::click_and_drag());
         let response = ui.add(image).on_hover_text(DRAG_HINT.get(self.lang));
+        // Captions the lesson asks for (the overview's tile names), over the image.
+        let rect = response.rect;
+        for ([x, y], text) in self.stage.labels(self.lang) {
+            let at = rect.min + egui::vec2(x * rect.width() + 6.0, y * rect.height() + 4.0);
+            let font = egui::FontId::proportional(13.0);
+            ui.painter().text(at + egui::vec2(1.0, 1.0), egui::Align2::LEFT_TOP, &text, font.clone(), egui::Color32::BLACK);
+            ui.painter().text(at, egui::Align2::LEFT_TOP, &text, font, egui::Color32::WHITE);
+        }
         let camera = &mut self.stage.state.common.camera;
         if response.dragged() {
             let d = response.drag_delta();

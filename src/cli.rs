@@ -21,6 +21,10 @@ usage:
                    [--mask mask.png] [--scene scene.json]
   shadowlab bench [--lesson ID] [--frames N] [--size WxH]
                                                  median frame times, one line per case
+  shadowlab compare [--light X,Y,Z] [--plane-normal X,Y,Z] [--res N] [--camera X,Y,Z]
+                    [--size WxH] [--set key=value]... [--frames N]
+                                                 each technique's time and error against the
+                                                 ray tracer, one line each (keys: shadowlab lessons, overview)
 ";
 
 /// A usage error: exit code 2.
@@ -45,6 +49,7 @@ pub enum Command {
     Lessons,
     Render(RenderArgs),
     Bench { lesson: Option<String>, frames: usize, size: (u32, u32) },
+    Compare { settings: Vec<(String, String)>, frames: usize, size: (u32, u32) },
     Help,
 }
 
@@ -115,31 +120,26 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
             done(&flags)?;
             Command::App { lesson, lang }
         }
+        "compare" => {
+            let frames = take_frames(&mut flags)?;
+            let size = take(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((640, 360));
+            let settings = take_settings(&mut flags)?;
+            done(&flags)?;
+            Command::Compare { settings, frames, size }
+        }
         "render" => {
             let lesson = check_lesson(&take(&mut flags, "--lesson").ok_or_else(|| usage("render needs --lesson ID"))?)?;
             let out = PathBuf::from(take(&mut flags, "--out").ok_or_else(|| usage("render needs --out img.png"))?);
             let mask = take(&mut flags, "--mask").map(PathBuf::from);
             let scene = take(&mut flags, "--scene").map(PathBuf::from);
             let size = take(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
-            let mut settings = Vec::new();
-            for (flag, key) in [("--light", "light"), ("--plane-normal", "normal"), ("--res", "res"), ("--camera", "camera")] {
-                if let Some(v) = take(&mut flags, flag) {
-                    settings.push((key.to_string(), v));
-                }
-            }
-            while let Some(kv) = take(&mut flags, "--set") {
-                let (k, v) = kv.split_once('=').ok_or_else(|| usage(format!("--set: expected key=value, got `{kv}`")))?;
-                settings.push((k.trim().to_string(), v.trim().to_string()));
-            }
+            let settings = take_settings(&mut flags)?;
             done(&flags)?;
             Command::Render(RenderArgs { lesson, out, mask, scene, size, settings })
         }
         "bench" => {
             let lesson = take(&mut flags, "--lesson").map(|l| check_lesson(&l)).transpose()?;
-            let frames = match take(&mut flags, "--frames") {
-                None => 30,
-                Some(f) => f.parse::<usize>().ok().filter(|n| *n > 0).ok_or_else(|| usage(format!("--frames: expected a positive number, got `{f}`")))?,
-            };
+            let frames = take_frames(&mut flags)?;
             let size = take(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
             done(&flags)?;
             Command::Bench { lesson, frames, size }
@@ -147,6 +147,58 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
         other => return Err(usage(format!("unknown command `{other}`; try `shadowlab --help`"))),
     };
     Ok(command)
+}
+
+fn take_flag(flags: &mut Vec<(String, String)>, name: &str) -> Option<String> {
+    let i = flags.iter().position(|(f, _)| f == name)?;
+    Some(flags.remove(i).1)
+}
+
+fn take_frames(flags: &mut Vec<(String, String)>) -> anyhow::Result<usize> {
+    match take_flag(flags, "--frames") {
+        None => Ok(30),
+        Some(f) => f.parse::<usize>().ok().filter(|n| *n > 0).ok_or_else(|| usage(format!("--frames: expected a positive number, got `{f}`"))),
+    }
+}
+
+/// The state flags (`--light`, `--plane-normal`, `--res`, `--camera`, `--set k=v`) as key=value pairs.
+fn take_settings(flags: &mut Vec<(String, String)>) -> anyhow::Result<Vec<(String, String)>> {
+    let mut settings = Vec::new();
+    for (flag, key) in [("--light", "light"), ("--plane-normal", "normal"), ("--res", "res"), ("--camera", "camera")] {
+        if let Some(v) = take_flag(flags, flag) {
+            settings.push((key.to_string(), v));
+        }
+    }
+    while let Some(kv) = take_flag(flags, "--set") {
+        let (k, v) = kv.split_once('=').ok_or_else(|| usage(format!("--set: expected key=value, got `{kv}`")))?;
+        settings.push((k.trim().to_string(), v.trim().to_string()));
+    }
+    Ok(settings)
+}
+
+/// `shadowlab compare`: every technique on the overview's state, timed and measured
+/// against the ray tracer through `measure` (the tests' code path).
+pub fn compare(settings: &[(String, String)], frames: usize, (w, h): (u32, u32)) -> anyhow::Result<()> {
+    let gpu = headless_gpu()?;
+    let overview = state_from(&gpu, "overview", settings)?;
+    let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
+    println!("# adapter: {} ({:?}); size {w}x{h}; frame_ms = median of {frames} frames, render + GPU wait", gpu.adapter_info.name, gpu.adapter_info.backend);
+    for id in crate::lessons::overview::TECHNIQUES {
+        let state = crate::lessons::overview::technique_state(&overview, id, gpu.max_texture_size());
+        let m = crate::measure::measure(&gpu, state.clone(), w, h, None);
+        let mut stage = Stage::with_state(&gpu, state);
+        let frame_ms = time_frames(&gpu, &mut stage, &target, frames, false);
+        let pct = |n: usize| 100.0 * n as f64 / m.stats.covered.max(1) as f64;
+        println!(
+            "compare technique={id} res={} frame_ms={frame_ms:.2} error_pct={:.3} false_shadow_pct={:.3} missed_shadow_pct={:.3} covered={}",
+            stage.state.common.res,
+            pct(m.stats.covered - m.stats.agree),
+            pct(m.stats.false_shadow),
+            pct(m.stats.missed_shadow),
+            m.stats.covered
+        );
+    }
+    Ok(())
 }
 
 pub fn headless_gpu() -> anyhow::Result<Gpu> {
@@ -239,6 +291,7 @@ pub fn run(command: &Command) -> anyhow::Result<()> {
         Command::Lessons => lessons(),
         Command::Render(args) => render(args)?,
         Command::Bench { lesson, frames, size } => bench(lesson.as_deref(), *frames, *size)?,
+        Command::Compare { settings, frames, size } => compare(settings, *frames, *size)?,
         Command::App { .. } => bail!("the app is started by main"),
     }
     Ok(())

@@ -25,6 +25,11 @@ pub trait Lesson {
         Vec::new()
     }
 
+    /// Text to paint over the image at (x, y) fractions of its size (tile captions).
+    fn labels(&self, _lang: Lang) -> Vec<([f32; 2], String)> {
+        Vec::new()
+    }
+
     /// Work in progress (0..1) that needs more frames, e.g. a progressive bake.
     fn progress(&self) -> Option<f32> {
         None
@@ -101,7 +106,7 @@ pub fn default_receiver(state: &State) -> ReceiverDesc {
 }
 
 /// The course, in teaching order.
-pub static LESSONS: &[&LessonDesc] = &[&crate::lessons::vertex_shadows::DESC, &crate::lessons::projected_shadows::DESC, &crate::lessons::shadow_volumes::DESC, &crate::lessons::shadow_maps::DESC, &crate::lessons::light_maps::DESC];
+pub static LESSONS: &[&LessonDesc] = &[&crate::lessons::vertex_shadows::DESC, &crate::lessons::projected_shadows::DESC, &crate::lessons::shadow_volumes::DESC, &crate::lessons::shadow_maps::DESC, &crate::lessons::light_maps::DESC, &crate::lessons::overview::DESC];
 
 pub fn find(id: &str) -> Option<&'static LessonDesc> {
     LESSONS.iter().copied().find(|l| l.id == id)

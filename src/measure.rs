@@ -5,6 +5,7 @@
 use crate::gpu::{read_texture_rgba8, Gpu, Target};
 use crate::lesson::State;
 use crate::reference::{MaskStats, Truth, TruthMesh, Verdict};
+pub use crate::reference::heatmap;
 use crate::scene::Role;
 use crate::stage::Stage;
 
@@ -33,19 +34,4 @@ pub fn measure(gpu: &Gpu, state: State, width: u32, height: u32, only: Option<Ro
     let truth = Truth::compute(&TruthMesh::from_scene(stage.scene(gpu)), clip, light, width, height);
     let (stats, verdicts) = MaskStats::compare(&mask, &truth, only);
     Measurement { width, height, color, mask, truth, stats, verdicts }
-}
-
-/// The verdicts as an image: agree = the mask's grey, false shadow = red, missed
-/// shadow = blue, background = black.
-pub fn heatmap(m: &Measurement) -> Vec<u8> {
-    m.verdicts
-        .iter()
-        .zip(m.mask.chunks_exact(4))
-        .flat_map(|(v, px)| match v {
-            Verdict::Uncovered => [0, 0, 0, 255],
-            Verdict::Agree => [px[0] / 2 + 40, px[0] / 2 + 40, px[0] / 2 + 40, 255],
-            Verdict::FalseShadow => [255, 40, 40, 255],
-            Verdict::MissedShadow => [40, 120, 255, 255],
-        })
-        .collect()
 }

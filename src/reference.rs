@@ -56,43 +56,85 @@ impl Truth {
     /// Ray-trace a `width × height` image. Pixel (i, j) has its centre at NDC
     /// x = (i + 0.5)/W·2 − 1, y = 1 − (j + 0.5)/H·2, exactly as the rasteriser samples.
     pub fn compute(meshes: &[TruthMesh], clip_from_world: Mat4, light: Vec3, width: u32, height: u32) -> Truth {
+        let mut tracer = Tracer::new(meshes, clip_from_world, light, width, height);
+        tracer.rows(height);
+        tracer.finish()
+    }
+}
+
+/// The same ray tracing a few rows at a time (the overview's reference image, on
+/// the web, without threads). `Truth::compute` is this run to the end, so the
+/// two give identical pixels.
+pub struct Tracer {
+    bvh: Bvh,
+    owner: Vec<u16>,
+    roles: Vec<Role>,
+    world_from_clip: Mat4,
+    light: Vec3,
+    width: u32,
+    height: u32,
+    pixels: Vec<PixelTruth>,
+}
+
+impl Tracer {
+    pub fn new(meshes: &[TruthMesh], clip_from_world: Mat4, light: Vec3, width: u32, height: u32) -> Self {
         let mut triangles = Vec::new();
         let mut owner = Vec::new();
         for (k, mesh) in meshes.iter().enumerate() {
             triangles.extend_from_slice(&mesh.triangles);
             owner.extend(std::iter::repeat_n(k as u16, mesh.triangles.len()));
         }
-        let bvh = Bvh::new(triangles);
-        let world_from_clip = clip_from_world.inverse();
+        Self {
+            bvh: Bvh::new(triangles),
+            owner,
+            roles: meshes.iter().map(|m| m.role).collect(),
+            world_from_clip: clip_from_world.inverse(),
+            light,
+            width,
+            height,
+            pixels: Vec::with_capacity((width * height) as usize),
+        }
+    }
+
+    pub fn done(&self) -> bool {
+        self.pixels.len() >= (self.width * self.height) as usize
+    }
+
+    pub fn progress(&self) -> f32 {
+        self.pixels.len() as f32 / (self.width * self.height).max(1) as f32
+    }
+
+    /// Trace up to `count` more rows.
+    pub fn rows(&mut self, count: u32) {
+        let (width, height, light) = (self.width, self.height, self.light);
         let unproject = |x: f32, y: f32, z: f32| {
-            let p = world_from_clip * Vec4::new(x, y, z, 1.0);
+            let p = self.world_from_clip * Vec4::new(x, y, z, 1.0);
             p.truncate() / p.w
         };
-        let mut pixels = Vec::with_capacity((width * height) as usize);
-        for j in 0..height {
+        let first = self.pixels.len() as u32 / width.max(1);
+        for j in first..(first + count).min(height) {
             for i in 0..width {
                 let x = (i as f32 + 0.5) / width as f32 * 2.0 - 1.0;
                 let y = 1.0 - (j as f32 + 0.5) / height as f32 * 2.0;
                 let (near, far) = (unproject(x, y, 0.0), unproject(x, y, 1.0));
                 let dir = far - near;
-                let pixel = match bvh.closest_hit(near, dir, 0.0, 1.0) {
+                let pixel = match self.bvh.closest_hit(near, dir, 0.0, 1.0) {
                     None => PixelTruth { mesh: None, role: None, lit: false },
                     Some(hit) => {
-                        let tri = bvh.triangles()[hit.triangle];
+                        let tri = self.bvh.triangles()[hit.triangle];
                         let point = near + dir * hit.t;
                         let normal = (tri[1] - tri[0]).cross(tri[2] - tri[0]).normalize();
-                        let mesh = owner[hit.triangle];
-                        PixelTruth {
-                            mesh: Some(mesh),
-                            role: Some(meshes[mesh as usize].role),
-                            lit: light_visible(&bvh, point, normal, near, light),
-                        }
+                        let mesh = self.owner[hit.triangle];
+                        PixelTruth { mesh: Some(mesh), role: Some(self.roles[mesh as usize]), lit: light_visible(&self.bvh, point, normal, near, light) }
                     }
                 };
-                pixels.push(pixel);
+                self.pixels.push(pixel);
             }
         }
-        Truth { width, height, pixels }
+    }
+
+    pub fn finish(self) -> Truth {
+        Truth { width: self.width, height: self.height, pixels: self.pixels }
     }
 }
 
@@ -169,6 +211,24 @@ impl MaskStats {
         (stats, verdicts)
     }
 }
+
+/// The verdicts as an image: agree = the mask's grey, false shadow = red, missed
+/// shadow = blue, background = black.
+pub fn heatmap(verdicts: &[Verdict], mask_rgba: &[u8]) -> Vec<u8> {
+    verdicts
+        .iter()
+        .zip(mask_rgba.chunks_exact(4))
+        .flat_map(|(v, px)| match v {
+            Verdict::Uncovered => [0, 0, 0, 255],
+            Verdict::Agree => [px[0] / 2 + 40, px[0] / 2 + 40, px[0] / 2 + 40, 255],
+            Verdict::FalseShadow => HEAT_FALSE_SHADOW,
+            Verdict::MissedShadow => HEAT_MISSED_SHADOW,
+        })
+        .collect()
+}
+
+pub const HEAT_FALSE_SHADOW: [u8; 4] = [255, 40, 40, 255];
+pub const HEAT_MISSED_SHADOW: [u8; 4] = [40, 120, 255, 255];
 
 #[cfg(test)]
 mod tests {

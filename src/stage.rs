@@ -53,6 +53,10 @@ impl Stage {
         self.lesson.status(lang)
     }
 
+    pub fn labels(&self, lang: Lang) -> Vec<([f32; 2], String)> {
+        self.lesson.labels(lang)
+    }
+
     pub fn progress(&self) -> Option<f32> {
         self.lesson.progress()
     }

@@ -53,8 +53,9 @@ impl Target {
             })
         };
         use wgpu::TextureUsages as U;
-        let color = make("target colour", COLOR_FORMAT, U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC);
-        let mask = make("target mask", MASK_FORMAT, U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC);
+        // COPY_DST: the overview composes its tiles into one target by copies.
+        let color = make("target colour", COLOR_FORMAT, U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC | U::COPY_DST);
+        let mask = make("target mask", MASK_FORMAT, U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC | U::COPY_DST);
         let depth = make("target depth", DEPTH_FORMAT, U::RENDER_ATTACHMENT);
         Ok(Self {
             width,

@@ -1,6 +1,7 @@
 //! One module per lesson; each exports its registry row as `DESC`.
 
 pub mod light_maps;
+pub mod overview;
 pub mod projected_shadows;
 pub mod shadow_maps;
 pub mod shadow_volumes;

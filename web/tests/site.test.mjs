@@ -82,7 +82,9 @@ for (const backend of ['webgpu', 'webgl2']) {
 
   // The viewport alone (controls hidden) against the native render of the same
   // state: the same picture, and the shadowed receiver darker than the lit one.
-  for (const id of lessons) {
+  // (Not the overview: egui paints captions over its tiles and its reference fills
+  // in over many frames; its figures are tested natively in tests/overview.rs.)
+  for (const id of lessons.filter((id) => id !== 'overview')) {
     test(`${backend}: ${id} canvas matches the native render`, async () => {
       const { page, problems } = await open(backend, `/en/${id}.html?controls=0&inset=0&light=2.5,7,3`, { width: 1000, height: 900 });
       await firstFrame(page);

@@ -1,0 +1,106 @@
+//! The overview: its figures are the lessons' own (one code path), its heatmap
+//! marks exactly the disagreeing pixels, and `shadowlab compare` prints parseable,
+//! plausible figures.
+
+mod common;
+
+use common::{gpu, state};
+use shadowlab::gpu::{read_texture_rgba8, Target};
+use shadowlab::lessons::overview::{technique_state, TECHNIQUES};
+use shadowlab::measure::measure;
+use shadowlab::reference::{Verdict, HEAT_FALSE_SHADOW, HEAT_MISSED_SHADOW};
+use shadowlab::Stage;
+use std::collections::HashMap;
+use std::process::Command;
+
+const TILE: (u32, u32) = (320, 180);
+
+/// Render the overview at 3×2 tiles and read the composed image back.
+fn overview(pairs: &[(&str, &str)]) -> (Vec<u8>, shadowlab::State) {
+    let gpu = gpu();
+    let s = state(&gpu, "overview", pairs);
+    let target = Target::new(&gpu, TILE.0 * 3, TILE.1 * 2).unwrap();
+    let mut stage = Stage::with_state(&gpu, s.clone());
+    stage.render(&gpu, &target);
+    assert!(stage.progress().is_none(), "headless, the overview finishes in one frame");
+    let status = stage.status(shadowlab::i18n::Lang::En).join("\n");
+    assert!(!status.contains('…'), "every technique measured:\n{status}");
+    (read_texture_rgba8(&gpu, &target.color), s)
+}
+
+fn tile_pixels(image: &[u8], k: u32) -> Vec<[u8; 4]> {
+    let (w, h) = TILE;
+    let (x0, y0) = ((k % 3) * w, (k / 3) * h);
+    let mut out = Vec::new();
+    for y in y0..y0 + h {
+        for x in x0..x0 + w {
+            let i = ((y * w * 3 + x) * 4) as usize;
+            out.push([image[i], image[i + 1], image[i + 2], image[i + 3]]);
+        }
+    }
+    out
+}
+
+/// With the heatmap on, each tile is red exactly where its mask is a false shadow
+/// and blue exactly where it is a missed one, by the lesson's own `measure`.
+#[test]
+fn heatmap_marks_exactly_the_disagreeing_pixels() {
+    let gpu = gpu();
+    let pairs = [("heatmap", "1"), ("light", "-3,6,2")];
+    let (image, s) = overview(&pairs);
+    image::save_buffer(common::out_dir().join("overview-heatmap.png"), &image, TILE.0 * 3, TILE.1 * 2, image::ColorType::Rgba8).unwrap();
+    for (k, id) in TECHNIQUES.iter().enumerate() {
+        let m = measure(&gpu, technique_state(&s, id, gpu.max_texture_size()), TILE.0, TILE.1, None);
+        let tile = tile_pixels(&image, k as u32);
+        for (i, v) in m.verdicts.iter().enumerate() {
+            let red = tile[i] == HEAT_FALSE_SHADOW;
+            let blue = tile[i] == HEAT_MISSED_SHADOW;
+            assert_eq!(red, *v == Verdict::FalseShadow, "{id} pixel {i}");
+            assert_eq!(blue, *v == Verdict::MissedShadow, "{id} pixel {i}");
+        }
+        eprintln!("{id}: {} false, {} missed", m.stats.false_shadow, m.stats.missed_shadow);
+    }
+}
+
+/// Parse `compare key=value ...` lines.
+fn compare(args: &[&str]) -> HashMap<String, HashMap<String, String>> {
+    let out = Command::new(env!("CARGO_BIN_EXE_shadowlab")).arg("compare").args(args).env("XDG_RUNTIME_DIR", std::env::temp_dir()).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with("compare "))
+        .map(|l| {
+            let kv: HashMap<String, String> = l.split_whitespace().skip(1).filter_map(|p| p.split_once('=')).map(|(k, v)| (k.into(), v.into())).collect();
+            (kv["technique"].clone(), kv)
+        })
+        .collect()
+}
+
+fn num(row: &HashMap<String, String>, key: &str) -> f64 {
+    row[key].parse().unwrap_or_else(|_| panic!("{key}={} is not a number", row[key]))
+}
+
+/// The figures `compare` prints are the per-lesson `measure` figures of the same
+/// states: one code path. And they are plausible: z-fail shadow volumes have the
+/// lowest error of the real-time techniques; shadow maps' error falls with size.
+#[test]
+fn compare_is_parseable_plausible_and_the_lessons_own() {
+    let gpu = gpu();
+    let rows = compare(&["--frames", "3", "--size", "320x180"]);
+    assert_eq!(rows.len(), 5);
+    let s = state(&gpu, "overview", &[]);
+    for id in TECHNIQUES {
+        let row = &rows[id];
+        let m = measure(&gpu, technique_state(&s, id, gpu.max_texture_size()), 320, 180, None);
+        let pct = 100.0 * (m.stats.covered - m.stats.agree) as f64 / m.stats.covered as f64;
+        assert!((num(row, "error_pct") - pct).abs() < 0.0005, "{id}: compare says {}, measure says {pct:.3}", row["error_pct"]);
+        assert_eq!(num(row, "covered") as usize, m.stats.covered);
+        assert!(num(row, "frame_ms") > 0.0);
+    }
+    let realtime = ["vertex-shadows", "projected-shadows", "shadow-volumes", "shadow-maps"];
+    let best = realtime.iter().min_by(|a, b| num(&rows[**a], "error_pct").total_cmp(&num(&rows[**b], "error_pct"))).unwrap();
+    assert_eq!(*best, "shadow-volumes", "{rows:?}");
+    let maps: Vec<f64> = ["64", "256", "2048"].iter().map(|r| num(&compare(&["--frames", "1", "--size", "320x180", "--res", r])["shadow-maps"], "error_pct")).collect();
+    assert!(maps[0] > maps[1] && maps[1] > maps[2], "shadow maps' error should fall with size: {maps:?}");
+}
