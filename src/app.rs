@@ -324,7 +324,7 @@ impl eframe::App for App {
             Mode::Desktop => {
                 egui::Panel::top("top").show(ui, |ui| self.top_bar_ui(ui));
                 egui::Panel::left("controls").default_size(310.0).resizable(true).show(ui, |ui| self.controls_panel_ui(ui));
-                egui::Panel::right("text").default_size(440.0).resizable(true).show(ui, |ui| {
+                egui::Panel::right("text").default_size(440.0).max_size(560.0).resizable(true).show(ui, |ui| {
                     egui::ScrollArea::vertical().show(ui, |ui| markdown_ui(ui, self.stage.desc().text(self.lang)));
                 });
             }

@@ -71,7 +71,10 @@ for (const backend of ['webgpu', 'webgl2']) {
         assert.equal(await attr(page, 'data-backend'), backend);
         const status = await page.textContent('#lesson-canvas-status');
         assert.match(status, backend === 'webgpu' ? /WebGPU/ : /WebGL2/);
-        assert.ok(await page.$('article math'), 'formulas are MathML');
+        // Formulas are typeset (MathML, at build time): no raw TeX is left on the page.
+        const text = await page.textContent('article');
+        assert.doesNotMatch(text, /\$|\\(frac|cdot|vec|mathbf)/, 'raw TeX on the page');
+        if (id !== 'overview') assert.ok(await page.$('article math'), 'formulas are MathML');
         assert.equal(await page.getAttribute('a.lang', 'href'), `../${lang === 'en' ? 'ru' : 'en'}/${id}.html`);
         await page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-${lang}-${id}.png`) });
         await page.close();

@@ -116,13 +116,19 @@ type TruthKey = (Vec3, Vec3, crate::camera::OrbitCamera, u32, u32);
 pub struct Overview {
     tiles: Vec<Tile>,
     tile_size: (u32, u32),
+    view_height: u32,
     tracer: Option<(TruthKey, Tracer)>,
     truth: Option<(TruthKey, Truth)>,
 }
 
 impl Overview {
     pub fn new(_gpu: &Gpu) -> Self {
-        Self { tiles: Vec::new(), tile_size: (0, 0), tracer: None, truth: None }
+        Self { tiles: Vec::new(), tile_size: (0, 0), view_height: 0, tracer: None, truth: None }
+    }
+
+    /// A tile row's height as a fraction of the view's.
+    fn row_fraction(&self) -> f32 {
+        self.tile_size.1 as f32 / self.view_height.max(1) as f32
     }
 
     /// The measured figures of technique `id`: (stats, CPU ms), once known.
@@ -200,8 +206,11 @@ fn reference_image(truth: &Truth) -> Vec<u8> {
 impl Lesson for Overview {
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
         let s = frame.state;
-        let size = ((target.width / 3).max(1), (target.height / 2).max(1));
+        // Three by two tiles, none taller than 4:3 (a narrow view would stretch them).
+        let tile_w = (target.width / 3).max(1);
+        let size = (tile_w, (target.height / 2).min(tile_w * 3 / 4).max(1));
         self.ensure_tiles(gpu, size, s);
+        self.view_height = target.height;
         self.advance_truth(frame);
         let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("overview") });
         // Clear the whole view (tiles may not fill it to the last pixel).
@@ -306,10 +315,10 @@ impl Lesson for Overview {
             .map(|(k, tile)| {
                 let title = find(tile.id).map_or(tile.id, |d| d.title.get(lang));
                 let figure = tile.stats.as_ref().map(|(s, _)| format!(" · {:.2}%", 100.0 * (1.0 - s.agreement()))).unwrap_or_default();
-                ([(k % 3) as f32 / 3.0, (k / 3) as f32 / 2.0], format!("{title}{figure}"))
+                ([(k % 3) as f32 / 3.0, (k / 3) as f32 * self.row_fraction()], format!("{title}{figure}"))
             })
             .collect();
-        labels.push(([2.0 / 3.0, 0.5], tr("Ray-traced reference", "Эталон: трассировка лучей").get(lang).to_string()));
+        labels.push(([2.0 / 3.0, self.row_fraction()], tr("Ray-traced reference", "Эталон: трассировка лучей").get(lang).to_string()));
         labels
     }
 }
