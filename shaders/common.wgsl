@@ -6,6 +6,25 @@ struct SceneVertex {
     @location(2) albedo: vec3<f32>,
 };
 
+// What a scene pass hands from vertex to fragment: world position, shading normal,
+// albedo. The position is invariant: lessons that redraw the scene (depth test
+// "equal", stencil marks) rely on the very same depths in every pass.
+struct SceneVaryings {
+    @builtin(position) @invariant clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) albedo: vec3<f32>,
+};
+
+fn scene_varyings(v: SceneVertex, clip_from_world: mat4x4<f32>) -> SceneVaryings {
+    var out: SceneVaryings;
+    out.clip = clip_from_world * vec4<f32>(v.position, 1.0);
+    out.world = v.position;
+    out.normal = v.normal;
+    out.albedo = v.albedo;
+    return out;
+}
+
 // Every scene pipeline writes the image and the mask (R = light visibility, A = covered).
 struct SceneOut {
     @location(0) color: vec4<f32>,

@@ -18,21 +18,9 @@ struct Uniforms {
 @group(0) @binding(1) var light_map: texture_2d<f32>;
 @group(0) @binding(2) var map_sampler: sampler;
 
-struct Varyings {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) world: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) albedo: vec3<f32>,
-};
-
 @vertex
-fn vs_main(v: SceneVertex) -> Varyings {
-    var out: Varyings;
-    out.clip = u.clip_from_world * vec4<f32>(v.position, 1.0);
-    out.world = v.position;
-    out.normal = v.normal;
-    out.albedo = v.albedo;
-    return out;
+fn vs_main(v: SceneVertex) -> SceneVaryings {
+    return scene_varyings(v, u.clip_from_world);
 }
 
 // The receiver's base texture: a faint checker, so the light map's texels can be
@@ -43,7 +31,7 @@ fn base_texture(uv: vec2<f32>) -> f32 {
 }
 
 @fragment
-fn fs_receiver(in: Varyings) -> SceneOut {
+fn fs_receiver(in: SceneVaryings) -> SceneOut {
     let p = in.world - u.plane_point.xyz;
     let size = u.tangent_u.w;
     let uv = vec2<f32>(dot(p, u.tangent_u.xyz) / size + 0.5, dot(p, u.tangent_v.xyz) / size + 0.5);
@@ -59,7 +47,7 @@ fn light_term(light: vec4<f32>, position: vec3<f32>, normal: vec3<f32>) -> f32 {
 
 // The occluders are not light-mapped here: lit directly, without shadows.
 @fragment
-fn fs_occluder(in: Varyings) -> SceneOut {
+fn fs_occluder(in: SceneVaryings) -> SceneOut {
     let eye = u.eye_position.xyz;
     let n = toward_viewer(normalize(in.normal), in.world, eye);
     let face = face_normal(in.world, eye);

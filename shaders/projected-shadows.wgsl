@@ -16,29 +16,15 @@ struct Uniforms {
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
 
-struct Varyings {
-    // Invariant: the stencil-setup pass redraws the scene and must hit exactly the
-    // depths of the first pass.
-    @builtin(position) @invariant clip: vec4<f32>,
-    @location(0) world: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) albedo: vec3<f32>,
-};
-
 // ---- Pass 1: the scene, lit, without shadows ----------------------------------------
 
 @vertex
-fn vs_scene(v: SceneVertex) -> Varyings {
-    var out: Varyings;
-    out.clip = u.clip_from_world * vec4<f32>(v.position, 1.0);
-    out.world = v.position;
-    out.normal = v.normal;
-    out.albedo = v.albedo;
-    return out;
+fn vs_scene(v: SceneVertex) -> SceneVaryings {
+    return scene_varyings(v, u.clip_from_world);
 }
 
 @fragment
-fn fs_scene(in: Varyings) -> SceneOut {
+fn fs_scene(in: SceneVaryings) -> SceneOut {
     let eye = u.eye_position.xyz;
     let to_light = normalize(u.light_position.xyz - in.world);
     // Visible unless the surface faces away; the cast shadows come in pass 2.

@@ -60,21 +60,9 @@ fn fs_depth_preview(in: DepthPreview) -> @location(0) vec4<f32> {
 
 // ---- Step 2: the camera pass --------------------------------------------------------
 
-struct Varyings {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) world: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) albedo: vec3<f32>,
-};
-
 @vertex
-fn vs_main(v: SceneVertex) -> Varyings {
-    var out: Varyings;
-    out.clip = u.clip_from_world * vec4<f32>(v.position, 1.0);
-    out.world = v.position;
-    out.normal = v.normal;
-    out.albedo = v.albedo;
-    return out;
+fn vs_main(v: SceneVertex) -> SceneVaryings {
+    return scene_varyings(v, u.clip_from_world);
 }
 
 // Percentage-closer filtering (Reeves, Salesin & Cook 1987, "Rendering antialiased
@@ -125,7 +113,7 @@ fn visibility(world: vec3<f32>, face: vec3<f32>) -> f32 {
 }
 
 @fragment
-fn fs_main(in: Varyings) -> SceneOut {
+fn fs_main(in: SceneVaryings) -> SceneOut {
     let eye = u.eye_position.xyz;
     let face = face_normal(in.world, eye);
     let vis = visibility(in.world, face);

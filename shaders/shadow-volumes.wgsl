@@ -13,33 +13,20 @@ struct Uniforms {
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
 
-struct Varyings {
-    // Invariant: step 3 redraws the scene with depth test "equal" against step 1.
-    @builtin(position) @invariant clip: vec4<f32>,
-    @location(0) world: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) albedo: vec3<f32>,
-};
-
 @vertex
-fn vs_scene(v: SceneVertex) -> Varyings {
-    var out: Varyings;
-    out.clip = u.clip_from_world * vec4<f32>(v.position, 1.0);
-    out.world = v.position;
-    out.normal = v.normal;
-    out.albedo = v.albedo;
-    return out;
+fn vs_scene(v: SceneVertex) -> SceneVaryings {
+    return scene_varyings(v, u.clip_from_world);
 }
 
 // Step 1: ambient only (what a shadowed pixel keeps); the mask says "shadow".
 @fragment
-fn fs_ambient(in: Varyings) -> SceneOut {
+fn fs_ambient(in: SceneVaryings) -> SceneOut {
     return scene_out(in.albedo * AMBIENT, 0.0);
 }
 
 // Step 3, where the stencil count is zero: the full lighting model.
 @fragment
-fn fs_lit(in: Varyings) -> SceneOut {
+fn fs_lit(in: SceneVaryings) -> SceneOut {
     let eye = u.eye_position.xyz;
     let to_light = normalize(u.light_position.xyz - in.world);
     let vis = select(0.0, 1.0, dot(face_normal(in.world, eye), to_light) > 0.0);

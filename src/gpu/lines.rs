@@ -1,4 +1,4 @@
-use super::{color_target, uniform_entry, Gpu, DEPTH_FORMAT};
+use super::{color_target, scene_depth, uniform_entry, Gpu, PipelineSpec};
 use glam::{Mat4, Vec3};
 
 /// A coloured line-list vertex (wireframes: light frusta, tessellation grids).
@@ -36,31 +36,19 @@ impl LineRenderer {
             entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }],
         });
         let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("lines"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
-        let pipeline = gpu.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("lines"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<LineVertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-                })],
-            },
+        let pipeline = gpu.pipeline(PipelineSpec {
+            label: "lines",
+            layout: &pipeline_layout,
+            module: &module,
+            vertex: "vs_main",
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<LineVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+            })],
+            fragment: Some(("fs_main", &color_target(None))),
+            depth: scene_depth(false, wgpu::CompareFunction::LessEqual),
             primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &color_target(None) }),
-            multiview_mask: None,
-            cache: None,
         });
         Self { pipeline, uniforms, bind_group, vertices: None, count: 0 }
     }

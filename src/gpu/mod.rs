@@ -67,6 +67,21 @@ impl Gpu {
         self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(name), source: wgpu::ShaderSource::Wgsl(source.into()) })
     }
 
+    /// A render pipeline from the parts that differ between the lessons' passes.
+    pub fn pipeline(&self, spec: PipelineSpec<'_>) -> wgpu::RenderPipeline {
+        self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(spec.label),
+            layout: Some(spec.layout),
+            vertex: wgpu::VertexState { module: spec.module, entry_point: Some(spec.vertex), compilation_options: Default::default(), buffers: spec.buffers },
+            primitive: spec.primitive,
+            depth_stencil: Some(spec.depth),
+            multisample: Default::default(),
+            fragment: spec.fragment.map(|(entry, targets)| wgpu::FragmentState { module: spec.module, entry_point: Some(entry), compilation_options: Default::default(), targets }),
+            multiview_mask: None,
+            cache: None,
+        })
+    }
+
     pub fn uniform_buffer(&self, label: &str, size: usize) -> wgpu::Buffer {
         self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some(label),
@@ -75,6 +90,20 @@ impl Gpu {
             mapped_at_creation: false,
         })
     }
+}
+
+/// What differs between the lessons' render pipelines; the rest (one module for both
+/// stages, no multisampling, no multiview, no cache) is the same everywhere.
+pub struct PipelineSpec<'a> {
+    pub label: &'a str,
+    pub layout: &'a wgpu::PipelineLayout,
+    pub module: &'a wgpu::ShaderModule,
+    pub vertex: &'a str,
+    pub buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
+    /// Entry point and colour targets; `None` for a depth-only pass.
+    pub fragment: Option<(&'a str, &'a [Option<wgpu::ColorTargetState>])>,
+    pub depth: wgpu::DepthStencilState,
+    pub primitive: wgpu::PrimitiveState,
 }
 
 /// The two colour targets every scene pipeline writes: the image and the mask, with

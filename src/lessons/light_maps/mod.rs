@@ -10,7 +10,7 @@
 
 pub mod bake;
 
-use crate::gpu::{scene_depth, scene_targets, uniform_entry, Gpu, SceneVertex, Target};
+use crate::gpu::{scene_depth, PipelineSpec, scene_targets, uniform_entry, Gpu, SceneVertex, Target};
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Action, Frame, Lesson, LessonDesc, State};
 use crate::lessons::projected_shadows::light_samples;
@@ -139,17 +139,7 @@ impl LightMaps {
         let samplers = [sampler(wgpu::FilterMode::Linear), sampler(wgpu::FilterMode::Nearest)];
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("light-maps"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
         let pipeline = |entry: &str| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(entry),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[Some(SceneVertex::LAYOUT)] },
-                primitive: Default::default(),
-                depth_stencil: Some(scene_depth(true, wgpu::CompareFunction::Less)),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some(entry), compilation_options: Default::default(), targets: &scene_targets() }),
-                multiview_mask: None,
-                cache: None,
-            })
+            gpu.pipeline(PipelineSpec { label: entry, layout: &pipeline_layout, module: &module, vertex: "vs_main", buffers: &[Some(SceneVertex::LAYOUT)], fragment: Some((entry, &scene_targets())), depth: scene_depth(true, wgpu::CompareFunction::Less), primitive: Default::default() })
         };
         Self {
             receiver_pipeline: pipeline("fs_receiver"),

@@ -12,7 +12,7 @@
 //! 2. for each light sample, project every occluder triangle onto the plane
 //!    (`crate::projection`), and draw it dark where the stencil test allows.
 
-use crate::gpu::{color_target, mask_target, scene_depth, scene_targets, uniform_entry, Gpu, SceneVertex, Target};
+use crate::gpu::{PipelineSpec, color_target, mask_target, scene_depth, scene_targets, uniform_entry, Gpu, SceneVertex, Target};
 use crate::i18n::{tr, Lang, Tr};
 use crate::lesson::{Frame, Lesson, LessonDesc, State};
 use crate::params::{Kind, ResKnob, Spec, Value};
@@ -188,17 +188,7 @@ impl ProjectedShadows {
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("projected"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
 
         let scene_pipeline_with = |label, depth: wgpu::DepthStencilState, targets: &[Option<wgpu::ColorTargetState>]| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_scene"), compilation_options: Default::default(), buffers: &[Some(SceneVertex::LAYOUT)] },
-                primitive: Default::default(),
-                depth_stencil: Some(depth),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_scene"), compilation_options: Default::default(), targets }),
-                multiview_mask: None,
-                cache: None,
-            })
+            gpu.pipeline(PipelineSpec { label, layout: &pipeline_layout, module: &module, vertex: "vs_scene", buffers: &[Some(SceneVertex::LAYOUT)], fragment: Some(("fs_scene", targets)), depth, primitive: Default::default() })
         };
         let mark = stencil(wgpu::CompareFunction::Always, wgpu::StencilOperation::Replace);
         let scene_pipeline = scene_pipeline_with("projected scene", wgpu::DepthStencilState { stencil: mark.clone(), ..scene_depth(true, wgpu::CompareFunction::Less) }, &scene_targets());
@@ -223,21 +213,15 @@ impl ProjectedShadows {
         let shadow = |clip: bool, once: bool, entry: &str, targets: &[Option<wgpu::ColorTargetState>]| {
             let mut depth = scene_depth(false, wgpu::CompareFunction::LessEqual);
             depth.stencil = shadow_stencil(clip, once);
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("projected shadow"),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_shadow"),
-                    compilation_options: Default::default(),
-                    buffers: &[Some(wgpu::VertexBufferLayout { array_stride: 12, step_mode: wgpu::VertexStepMode::Vertex, attributes: &wgpu::vertex_attr_array![0 => Float32x3] })],
-                },
+            gpu.pipeline(PipelineSpec {
+                label: "projected shadow",
+                layout: &pipeline_layout,
+                module: &module,
+                vertex: "vs_shadow",
+                buffers: &[Some(wgpu::VertexBufferLayout { array_stride: 12, step_mode: wgpu::VertexStepMode::Vertex, attributes: &wgpu::vertex_attr_array![0 => Float32x3] })],
+                fragment: Some((entry, targets)),
+                depth,
                 primitive: Default::default(),
-                depth_stencil: Some(depth),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some(entry), compilation_options: Default::default(), targets }),
-                multiview_mask: None,
-                cache: None,
             })
         };
         let variants = |entry: &str, targets: &[Option<wgpu::ColorTargetState>]| [false, true].map(|clip| [false, true].map(|once| shadow(clip, once, entry, targets)));

@@ -15,7 +15,7 @@ mod frustum;
 
 pub use frustum::{LightFrustum, MAX_FOV_DEGREES};
 
-use crate::gpu::{color_target, scene_depth, scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, SceneVertex, Target};
+use crate::gpu::{color_target, scene_depth, PipelineSpec, scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, SceneVertex, Target};
 use crate::i18n::{tr, Lang};
 use crate::lesson::{default_receiver, Frame, Lesson, LessonDesc};
 use crate::params::{Kind, ResKnob, Spec, Value};
@@ -149,68 +149,15 @@ impl ShadowMaps {
         let linear = compare_sampler("linear compare", wgpu::FilterMode::Linear);
 
         let pipeline_layout = |label, bgl: &wgpu::BindGroupLayout| device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some(label), bind_group_layouts: &[Some(bgl)], immediate_size: 0 });
-        let depth_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow depth"),
-            layout: Some(&pipeline_layout("shadow depth", &depth_layout)),
-            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_depth"), compilation_options: Default::default(), buffers: &[Some(SceneVertex::LAYOUT)] },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: SHADOW_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: None,
-            multiview_mask: None,
-            cache: None,
-        });
-        let depth_preview_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow depth + preview"),
-            layout: Some(&pipeline_layout("shadow depth", &depth_layout)),
-            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_depth_preview"), compilation_options: Default::default(), buffers: &[Some(SceneVertex::LAYOUT)] },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: SHADOW_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_depth_preview"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState { format: PREVIEW_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let depth_layout = pipeline_layout("shadow depth", &depth_layout);
+        let light_depth = wgpu::DepthStencilState { format: SHADOW_FORMAT, ..scene_depth(true, wgpu::CompareFunction::LessEqual) };
+        let depth_pass = |label, vertex, fragment| gpu.pipeline(PipelineSpec { label, layout: &depth_layout, module: &module, vertex, buffers: &[Some(SceneVertex::LAYOUT)], fragment, depth: light_depth.clone(), primitive: Default::default() });
+        let depth_pipeline = depth_pass("shadow depth", "vs_depth", None);
+        let preview_target = [Some(wgpu::ColorTargetState { format: PREVIEW_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })];
+        let depth_preview_pipeline = depth_pass("shadow depth + preview", "vs_depth_preview", Some(("fs_depth_preview", &preview_target)));
         let main_layout = pipeline_layout("shadow-maps", &layout);
-        let main_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow-maps camera"),
-            layout: Some(&main_layout),
-            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[Some(SceneVertex::LAYOUT)] },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(scene_depth(true, wgpu::CompareFunction::Less)),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &scene_targets() }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let inset_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow-maps inset"),
-            layout: Some(&pipeline_layout("shadow-maps inset", &inset_layout)),
-            vertex: wgpu::VertexState { module: &inset_module, entry_point: Some("vs_inset"), compilation_options: Default::default(), buffers: &[] },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(scene_depth(false, wgpu::CompareFunction::Always)),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState { module: &inset_module, entry_point: Some("fs_inset"), compilation_options: Default::default(), targets: &color_target(None) }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let main_pipeline = gpu.pipeline(PipelineSpec { label: "shadow-maps camera", layout: &main_layout, module: &module, vertex: "vs_main", buffers: &[Some(SceneVertex::LAYOUT)], fragment: Some(("fs_main", &scene_targets())), depth: scene_depth(true, wgpu::CompareFunction::Less), primitive: Default::default() });
+        let inset_pipeline = gpu.pipeline(PipelineSpec { label: "shadow-maps inset", layout: &pipeline_layout("shadow-maps inset", &inset_layout), module: &inset_module, vertex: "vs_inset", buffers: &[], fragment: Some(("fs_inset", &color_target(None))), depth: scene_depth(false, wgpu::CompareFunction::Always), primitive: Default::default() });
         Self { uniforms, layout, inset_layout, depth_bind_group, depth_preview_pipeline, nearest, linear, depth_pipeline, main_pipeline, inset_pipeline, lines: LineRenderer::new(gpu), map: None, frustum: None }
     }
 

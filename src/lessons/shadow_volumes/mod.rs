@@ -140,17 +140,8 @@ impl ShadowVolumes {
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("shadow-volumes"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
         let volume_layout = wgpu::VertexBufferLayout { array_stride: 16, step_mode: wgpu::VertexStepMode::Vertex, attributes: &wgpu::vertex_attr_array![0 => Float32x4] };
         let pipeline = |label: &str, vs: &str, fs: &str, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], depth: wgpu::DepthStencilState, targets: &[Option<wgpu::ColorTargetState>]| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState { module: &module, entry_point: Some(vs), compilation_options: Default::default(), buffers },
-                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
-                depth_stencil: Some(depth),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some(fs), compilation_options: Default::default(), targets }),
-                multiview_mask: None,
-                cache: None,
-            })
+            // No culling: the stencil counts both faces of the volumes.
+            gpu.pipeline(crate::gpu::PipelineSpec { label, layout: &pipeline_layout, module: &module, vertex: vs, buffers, fragment: Some((fs, targets)), depth, primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() } })
         };
         use wgpu::{CompareFunction as C, StencilOperation as S};
         let face = |compare, depth_fail_op, pass_op| wgpu::StencilFaceState { compare, fail_op: S::Keep, depth_fail_op, pass_op };

@@ -9,7 +9,7 @@
 //! sharpens. Two lights, each with its own switch: where one is blocked and the
 //! other not, the surface is half lit.
 
-use crate::gpu::{scene_depth, scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, SceneVertex, Target};
+use crate::gpu::{scene_depth, PipelineSpec, scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, SceneVertex, Target};
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Frame, Lesson, LessonDesc, State};
 use crate::params::{Kind, ResKnob, Spec, Value};
@@ -85,24 +85,18 @@ impl VertexShadows {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("vertex-shadows"), entries: &[uniform_entry(0)] });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("vertex-shadows"), layout: &layout, entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }] });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("vertex-shadows"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("vertex-shadows"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[
-                    Some(SceneVertex::LAYOUT),
-                    Some(wgpu::VertexBufferLayout { array_stride: 8, step_mode: wgpu::VertexStepMode::Vertex, attributes: &wgpu::vertex_attr_array![3 => Float32x2] }),
-                ],
-            },
+        let pipeline = gpu.pipeline(PipelineSpec {
+            label: "vertex-shadows",
+            layout: &pipeline_layout,
+            module: &module,
+            vertex: "vs_main",
+            buffers: &[
+                Some(SceneVertex::LAYOUT),
+                Some(wgpu::VertexBufferLayout { array_stride: 8, step_mode: wgpu::VertexStepMode::Vertex, attributes: &wgpu::vertex_attr_array![3 => Float32x2] }),
+            ],
+            fragment: Some(("fs_main", &scene_targets())),
+            depth: scene_depth(true, wgpu::CompareFunction::Less),
             primitive: Default::default(),
-            depth_stencil: Some(scene_depth(true, wgpu::CompareFunction::Less)),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &scene_targets() }),
-            multiview_mask: None,
-            cache: None,
         });
         Self { uniforms, bind_group, pipeline, lines: LineRenderer::new(gpu), visibility: None, key: None, wire_key: None, last_ms: 0.0, vertices: 0, triangles: 0 }
     }
