@@ -92,10 +92,6 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
         let v = rest.next().ok_or_else(|| usage(format!("{flag} needs a value")))?;
         flags.push((flag.clone(), v.clone()));
     }
-    let take = |flags: &mut Vec<(String, String)>, name: &str| -> Option<String> {
-        let i = flags.iter().position(|(f, _)| f == name)?;
-        Some(flags.remove(i).1)
-    };
     let check_lesson = |id: &str| -> anyhow::Result<String> {
         lesson::find(id).map(|d| d.id.to_string()).ok_or_else(|| usage(format!("unknown lesson `{id}`; lessons: {}", lesson::ids())))
     };
@@ -112,8 +108,8 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
             Command::Lessons
         }
         "app" => {
-            let lesson = take(&mut flags, "--lesson").map(|l| check_lesson(&l)).transpose()?;
-            let lang = match take(&mut flags, "--lang") {
+            let lesson = take_flag(&mut flags, "--lesson").map(|l| check_lesson(&l)).transpose()?;
+            let lang = match take_flag(&mut flags, "--lang") {
                 None => Lang::En,
                 Some(code) => Lang::from_code(&code).ok_or_else(|| usage(format!("--lang: expected en or ru, got `{code}`")))?,
             };
@@ -122,25 +118,25 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
         }
         "compare" => {
             let frames = take_frames(&mut flags)?;
-            let size = take(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((640, 360));
+            let size = take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((640, 360));
             let settings = take_settings(&mut flags)?;
             done(&flags)?;
             Command::Compare { settings, frames, size }
         }
         "render" => {
-            let lesson = check_lesson(&take(&mut flags, "--lesson").ok_or_else(|| usage("render needs --lesson ID"))?)?;
-            let out = PathBuf::from(take(&mut flags, "--out").ok_or_else(|| usage("render needs --out img.png"))?);
-            let mask = take(&mut flags, "--mask").map(PathBuf::from);
-            let scene = take(&mut flags, "--scene").map(PathBuf::from);
-            let size = take(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
+            let lesson = check_lesson(&take_flag(&mut flags, "--lesson").ok_or_else(|| usage("render needs --lesson ID"))?)?;
+            let out = PathBuf::from(take_flag(&mut flags, "--out").ok_or_else(|| usage("render needs --out img.png"))?);
+            let mask = take_flag(&mut flags, "--mask").map(PathBuf::from);
+            let scene = take_flag(&mut flags, "--scene").map(PathBuf::from);
+            let size = take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
             let settings = take_settings(&mut flags)?;
             done(&flags)?;
             Command::Render(RenderArgs { lesson, out, mask, scene, size, settings })
         }
         "bench" => {
-            let lesson = take(&mut flags, "--lesson").map(|l| check_lesson(&l)).transpose()?;
+            let lesson = take_flag(&mut flags, "--lesson").map(|l| check_lesson(&l)).transpose()?;
             let frames = take_frames(&mut flags)?;
-            let size = take(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
+            let size = take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
             done(&flags)?;
             Command::Bench { lesson, frames, size }
         }

@@ -264,7 +264,8 @@ mod tests {
 
     #[test]
     fn a_broken_formula_fails_the_build() {
-        assert!(markdown_to_html(r"$\frac{a}{$").is_err());
+        assert!(markdown_to_html(r"$\frac{a}$").is_err(), "a missing argument");
+        assert!(markdown_to_html(r"$\notacommand{x}$").is_err(), "an unknown command");
         assert!(markdown_to_html(r"$B = L + (A - L) \cdot t$").unwrap().contains("<math"));
     }
 }
