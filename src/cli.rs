@@ -249,7 +249,9 @@ pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize,
     let mut times = Vec::with_capacity(frames);
     for i in 0..frames + 3 {
         if moving {
-            stage.state.common.light = light + glam::Vec3::X * if i % 2 == 0 { 0.05 } else { -0.05 };
+            // Through `apply`, so what follows the light (a re-bake) follows it here too.
+            let moved = light + glam::Vec3::X * if i % 2 == 0 { 0.05 } else { -0.05 };
+            stage.state.apply("light", &crate::params::format_vec3(moved)).expect("a light 0.05 from a valid one is valid");
         }
         let start = Instant::now();
         stage.render(gpu, target);
@@ -258,7 +260,7 @@ pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize,
             times.push(start.elapsed().as_secs_f64() * 1e3); // first three frames warm caches and pipelines
         }
     }
-    stage.state.common.light = light;
+    stage.state.apply("light", &crate::params::format_vec3(light)).expect("the light we started from");
     crate::bench::median(&mut times)
 }
 

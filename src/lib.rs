@@ -8,6 +8,7 @@
 
 pub mod bench;
 pub mod camera;
+pub mod clip;
 pub mod gpu;
 pub mod i18n;
 pub mod lesson;

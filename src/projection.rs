@@ -93,27 +93,14 @@ pub fn project(formula: Formula, a: Vec3, l: Vec3, plane: &Plane) -> Option<Vec3
 /// (0, 3, 4 or 5 corners).
 pub fn clip_to_shadow_slab(tri: [Vec3; 3], plane: &Plane, light: Vec3, margin: f32) -> Vec<Vec3> {
     let top = plane.signed_distance(light) - margin;
-    let mut poly: Vec<Vec3> = tri.to_vec();
     // Keep s(p) ≥ margin (above the receiver), then s(p) ≤ top (below the light).
-    for (keep, level) in [(1.0f32, margin), (-1.0, -top)] {
-        let f = |p: Vec3| keep * plane.signed_distance(p) - level;
-        let mut out = Vec::with_capacity(poly.len() + 2);
-        for i in 0..poly.len() {
-            let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
-            let (fp, fq) = (f(p), f(q));
-            if fp >= 0.0 {
-                out.push(p);
-            }
-            if (fp >= 0.0) != (fq >= 0.0) {
-                out.push(p + (q - p) * (fp / (fp - fq)));
-            }
-        }
-        poly = out;
-        if poly.len() < 3 {
-            return Vec::new();
-        }
+    let above = crate::clip::clip_polygon(&tri, |p| plane.signed_distance(p) - margin);
+    let poly = crate::clip::clip_polygon(&above, |p| top - plane.signed_distance(p));
+    if poly.len() < 3 {
+        Vec::new()
+    } else {
+        poly
     }
-    poly
 }
 
 /// An independent ray–plane intersection for the tests: walk from L towards A
@@ -134,18 +121,7 @@ fn ray_plane(l: Vec3, a: Vec3, plane: &Plane) -> Option<Vec3> {
 mod tests {
     use super::*;
 
-    struct Rng(u64);
-    impl Rng {
-        fn f(&mut self) -> f32 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
-        }
-        fn v(&mut self, s: f32) -> Vec3 {
-            Vec3::new(self.f(), self.f(), self.f()) * s
-        }
-    }
+    use crate::clip::TestRng as Rng;
 
     fn close(a: Vec3, b: Vec3) -> bool {
         (a - b).length() <= 1e-3 * (1.0 + a.length())

@@ -193,22 +193,7 @@ fn build(tris: &[[Vec3; 3]], centroids: &[Vec3], order: &mut [u32], nodes: &mut 
 mod tests {
     use super::*;
 
-    /// A tiny deterministic generator (xorshift), so tests need no `rand`.
-    pub(crate) struct Rng(u64);
-    impl Rng {
-        pub(crate) fn new(seed: u64) -> Self {
-            Self(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-        }
-        pub(crate) fn f32(&mut self) -> f32 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 40) as f32 / (1u64 << 24) as f32
-        }
-        pub(crate) fn vec3(&mut self, scale: f32) -> Vec3 {
-            Vec3::new(self.f32() - 0.5, self.f32() - 0.5, self.f32() - 0.5) * 2.0 * scale
-        }
-    }
+    use crate::clip::TestRng;
 
     fn brute_closest(tris: &[[Vec3; 3]], o: Vec3, d: Vec3) -> Option<f32> {
         tris.iter().filter_map(|t| intersect_triangle(o, d, t, 1e-4)).fold(None, |a: Option<f32>, t| Some(a.map_or(t, |a| a.min(t))))
@@ -216,17 +201,17 @@ mod tests {
 
     #[test]
     fn bvh_matches_brute_force_on_random_soup() {
-        let mut rng = Rng::new(7);
+        let mut rng = TestRng(0x5eed_0007);
         let tris: Vec<[Vec3; 3]> = (0..500)
             .map(|_| {
-                let c = rng.vec3(5.0);
-                [c + rng.vec3(0.6), c + rng.vec3(0.6), c + rng.vec3(0.6)]
+                let c = rng.v(5.0);
+                [c + rng.v(0.6), c + rng.v(0.6), c + rng.v(0.6)]
             })
             .collect();
         let bvh = Bvh::new(tris.clone());
         for _ in 0..2000 {
-            let o = rng.vec3(8.0);
-            let d = rng.vec3(1.0);
+            let o = rng.v(8.0);
+            let d = rng.v(1.0);
             let expected = brute_closest(&tris, o, d);
             let got = bvh.closest_hit(o, d, 1e-4, f32::MAX).map(|h| h.t);
             assert_eq!(expected.is_some(), got.is_some());

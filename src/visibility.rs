@@ -55,18 +55,7 @@ mod tests {
     use super::*;
     use crate::scene::Plane;
 
-    struct Rng(u64);
-    impl Rng {
-        fn f(&mut self) -> f32 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
-        }
-        fn v(&mut self, s: f32) -> Vec3 {
-            Vec3::new(self.f(), self.f(), self.f()) * s
-        }
-    }
+    use crate::clip::TestRng as Rng;
 
     /// The BVH query equals brute force, on random scenes: random receivers, random
     /// triangle soups as occluders, random points and lights.

@@ -81,22 +81,11 @@ struct Uniforms {
 /// (near plane and the four sides): summed over a volume, its overdraw.
 pub fn screen_coverage(clip_from_world: Mat4, tri: &[Vec4; 3]) -> f32 {
     let mut poly: Vec<Vec4> = tri.iter().map(|p| clip_from_world * *p).collect();
-    // Keep w > ε and −w ≤ x, y ≤ w.
-    let planes = [Vec4::new(0.0, 0.0, 0.0, 1.0) - Vec4::new(0.0, 0.0, 0.0, 1e-5), Vec4::new(1.0, 0.0, 0.0, 1.0), Vec4::new(-1.0, 0.0, 0.0, 1.0), Vec4::new(0.0, 1.0, 0.0, 1.0), Vec4::new(0.0, -1.0, 0.0, 1.0)];
+    // Keep w > ε (in front of the eye) and −w ≤ x, y ≤ w (on screen).
+    let planes = [Vec4::new(0.0, 0.0, 0.0, 1.0), Vec4::new(1.0, 0.0, 0.0, 1.0), Vec4::new(-1.0, 0.0, 0.0, 1.0), Vec4::new(0.0, 1.0, 0.0, 1.0), Vec4::new(0.0, -1.0, 0.0, 1.0)];
     for (k, plane) in planes.iter().enumerate() {
-        let d = |p: Vec4| if k == 0 { p.w - 1e-5 } else { plane.dot(p) };
-        let mut out = Vec::with_capacity(poly.len() + 2);
-        for i in 0..poly.len() {
-            let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
-            let (dp, dq) = (d(p), d(q));
-            if dp >= 0.0 {
-                out.push(p);
-            }
-            if (dp >= 0.0) != (dq >= 0.0) {
-                out.push(p + (q - p) * (dp / (dp - dq)));
-            }
-        }
-        poly = out;
+        let epsilon = if k == 0 { 1e-5 } else { 0.0 };
+        poly = crate::clip::clip_polygon(&poly, |p| plane.dot(p) - epsilon);
         if poly.len() < 3 {
             return 0.0;
         }
@@ -126,6 +115,8 @@ pub struct ShadowVolumes {
     volume_overlay: wgpu::RenderPipeline,
     stencil_overlay: wgpu::RenderPipeline,
     lines: LineRenderer,
+    /// Edge adjacency depends on the meshes only, not on the light: built once per scene.
+    adjacency: Option<(crate::scene::ReceiverDesc, Vec<Result<Adjacency, String>>)>,
     volumes: Option<Volumes>,
     overdraw: f32,
 }
@@ -168,7 +159,7 @@ impl ShadowVolumes {
         let volume_overlay = pipeline("volumes: overlay", "vs_volume", "fs_volume_overlay", &volume_buffers, scene_depth(false, C::Less), &translucent);
         let equal = face(C::Equal, S::Keep, S::Keep);
         let stencil_overlay = pipeline("volumes: stencil map", "vs_fullscreen", "fs_stencil_color", &[], wgpu::DepthStencilState { stencil: stencil(equal, equal), ..scene_depth(false, C::Always) }, &translucent);
-        Self { uniforms, bind_group, ambient, lit, stencil: stencil_pipelines, volume_overlay, stencil_overlay, lines: LineRenderer::new(gpu), volumes: None, overdraw: 0.0 }
+        Self { uniforms, bind_group, ambient, lit, stencil: stencil_pipelines, volume_overlay, stencil_overlay, lines: LineRenderer::new(gpu), adjacency: None, volumes: None, overdraw: 0.0 }
     }
 
     fn update_volumes(&mut self, gpu: &Gpu, frame: &Frame<'_>, zfail: bool) {
@@ -177,19 +168,23 @@ impl ShadowVolumes {
         if self.volumes.as_ref().is_some_and(|v| v.key == key) {
             return;
         }
+        if self.adjacency.as_ref().is_none_or(|(r, _)| *r != frame.scene.receiver) {
+            let meshes = frame.scene.occluders().map(|m| Adjacency::new(m).map_err(|e| e.to_string())).collect();
+            self.adjacency = Some((frame.scene.receiver, meshes));
+        }
         let mut triangles = Vec::new();
         let mut silhouette = Vec::new();
         let mut skipped = Vec::new();
         let (mut sides, mut caps) = (0, 0);
-        for mesh in frame.scene.occluders() {
-            let adjacency = match Adjacency::new(mesh) {
+        for adjacency in &self.adjacency.as_ref().expect("built above").1 {
+            let adjacency = match adjacency {
                 Ok(a) => a,
                 Err(e) => {
-                    skipped.push(e.to_string());
+                    skipped.push(e.clone());
                     continue;
                 }
             };
-            let volume = shadow_volume(&adjacency, light, VOLUME_INSET);
+            let volume = shadow_volume(adjacency, light, VOLUME_INSET);
             sides += volume.sides.len() as u32;
             triangles.extend_from_slice(&volume.sides);
             if zfail {
