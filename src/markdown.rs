@@ -168,7 +168,8 @@ pub fn markdown_ui(ui: &mut egui::Ui, text: &str) {
     let strong_color = ui.visuals().strong_text_color();
     let mut job = egui::text::LayoutJob::default();
     let (mut bold, mut italic, mut heading, mut in_code) = (0, 0, None::<HeadingLevel>, false);
-    let mut list_depth = 0usize;
+    // One entry per open list: the next number of an ordered list, None for bullets.
+    let mut lists: Vec<Option<u64>> = Vec::new();
     let mut table_row: Vec<String> = Vec::new();
     let mut table: Vec<Vec<String>> = Vec::new();
     let mut in_table = false;
@@ -219,18 +220,26 @@ pub fn markdown_ui(ui: &mut egui::Ui, text: &str) {
             Event::End(TagEnd::Strong) => bold -= 1,
             Event::Start(Tag::Emphasis) => italic += 1,
             Event::End(TagEnd::Emphasis) => italic -= 1,
-            Event::Start(Tag::List(_)) => {
+            Event::Start(Tag::List(start)) => {
                 flush(ui, &mut job);
-                list_depth += 1;
+                lists.push(start);
             }
             Event::End(TagEnd::List(_)) => {
                 flush(ui, &mut job);
-                list_depth = list_depth.saturating_sub(1);
+                lists.pop();
                 ui.add_space(4.0);
             }
             Event::Start(Tag::Item) => {
                 flush(ui, &mut job);
-                job.append(&format!("{}•  ", "    ".repeat(list_depth.saturating_sub(1))), 0.0, format(0, 0, None, false));
+                let indent = "    ".repeat(lists.len().saturating_sub(1));
+                let marker = match lists.last_mut() {
+                    Some(Some(n)) => {
+                        *n += 1;
+                        format!("{}.", *n - 1)
+                    }
+                    _ => "•".to_string(),
+                };
+                job.append(&format!("{indent}{marker}  "), 0.0, format(0, 0, None, false));
             }
             Event::End(TagEnd::Item) => flush(ui, &mut job),
             Event::Start(Tag::CodeBlock(_)) => {
