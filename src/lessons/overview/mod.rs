@@ -131,11 +131,6 @@ impl Overview {
         self.tile_size.1 as f32 / self.view_height.max(1) as f32
     }
 
-    /// The measured figures of technique `id`: (stats, CPU ms), once known.
-    pub fn figures(&self, id: &str) -> Option<(MaskStats, f64)> {
-        self.tiles.iter().find(|t| t.id == id).and_then(|t| t.stats.as_ref().map(|(s, _)| (*s, t.cpu_ms)))
-    }
-
     fn ensure_tiles(&mut self, gpu: &Gpu, size: (u32, u32), overview: &State) {
         if self.tile_size == size && self.tiles.len() == TECHNIQUES.len() {
             return;

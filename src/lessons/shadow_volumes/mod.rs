@@ -14,7 +14,7 @@
 use crate::gpu::{color_target, scene_depth, scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, SceneVertex, Target, COLOR_FORMAT, MASK_FORMAT};
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Frame, Lesson, LessonDesc, State};
-use crate::params::{format_vec3, Kind, ResKnob, Spec, Value};
+use crate::params::{Kind, ResKnob, Spec, Value};
 use crate::scene::{SPHERE_CENTRE, SPHERE_RADIUS};
 use crate::silhouette::{shadow_volume, Adjacency};
 use glam::{Mat4, Vec3, Vec4};
@@ -286,11 +286,6 @@ impl Lesson for ShadowVolumes {
         let v = self.volumes.as_ref();
         vec![("volume_triangles", v.map_or(0.0, |v| (v.sides + v.caps) as f64)), ("overdraw", self.overdraw as f64)]
     }
-}
-
-/// The camera preset's eye for the default light, for the docs and the tests.
-pub fn inside_eye_text() -> String {
-    inside_view(crate::params::DEFAULT_LIGHT).map(|c| format_vec3(c.eye())).unwrap_or_default()
 }
 
 #[cfg(test)]
