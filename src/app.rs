@@ -82,6 +82,9 @@ impl App {
         // Dark everywhere: the viewport's background and the site are dark.
         cc.egui_ctx.set_theme(egui::Theme::Dark);
         let gpu = Gpu::new(&rs.adapter, rs.device.clone(), rs.queue.clone());
+        // A GPU validation error is a bug; in front of a user it is logged (on the web:
+        // the console, where the browser tests look) instead of ending the app.
+        gpu.device.on_uncaptured_error(std::sync::Arc::new(|e| log::error!("GPU error: {e}")));
         let desc = lesson.and_then(crate::lesson::find).unwrap_or(LESSONS[0]);
         let mut stage = Stage::new(&gpu, desc);
         stage.budget = Some(FRAME_BUDGET);
