@@ -62,8 +62,9 @@ pub struct LessonDesc {
     /// The receiver this state asks for (lessons that tessellate or resize it say so).
     pub receiver: fn(&State) -> ReceiverDesc,
     pub create: fn(&Gpu) -> Box<dyn Lesson>,
-    /// Keeps derived values in step after every change (see light maps' "auto").
-    pub normalize: fn(&mut State),
+    /// Keeps derived values in step after a change to the key it is given ("" after a
+    /// reset); see light maps' `rebake` and `moved-light`.
+    pub normalize: fn(&mut State, &str),
     pub actions: &'static [Action],
     /// Resolutions the benchmark measures (empty: the default and the largest).
     pub bench_res: &'static [u32],
@@ -98,7 +99,7 @@ impl LessonDesc {
 }
 
 /// No derived values to keep in step.
-pub fn no_normalize(_: &mut State) {}
+pub fn no_normalize(_: &mut State, _: &str) {}
 
 /// The standard receiver: the plane of the controls, 10 units across, two triangles.
 pub fn default_receiver(state: &State) -> ReceiverDesc {
@@ -147,14 +148,14 @@ impl State {
     pub fn reset(&mut self) {
         *self = State { res_cap: self.res_cap, ..State::new(self.desc(), u32::MAX) };
         self.common.res = self.common.res.min(self.res_cap);
-        (self.desc().normalize)(self);
+        (self.desc().normalize)(self, "");
     }
 
     /// Set one control from text. On error nothing changes; on success a note may
     /// say how the value was adjusted (clamped to range or to the device).
     pub fn apply(&mut self, key: &str, value: &str) -> Result<Option<String>, InputError> {
         let note = self.apply_one(key, value)?;
-        (self.desc().normalize)(self);
+        (self.desc().normalize)(self, key);
         Ok(note)
     }
 

@@ -77,8 +77,13 @@ fn agreement_grows_with_texel_density() {
 fn the_bake_stays_until_rebaked() {
     let gpu = gpu();
     let (old, new) = ("2.5,7,3", "-3,6,2");
-    let stale = state(&gpu, "light-maps", &[("res", "512"), ("rebake", "0"), ("baked-light", old), ("light", new)]);
+    // The interface: bake at the (default) light, then move it without re-baking.
+    let stale = state(&gpu, "light-maps", &[("res", "512"), ("rebake", "off"), ("moved-light", new)]);
     assert_eq!(stale.common.light, glam::Vec3::new(-3.0, 6.0, 2.0));
+    assert_eq!(stale.point("baked-light"), glam::Vec3::new(2.5, 7.0, 3.0));
+    // The same state said as data: where it was baked, where the light is.
+    let same = state(&gpu, "light-maps", &[("res", "512"), ("rebake", "0"), ("baked-light", old), ("light", new)]);
+    assert_eq!(same, stale);
     let m = measure(&gpu, stale.clone(), W, H, Some(Role::Receiver));
     save("light-maps-stale", &m);
     // The same image ray-traced for the old light: the stale bake matches that one.

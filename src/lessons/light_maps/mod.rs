@@ -34,6 +34,7 @@ pub static DESC: LessonDesc = LessonDesc {
         Spec { key: "light2-on", label: tr("Light 2 on", "Источник 2 включён"), kind: Kind::Bool, default: Value::Bool(false) },
         Spec { key: "light2", label: tr("Light 2 position", "Положение источника 2"), kind: Kind::Point, default: Value::Point(LIGHT2) },
         Spec { key: "baked-light", label: tr("Light 1 as baked", "Источник 1 при расчёте"), kind: Kind::Point, default: Value::Point(crate::params::DEFAULT_LIGHT) },
+        Spec { key: "moved-light", label: tr("Move the light to (after the bake)", "Переместить источник в (после расчёта)"), kind: Kind::Point, default: Value::Point(crate::params::DEFAULT_LIGHT) },
         Spec { key: "baked-light2", label: tr("Light 2 as baked", "Источник 2 при расчёте"), kind: Kind::Point, default: Value::Point(LIGHT2) },
         Spec { key: "filter", label: tr("Filtering", "Фильтрация"), kind: Kind::Choice(FILTERS), default: Value::Choice(0) },
         Spec { key: "samples", label: tr("Area-light samples per texel", "Выборок протяжённого источника на тексель"), kind: Kind::Int { min: 1, max: 16 }, default: Value::Int(1) },
@@ -57,13 +58,22 @@ fn rebake(state: &mut State) {
 }
 
 /// With "re-bake automatically" on, the baked lights follow the lights.
-fn follow_lights(state: &mut State) {
+/// `moved-light` (the issue's `--set rebake=off --set moved-light=X,Y,Z`) moves the
+/// light *after* the bake: the bake keeps the old position, the light takes the
+/// new one. Otherwise it just mirrors the light.
+fn follow_lights(state: &mut State, changed: &str) {
+    let specs = state.desc().specs;
+    let find = |key: &str| specs.iter().position(|s| s.key == key).expect("light-maps specs");
+    let moved = state.point("moved-light");
+    if changed == "moved-light" && moved != state.common.light {
+        state.values[find("baked-light")] = Value::Point(state.common.light);
+        state.common.light = moved;
+    }
     if state.flag("rebake") {
-        let specs = state.desc().specs;
-        let find = |key: &str| specs.iter().position(|s| s.key == key).expect("light-maps specs");
         state.values[find("baked-light")] = Value::Point(state.common.light);
         state.values[find("baked-light2")] = state.values[find("light2")];
     }
+    state.values[find("moved-light")] = Value::Point(state.common.light);
 }
 
 /// What the bake of a state uses: the *baked* light positions.

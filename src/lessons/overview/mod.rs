@@ -41,7 +41,7 @@ pub static DESC: LessonDesc = LessonDesc {
     ],
     receiver: crate::lesson::default_receiver,
     create: |gpu| Box::new(Overview::new(gpu)),
-    normalize: |state| {
+    normalize: |state, _| {
         if state.flag("lm-rebake") {
             let light = format_vec3(state.common.light);
             set(state, "lm-baked-light", &light);

@@ -54,7 +54,7 @@ pub fn inside_view(light: Vec3) -> Option<crate::camera::OrbitCamera> {
 
 /// `view=inside` is a command: it moves the camera, then reads "free" again (so the
 /// learner can orbit from there, and the state's camera says where it is).
-fn apply_view(state: &mut State) {
+fn apply_view(state: &mut State, _changed: &str) {
     if state.choice("view") == "inside" {
         if let Some(camera) = inside_view(state.common.light) {
             state.common.camera = camera;
