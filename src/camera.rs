@@ -32,7 +32,8 @@ impl OrbitCamera {
     pub fn from_eye(eye: Vec3, target: Vec3) -> Option<Self> {
         let offset = eye - target;
         let distance = offset.length();
-        if !(distance > 1e-4) || !eye.is_finite() {
+        // NaN distances fail this too.
+        if distance.is_nan() || distance <= 1e-4 || !eye.is_finite() {
             return None;
         }
         let mut camera = Self {

@@ -22,22 +22,6 @@ where
     out
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use glam::Vec3;
-
-    #[test]
-    fn a_triangle_cut_in_half() {
-        let tri = [Vec3::new(-1.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 2.0, 0.0)];
-        let below = clip_polygon(&tri, |p| 1.0 - p.y);
-        assert_eq!(below.len(), 4); // a trapezoid
-        assert!(below.iter().all(|p| p.y <= 1.0 + 1e-6));
-        assert!(clip_polygon(&tri, |p| p.y - 5.0).is_empty());
-        assert_eq!(clip_polygon(&tri, |p| p.y + 5.0).len(), 3);
-    }
-}
-
 /// A small deterministic generator (xorshift) for the unit tests: no `rand`.
 #[cfg(test)]
 pub(crate) struct TestRng(pub u64);
@@ -54,5 +38,21 @@ impl TestRng {
 
     pub fn v(&mut self, scale: f32) -> glam::Vec3 {
         glam::Vec3::new(self.f(), self.f(), self.f()) * scale
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    #[test]
+    fn a_triangle_cut_in_half() {
+        let tri = [Vec3::new(-1.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 2.0, 0.0)];
+        let below = clip_polygon(&tri, |p| 1.0 - p.y);
+        assert_eq!(below.len(), 4); // a trapezoid
+        assert!(below.iter().all(|p| p.y <= 1.0 + 1e-6));
+        assert!(clip_polygon(&tri, |p| p.y - 5.0).is_empty());
+        assert_eq!(clip_polygon(&tri, |p| p.y + 5.0).len(), 3);
     }
 }

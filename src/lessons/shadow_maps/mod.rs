@@ -257,7 +257,7 @@ impl Lesson for ShadowMaps {
         {
             // Step 1: the scene from the light, depth only (and its picture for the inset).
             let inset = state.flag("inset");
-            let preview = [inset.then(|| wgpu::RenderPassColorAttachment {
+            let preview = [inset.then_some(wgpu::RenderPassColorAttachment {
                 view: &map.preview_view,
                 depth_slice: None,
                 resolve_target: None,

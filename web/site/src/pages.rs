@@ -199,8 +199,8 @@ pub fn write_all(root: &Path, dist: &Path) -> Result<()> {
         std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))
     };
     for lang in Lang::ALL {
-        for i in 0..LESSONS.len() {
-            write(&format!("{}/{}.html", lang.code(), LESSONS[i].id), &lesson_page(i, lang)?)?;
+        for (i, desc) in LESSONS.iter().enumerate() {
+            write(&format!("{}/{}.html", lang.code(), desc.id), &lesson_page(i, lang)?)?;
         }
     }
     write("index.html", &index_page())?;
@@ -248,12 +248,12 @@ mod tests {
     #[test]
     fn every_lesson_page_renders_with_mathml() {
         for lang in Lang::ALL {
-            for i in 0..LESSONS.len() {
+            for (i, desc) in LESSONS.iter().enumerate() {
                 let page = lesson_page(i, lang).unwrap();
                 assert!(page.contains(r#"<canvas id="lesson-canvas""#));
                 assert!(page.contains(&format!(r#"hreflang="{}""#, other(lang).code())));
-                if LESSONS[i].text(lang).contains('$') {
-                    assert!(page.contains("<math"), "{} {}: formulas must be MathML", LESSONS[i].id, lang.code());
+                if desc.text(lang).contains('$') {
+                    assert!(page.contains("<math"), "{} {}: formulas must be MathML", desc.id, lang.code());
                 }
                 // The canvas sits after the introduction, before the first section.
                 let canvas = page.find("<canvas").unwrap();
