@@ -1,4 +1,4 @@
-use super::{color_target, scene_depth, uniform_entry, Gpu, PipelineSpec};
+use super::{color_target, scene_depth, Gpu, PipelineSpec};
 use glam::{Mat4, Vec3};
 
 /// A coloured line-list vertex (wireframes: light frusta, tessellation grids).
@@ -28,14 +28,8 @@ pub struct LineRenderer {
 impl LineRenderer {
     pub fn new(gpu: &Gpu) -> Self {
         let module = gpu.shader("lines");
-        let layout = gpu.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("lines"), entries: &[uniform_entry(0)] });
-        let uniforms = gpu.uniform_buffer("lines uniforms", 64);
-        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("lines"),
-            layout: &layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }],
-        });
-        let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("lines"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        // The camera: one matrix.
+        let super::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } = gpu.uniform_binding("lines", 64);
         let pipeline = gpu.pipeline(PipelineSpec {
             label: "lines",
             layout: &pipeline_layout,

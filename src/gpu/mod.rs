@@ -82,6 +82,16 @@ impl Gpu {
         })
     }
 
+    /// A uniform buffer of `size` bytes bound alone at group 0, binding 0, with the
+    /// pipeline layout that has just that group (the lessons that need nothing else).
+    pub fn uniform_binding(&self, label: &str, size: usize) -> UniformBinding {
+        let buffer = self.uniform_buffer(label, size);
+        let layout = self.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries: &[uniform_entry(0)] });
+        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout: &layout, entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }] });
+        let pipeline_layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some(label), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        UniformBinding { buffer, bind_group, pipeline_layout }
+    }
+
     pub fn uniform_buffer(&self, label: &str, size: usize) -> wgpu::Buffer {
         self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some(label),
@@ -90,6 +100,13 @@ impl Gpu {
             mapped_at_creation: false,
         })
     }
+}
+
+/// See [`Gpu::uniform_binding`].
+pub struct UniformBinding {
+    pub buffer: wgpu::Buffer,
+    pub bind_group: wgpu::BindGroup,
+    pub pipeline_layout: wgpu::PipelineLayout,
 }
 
 /// What differs between the lessons' render pipelines; the rest (one module for both

@@ -12,7 +12,7 @@
 //! 2. for each light sample, project every occluder triangle onto the plane
 //!    (`crate::projection`), and draw it dark where the stencil test allows.
 
-use crate::gpu::{PipelineSpec, color_target, mask_target, scene_depth, scene_targets, uniform_entry, Gpu, SceneVertex, Target};
+use crate::gpu::{PipelineSpec, color_target, mask_target, scene_depth, scene_targets, Gpu, SceneVertex, Target};
 use crate::i18n::{tr, Lang, Tr};
 use crate::lesson::{Frame, Lesson, LessonDesc, State};
 use crate::params::{Kind, ResKnob, Spec, Value};
@@ -180,12 +180,8 @@ fn shadow_stencil(clip: bool, once: bool) -> wgpu::StencilState {
 
 impl ProjectedShadows {
     pub fn new(gpu: &Gpu) -> Self {
-        let device = &gpu.device;
         let module = gpu.shader("projected-shadows");
-        let uniforms = gpu.uniform_buffer("projected uniforms", std::mem::size_of::<Uniforms>());
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("projected"), entries: &[uniform_entry(0)] });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("projected"), layout: &layout, entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }] });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("projected"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } = gpu.uniform_binding("projected-shadows", std::mem::size_of::<Uniforms>());
 
         let scene_pipeline_with = |label, depth: wgpu::DepthStencilState, targets: &[Option<wgpu::ColorTargetState>]| {
             gpu.pipeline(PipelineSpec { label, layout: &pipeline_layout, module: &module, vertex: "vs_scene", buffers: &[Some(SceneVertex::LAYOUT)], fragment: Some(("fs_scene", targets)), depth, primitive: Default::default() })

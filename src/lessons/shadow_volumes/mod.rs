@@ -11,7 +11,7 @@
 //! 2. the volumes into the stencil buffer, depth test on, depth writes off;
 //! 3. the lit scene where the stencil is zero.
 
-use crate::gpu::{color_target, scene_depth, scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, SceneVertex, Target, COLOR_FORMAT, MASK_FORMAT};
+use crate::gpu::{color_target, scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, SceneVertex, Target, COLOR_FORMAT, MASK_FORMAT};
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Frame, Lesson, LessonDesc, State};
 use crate::params::{Kind, ResKnob, Spec, Value};
@@ -123,12 +123,8 @@ pub struct ShadowVolumes {
 
 impl ShadowVolumes {
     pub fn new(gpu: &Gpu) -> Self {
-        let device = &gpu.device;
         let module = gpu.shader("shadow-volumes");
-        let uniforms = gpu.uniform_buffer("shadow-volumes uniforms", std::mem::size_of::<Uniforms>());
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("shadow-volumes"), entries: &[uniform_entry(0)] });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("shadow-volumes"), layout: &layout, entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }] });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("shadow-volumes"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } = gpu.uniform_binding("shadow-volumes", std::mem::size_of::<Uniforms>());
         let volume_layout = wgpu::VertexBufferLayout { array_stride: 16, step_mode: wgpu::VertexStepMode::Vertex, attributes: &wgpu::vertex_attr_array![0 => Float32x4] };
         let pipeline = |label: &str, vs: &str, fs: &str, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], depth: wgpu::DepthStencilState, targets: &[Option<wgpu::ColorTargetState>]| {
             // No culling: the stencil counts both faces of the volumes.

@@ -9,7 +9,7 @@
 //! sharpens. Two lights, each with its own switch: where one is blocked and the
 //! other not, the surface is half lit.
 
-use crate::gpu::{scene_depth, PipelineSpec, scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, SceneVertex, Target};
+use crate::gpu::{scene_depth, PipelineSpec, scene_targets, Gpu, LineRenderer, LineVertex, SceneVertex, Target};
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Frame, Lesson, LessonDesc, State};
 use crate::params::{Kind, ResKnob, Spec, Value};
@@ -71,6 +71,8 @@ pub struct VertexShadows {
     lines: LineRenderer,
     visibility: Option<wgpu::Buffer>,
     key: Option<Key>,
+    /// The BVH depends on the geometry only: rebuilt when the receiver changes, not the light.
+    occlusion: Option<(ReceiverDesc, Occlusion)>,
     wire_key: Option<(ReceiverDesc, glam::Mat4)>,
     last_ms: f64,
     vertices: usize,
@@ -79,12 +81,8 @@ pub struct VertexShadows {
 
 impl VertexShadows {
     pub fn new(gpu: &Gpu) -> Self {
-        let device = &gpu.device;
         let module = gpu.shader("vertex-shadows");
-        let uniforms = gpu.uniform_buffer("vertex-shadows uniforms", std::mem::size_of::<Uniforms>());
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("vertex-shadows"), entries: &[uniform_entry(0)] });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("vertex-shadows"), layout: &layout, entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }] });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("vertex-shadows"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } = gpu.uniform_binding("vertex-shadows", std::mem::size_of::<Uniforms>());
         let pipeline = gpu.pipeline(PipelineSpec {
             label: "vertex-shadows",
             layout: &pipeline_layout,
@@ -98,7 +96,7 @@ impl VertexShadows {
             depth: scene_depth(true, wgpu::CompareFunction::Less),
             primitive: Default::default(),
         });
-        Self { uniforms, bind_group, pipeline, lines: LineRenderer::new(gpu), visibility: None, key: None, wire_key: None, last_ms: 0.0, vertices: 0, triangles: 0 }
+        Self { uniforms, bind_group, pipeline, lines: LineRenderer::new(gpu), visibility: None, key: None, occlusion: None, wire_key: None, last_ms: 0.0, vertices: 0, triangles: 0 }
     }
 
     /// Recompute the per-vertex visibility when a light or the geometry changed.
@@ -109,8 +107,11 @@ impl VertexShadows {
             return;
         }
         let start = Instant::now();
-        let occlusion = Occlusion::new(frame.scene);
-        let visibility = vertex_visibility(frame.scene, &occlusion, &lights);
+        if self.occlusion.as_ref().is_none_or(|(r, _)| *r != frame.scene.receiver) {
+            self.occlusion = Some((frame.scene.receiver, Occlusion::new(frame.scene)));
+        }
+        let (_, occlusion) = self.occlusion.as_ref().expect("built above");
+        let visibility = vertex_visibility(frame.scene, occlusion, &lights);
         self.last_ms = start.elapsed().as_secs_f64() * 1e3;
         self.vertices = visibility.len();
         self.triangles = occlusion.triangle_count();
