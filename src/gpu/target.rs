@@ -73,7 +73,7 @@ impl Target {
     }
 
     /// Colour and mask attachments, cleared: background colour, mask alpha 0.
-    pub fn cleared_attachments(&self) -> [Option<wgpu::RenderPassColorAttachment<'_>>; 2] {
+    fn cleared_attachments(&self) -> [Option<wgpu::RenderPassColorAttachment<'_>>; 2] {
         let attach = |view, clear| {
             Some(wgpu::RenderPassColorAttachment {
                 view,
@@ -83,6 +83,17 @@ impl Target {
             })
         };
         [attach(&self.color_view, BACKGROUND), attach(&self.mask_view, wgpu::Color::TRANSPARENT)]
+    }
+
+    /// The scene pass: colour and mask cleared (background, alpha 0), depth to far,
+    /// stencil to 0. Every lesson's first camera pass.
+    pub fn scene_pass<'a>(&'a self, encoder: &'a mut wgpu::CommandEncoder, label: &str) -> wgpu::RenderPass<'a> {
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &self.cleared_attachments(),
+            depth_stencil_attachment: Some(self.cleared_depth()),
+            ..Default::default()
+        })
     }
 
     /// A pass over one of the two images (`mask` or not), keeping what the scene pass
@@ -107,7 +118,7 @@ impl Target {
     }
 
     /// Depth cleared to far, stencil to 0.
-    pub fn cleared_depth(&self) -> wgpu::RenderPassDepthStencilAttachment<'_> {
+    fn cleared_depth(&self) -> wgpu::RenderPassDepthStencilAttachment<'_> {
         wgpu::RenderPassDepthStencilAttachment {
             view: &self.depth_view,
             depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),

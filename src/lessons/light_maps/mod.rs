@@ -246,13 +246,7 @@ impl Lesson for LightMaps {
         let bind_group = &map.bind_groups[(s.choice("filter") == "nearest") as usize];
         let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("light-maps") });
         {
-            let attachments = target.cleared_attachments();
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("light-maps"),
-                color_attachments: &attachments,
-                depth_stencil_attachment: Some(target.cleared_depth()),
-                ..Default::default()
-            });
+            let mut pass = target.scene_pass(&mut encoder, "light-maps");
             pass.set_bind_group(0, bind_group, &[]);
             frame.scene_gpu.bind(&mut pass);
             for mesh in &frame.scene_gpu.meshes {

@@ -209,7 +209,7 @@ impl Lesson for Overview {
         self.advance_truth(frame);
         let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("overview") });
         // Clear the whole view (tiles may not fill it to the last pixel).
-        drop(encoder.begin_render_pass(&wgpu::RenderPassDescriptor { label: Some("overview clear"), color_attachments: &target.cleared_attachments(), ..Default::default() }));
+        drop(target.scene_pass(&mut encoder, "overview clear"));
         for (k, tile) in self.tiles.iter_mut().enumerate() {
             tile.stage.state = technique_state(s, tile.id, gpu.max_texture_size());
             tile.stage.budget = frame.budget;

@@ -285,13 +285,7 @@ impl Lesson for ProjectedShadows {
         };
         {
             // Step 1: the lit scene, marking the receiver in the stencil buffer.
-            let attachments = target.cleared_attachments();
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("projected scene"),
-                color_attachments: &attachments,
-                depth_stencil_attachment: Some(target.cleared_depth()),
-                ..Default::default()
-            });
+            let mut pass = target.scene_pass(&mut encoder, "projected scene");
             pass.set_pipeline(&self.scene_pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
             mark_scene(&mut pass);

@@ -279,13 +279,7 @@ impl Lesson for ShadowMaps {
         }
         {
             // Step 2: the camera pass compares against the map.
-            let attachments = target.cleared_attachments();
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("camera"),
-                color_attachments: &attachments,
-                depth_stencil_attachment: Some(target.cleared_depth()),
-                ..Default::default()
-            });
+            let mut pass = target.scene_pass(&mut encoder, "camera");
             // The hardware 2×2 filter reads through the linear comparison sampler.
             let bind_group = &map.bind_groups[(filter_mode == 1) as usize];
             pass.set_pipeline(&self.main_pipeline);

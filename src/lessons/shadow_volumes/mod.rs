@@ -220,13 +220,7 @@ impl Lesson for ShadowVolumes {
         }
         let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-volumes") });
         {
-            let attachments = target.cleared_attachments();
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("shadow-volumes"),
-                color_attachments: &attachments,
-                depth_stencil_attachment: Some(target.cleared_depth()),
-                ..Default::default()
-            });
+            let mut pass = target.scene_pass(&mut encoder, "shadow-volumes");
             pass.set_bind_group(0, &self.bind_group, &[]);
             // Step 1: ambient only, with depth.
             pass.set_pipeline(&self.ambient);

@@ -156,13 +156,7 @@ impl Lesson for VertexShadows {
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("vertex-shadows") });
         {
-            let attachments = target.cleared_attachments();
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("vertex-shadows"),
-                color_attachments: &attachments,
-                depth_stencil_attachment: Some(target.cleared_depth()),
-                ..Default::default()
-            });
+            let mut pass = target.scene_pass(&mut encoder, "vertex-shadows");
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
             pass.set_vertex_buffer(1, self.visibility.as_ref().expect("computed above").slice(..));
