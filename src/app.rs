@@ -4,7 +4,8 @@
 
 use crate::gpu::{Gpu, Target};
 use crate::i18n::{tr, Lang, Tr};
-use crate::lesson::{State, LESSONS};
+use crate::lesson::State;
+use crate::lessons::LESSONS;
 use crate::markdown::markdown_ui;
 use crate::stage::Stage;
 use crate::ui::{controls_ui, Message};
@@ -34,7 +35,7 @@ pub trait Host {
     fn rendered(&mut self, _frame: u64, _state: &State) {}
     /// A link (web) or command line (desktop) that reproduces `state`.
     fn share(&self, state: &State) -> String {
-        let mut cmd = format!("shadowlab render --lesson {} --out {}.png", state.lesson, state.lesson);
+        let mut cmd = format!("shadowlab render --lesson {} --out {}.png", state.id(), state.id());
         for (k, v) in state.to_pairs() {
             cmd.push_str(&format!(" --set {k}={v}"));
         }
@@ -85,7 +86,7 @@ impl App {
         // A GPU validation error is a bug; in front of a user it is logged (on the web:
         // the console, where the browser tests look) instead of ending the app.
         gpu.device.on_uncaptured_error(std::sync::Arc::new(|e| log::error!("GPU error: {e}")));
-        let desc = lesson.and_then(crate::lesson::find).unwrap_or(LESSONS[0]);
+        let desc = lesson.and_then(crate::lessons::find).unwrap_or(LESSONS[0]);
         let mut stage = Stage::new(&gpu, desc);
         stage.budget = Some(FRAME_BUDGET);
         Ok(Self {
@@ -135,7 +136,7 @@ impl App {
     }
 
     fn switch_lesson(&mut self, id: &str) {
-        if let Some(desc) = crate::lesson::find(id).filter(|d| d.id != self.stage.desc().id) {
+        if let Some(desc) = crate::lessons::find(id).filter(|d| d.id != self.stage.desc().id) {
             let common = self.stage.state.common;
             self.stage = Stage::new(&self.gpu, desc);
             self.stage.budget = Some(FRAME_BUDGET);
@@ -191,7 +192,7 @@ impl App {
             self.viewport = Some(Viewport { target, texture });
             self.shown = None;
         }
-        let viewport = self.viewport.as_ref().expect("created above");
+        let Some(viewport) = &self.viewport else { return };
         let key = (self.stage.state.clone(), w, h);
         if let Some(bench) = &mut self.bench {
             if let Some(median) = bench.step(&self.gpu, &mut self.stage, &viewport.target) {

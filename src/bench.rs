@@ -23,7 +23,7 @@ impl FrameBench {
     /// milliseconds once all frames are done.
     pub fn step(&mut self, gpu: &Gpu, stage: &mut Stage, target: &Target) -> Option<f64> {
         if let Some((start, done)) = &self.in_flight {
-            let Some(end) = *done.lock().expect("bench signal") else {
+            let Some(end) = *done.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) else {
                 return None; // the GPU is still on it
             };
             self.times.push((end - *start).as_secs_f64() * 1e3);
@@ -38,7 +38,9 @@ impl FrameBench {
             stage.render(gpu, target);
             let done: Done = Arc::default();
             let signal = done.clone();
-            gpu.queue.on_submitted_work_done(move || *signal.lock().expect("bench signal") = Some(Instant::now()));
+            gpu.queue.on_submitted_work_done(move || {
+                *signal.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = Some(Instant::now());
+            });
             self.in_flight = Some((start, done));
         }
         None

@@ -23,7 +23,7 @@ const FAR: f32 = 200.0;
 
 impl Default for OrbitCamera {
     fn default() -> Self {
-        Self::from_eye(Vec3::new(5.5, 6.0, 9.0), Vec3::new(0.0, 0.7, 0.0)).expect("default eye differs from target")
+        Self::looking_at(Vec3::new(5.5, 6.0, 9.0), Vec3::new(0.0, 0.7, 0.0))
     }
 }
 
@@ -36,6 +36,13 @@ impl OrbitCamera {
         if distance.is_nan() || distance <= 1e-4 || !eye.is_finite() {
             return None;
         }
+        Some(Self::looking_at(eye, target))
+    }
+
+    /// [`OrbitCamera::from_eye`] for points known to differ.
+    fn looking_at(eye: Vec3, target: Vec3) -> Self {
+        let offset = eye - target;
+        let distance = offset.length();
         let mut camera = Self {
             target,
             yaw: offset.x.atan2(offset.z),
@@ -44,7 +51,7 @@ impl OrbitCamera {
             fov_y: 45f32.to_radians(),
         };
         camera.clamp();
-        Some(camera)
+        camera
     }
 
     pub fn eye(&self) -> Vec3 {

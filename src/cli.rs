@@ -4,7 +4,8 @@
 use crate::export::SceneJson;
 use crate::gpu::{read_texture_rgba8, Gpu, Target};
 use crate::i18n::Lang;
-use crate::lesson::{self, State, LESSONS};
+use crate::lesson::State;
+use crate::lessons::{self, LESSONS};
 use crate::stage::Stage;
 use anyhow::{bail, Context};
 use std::path::PathBuf;
@@ -93,7 +94,7 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
         flags.push((flag.clone(), v.clone()));
     }
     let check_lesson = |id: &str| -> anyhow::Result<String> {
-        lesson::find(id).map(|d| d.id.to_string()).ok_or_else(|| usage(format!("unknown lesson `{id}`; lessons: {}", lesson::ids())))
+        lessons::find(id).map(|d| d.id.to_string()).ok_or_else(|| usage(format!("unknown lesson `{id}`; lessons: {}", lessons::ids())))
     };
     let done = |flags: &Vec<(String, String)>| -> anyhow::Result<()> {
         match flags.first() {
@@ -179,9 +180,10 @@ pub fn compare(settings: &[(String, String)], frames: usize, (w, h): (u32, u32))
     let overview = state_from(&gpu, "overview", settings)?;
     let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
     println!("# adapter: {} ({:?}); size {w}x{h}; frame_ms = median of {frames} frames, render + GPU wait", gpu.adapter_info.name, gpu.adapter_info.backend);
-    for id in crate::lessons::overview::TECHNIQUES {
-        let state = crate::lessons::overview::technique_state(&overview, id, gpu.max_texture_size());
-        let m = crate::measure::measure(&gpu, state.clone(), w, h, None);
+    for desc in lessons::techniques() {
+        let id = desc.id;
+        let Some(state) = desc.tile_state(&overview, gpu.max_texture_size()) else { continue };
+        let m = crate::measure::measure(&gpu, state.clone(), w, h, None)?;
         let mut stage = Stage::with_state(&gpu, state);
         let frame_ms = time_frames(&gpu, &mut stage, &target, frames, false);
         let pct = |n: usize| 100.0 * n as f64 / m.stats.covered.max(1) as f64;
@@ -203,7 +205,7 @@ pub fn headless_gpu() -> anyhow::Result<Gpu> {
 
 /// Build a state from key=value settings; print notes about adjusted values.
 pub fn state_from(gpu: &Gpu, lesson: &str, settings: &[(String, String)]) -> anyhow::Result<State> {
-    let desc = lesson::find(lesson).ok_or_else(|| usage(format!("unknown lesson `{lesson}`")))?;
+    let desc = lessons::find(lesson).ok_or_else(|| usage(format!("unknown lesson `{lesson}`")))?;
     let mut state = State::new(desc, gpu.max_texture_size());
     let notes = state.apply_all(settings.iter().map(|(k, v)| (k.as_str(), v.as_str()))).map_err(|e| usage(e.to_string()))?;
     for note in notes {
@@ -219,10 +221,10 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
     let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
     let mut stage = Stage::with_state(&gpu, state);
     stage.render(&gpu, &target);
-    let color = read_texture_rgba8(&gpu, &target.color);
+    let color = read_texture_rgba8(&gpu, &target.color)?;
     image::save_buffer(&args.out, &color, w, h, image::ColorType::Rgba8).with_context(|| format!("writing {}", args.out.display()))?;
     if let Some(path) = &args.mask {
-        let mask = read_texture_rgba8(&gpu, &target.mask);
+        let mask = read_texture_rgba8(&gpu, &target.mask)?;
         let la: Vec<u8> = mask.chunks_exact(4).flat_map(|p| [p[0], if p[3] > 0 { 255 } else { 0 }]).collect();
         image::save_buffer(path, &la, w, h, image::ColorType::La8).with_context(|| format!("writing {}", path.display()))?;
     }
@@ -251,16 +253,21 @@ pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize,
         if moving {
             // Through `apply`, so what follows the light (a re-bake) follows it here too.
             let moved = light + glam::Vec3::X * if i % 2 == 0 { 0.05 } else { -0.05 };
-            stage.state.apply("light", &crate::params::format_vec3(moved)).expect("a light 0.05 from a valid one is valid");
+            if let Err(e) = stage.state.apply("light", &crate::params::format_vec3(moved)) {
+                log::warn!("bench: cannot move the light: {e}");
+            }
         }
         let start = Instant::now();
         stage.render(gpu, target);
-        gpu.device.poll(wgpu::PollType::wait_indefinitely()).expect("waiting for the GPU");
+        if let Err(e) = gpu.device.poll(wgpu::PollType::wait_indefinitely()) {
+            log::error!("bench: waiting for the GPU: {e}");
+        }
         if i >= 3 {
             times.push(start.elapsed().as_secs_f64() * 1e3); // first three frames warm caches and pipelines
         }
     }
-    stage.state.apply("light", &crate::params::format_vec3(light)).expect("the light we started from");
+    // The light we started from was valid, so this only puts it back.
+    let _ = stage.state.apply("light", &crate::params::format_vec3(light));
     crate::bench::median(&mut times)
 }
 

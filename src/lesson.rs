@@ -1,14 +1,15 @@
-//! The lesson abstraction and the registry. A lesson is one module
-//! (`src/lessons/<id>.rs`), one shader (`shaders/<id>.wgsl`), its text
-//! (`lessons/<lang>/<id>.md`) and one row of [`LESSONS`]; the app's lesson list,
-//! the CLI, the benchmark and the tests all iterate that table.
+//! The lesson abstraction: the [`Lesson`] trait (render a state into a target),
+//! its registry row [`LessonDesc`], and [`State`], the plain data every control
+//! sets. A lesson is one folder, `lessons/<id>/` (its code, shaders and texts),
+//! and one row of [`crate::lessons::LESSONS`].
 
 use crate::gpu::{Gpu, SceneGpu, Target};
 use crate::i18n::{Lang, Tr};
-use crate::params::{format_vec3, parse_vec3, Common, InputError, Kind, ResKnob, Spec, Value};
+use crate::params::{format_vec3, parse_vec3, Common, InputError, ResKnob, Spec, Value};
 use crate::scene::{ReceiverDesc, Scene};
+use crate::settings::Settings;
+use crate::shaders::Shader;
 use glam::Mat4;
-
 
 /// A lesson's GPU side: it owns its pipelines and textures and renders a frame.
 pub trait Lesson {
@@ -58,18 +59,37 @@ pub struct LessonDesc {
     pub id: &'static str,
     pub title: Tr,
     pub res: ResKnob,
-    pub specs: &'static [Spec],
+    /// The lesson's own settings: `<its settings struct as Settings>::SPECS`
+    /// (the overview's are assembled from the registry, hence a function).
+    pub specs: fn() -> &'static [Spec],
     /// The receiver this state asks for (lessons that tessellate or resize it say so).
     pub receiver: fn(&State) -> ReceiverDesc,
     pub create: fn(&Gpu) -> Box<dyn Lesson>,
-    /// Keeps derived values in step after a change to the key it is given ("" after a
-    /// reset); see light maps' `rebake` and `moved-light`.
-    pub normalize: fn(&mut State, &str),
+    /// Keeps derived values in step after a change, given the state before it;
+    /// see light maps' `rebake` and `moved-light`.
+    pub normalize: fn(&State, &mut State),
     pub actions: &'static [Action],
     /// Resolutions the benchmark measures (empty: the default and the largest).
     pub bench_res: &'static [u32],
+    /// The lesson's WGSL files, each compiled after the shared prelude.
+    pub shaders: &'static [Shader],
     pub text_en: &'static str,
     pub text_ru: &'static str,
+    /// How the technique appears as a tile of the overview; `None`: it does not.
+    pub overview: Option<OverviewEntry>,
+}
+
+/// A technique's place in the overview: which of its controls the overview shows
+/// under its own keys, and how its state looks as a tile.
+pub struct OverviewEntry {
+    /// The overview's control for this lesson's resolution knob; `None`: the
+    /// overview's own resolution (shadow maps' map size) drives it.
+    pub knob: Option<Spec>,
+    /// Settings of this lesson the overview shows too: (the overview's spec, this
+    /// lesson's key).
+    pub shared: &'static [(Spec, &'static str)],
+    /// The state as a tile: teaching overlays and second lights off.
+    pub tile: fn(&mut State),
 }
 
 impl LessonDesc {
@@ -78,6 +98,10 @@ impl LessonDesc {
             Lang::En => self.text_en,
             Lang::Ru => self.text_ru,
         }
+    }
+
+    pub fn specs(&self) -> &'static [Spec] {
+        (self.specs)()
     }
 
     /// `shadowlab lessons`: the id, then every key `--set` (and the URL) accepts.
@@ -90,37 +114,69 @@ impl LessonDesc {
             self.res.max,
             format_vec3(crate::params::DEFAULT_LIGHT)
         );
-        for spec in self.specs {
+        for spec in self.specs() {
             line.push(' ');
             line.push_str(&spec.describe());
         }
         line
     }
+
+    /// This technique's state inside the overview's `overview` state: the same
+    /// light, plane and camera, its knob and shared settings from the overview's
+    /// values, then its tile adjustments. `None` if it has no overview entry.
+    pub fn tile_state(&'static self, overview: &State, max_texture_size: u32) -> Option<State> {
+        let entry = self.overview.as_ref()?;
+        let mut s = State::new(self, max_texture_size);
+        s.common.light = overview.common.light;
+        s.common.plane_normal = overview.common.plane_normal;
+        s.common.camera = overview.common.camera;
+        let res = match &entry.knob {
+            Some(knob) => match overview.value(knob.key) {
+                Some(Value::Int(v)) => u32::try_from(v).unwrap_or(self.res.min),
+                _ => self.res.default,
+            },
+            None => overview.common.res,
+        };
+        s.common.res = res.clamp(self.res.min, s.res_cap);
+        for (spec, key) in entry.shared {
+            if let (Some(v), Some(i)) = (overview.value(spec.key), s.index(key)) {
+                s.values[i] = v;
+            }
+        }
+        (entry.tile)(&mut s);
+        Some(s)
+    }
 }
 
 /// No derived values to keep in step.
-pub fn no_normalize(_: &mut State, _: &str) {}
+pub fn no_normalize(_: &State, _: &mut State) {}
 
 /// The standard receiver: the plane of the controls, 10 units across, two triangles.
 pub fn default_receiver(state: &State) -> ReceiverDesc {
     ReceiverDesc { plane: state.common.plane(), ..ReceiverDesc::default() }
 }
 
-/// The course, in teaching order.
-pub static LESSONS: &[&LessonDesc] = &[&crate::lessons::vertex_shadows::DESC, &crate::lessons::projected_shadows::DESC, &crate::lessons::shadow_volumes::DESC, &crate::lessons::shadow_maps::DESC, &crate::lessons::light_maps::DESC, &crate::lessons::overview::DESC];
+/// A state's lesson: compared by id, printed as its id.
+#[derive(Clone, Copy)]
+pub struct LessonRef(pub &'static LessonDesc);
 
-pub fn find(id: &str) -> Option<&'static LessonDesc> {
-    LESSONS.iter().copied().find(|l| l.id == id)
+impl PartialEq for LessonRef {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.id == other.0.id
+    }
 }
 
-pub fn ids() -> String {
-    LESSONS.iter().map(|l| l.id).collect::<Vec<_>>().join(", ")
+impl std::fmt::Debug for LessonRef {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.0.id)
+    }
 }
 
-/// A lesson's complete state: common controls plus its own values. Plain data.
+/// A lesson's complete state: common controls plus its own values (the table its
+/// settings struct reads, see [`State::settings`]). Plain data.
 #[derive(Clone, Debug, PartialEq)]
 pub struct State {
-    pub lesson: &'static str,
+    lesson: LessonRef,
     pub common: Common,
     pub values: Vec<Value>,
     /// The resolution knob's maximum on this device.
@@ -133,29 +189,68 @@ pub const COMMON_KEYS: [&str; 4] = ["light", "normal", "res", "camera"];
 impl State {
     pub fn new(desc: &'static LessonDesc, max_texture_dimension_2d: u32) -> Self {
         Self {
-            lesson: desc.id,
+            lesson: LessonRef(desc),
             common: Common::new(desc.res.default.min(desc.res.cap(max_texture_dimension_2d))),
-            values: desc.specs.iter().map(|s| s.default).collect(),
+            values: desc.specs().iter().map(|s| s.default).collect(),
             res_cap: desc.res.cap(max_texture_dimension_2d),
         }
     }
 
     pub fn desc(&self) -> &'static LessonDesc {
-        find(self.lesson).expect("a State is only made from a registry row")
+        self.lesson.0
+    }
+
+    pub fn id(&self) -> &'static str {
+        self.lesson.0.id
+    }
+
+    /// The lesson's settings as its typed struct.
+    pub fn settings<S: Settings>(&self) -> S {
+        debug_assert!(
+            S::SPECS.iter().map(|s| s.key).eq(self.desc().specs().iter().map(|s| s.key)),
+            "{} read as another lesson's settings",
+            self.id()
+        );
+        S::from_values(&self.values)
+    }
+
+    /// Write the lesson's typed settings back (values valid by construction).
+    pub fn set_settings<S: Settings>(&mut self, settings: &S) {
+        self.values = settings.to_values();
+    }
+
+    fn index(&self, key: &str) -> Option<usize> {
+        self.desc().specs().iter().position(|s| s.key == key)
+    }
+
+    /// The value of one of the lesson's own keys (the overview reads its techniques'
+    /// shared settings this way, from the registry's keys).
+    pub fn value(&self, key: &str) -> Option<Value> {
+        self.index(key).and_then(|i| self.values.get(i).copied())
+    }
+
+    /// Set one of the lesson's own values as data (already valid: taken from a state
+    /// of the same kind); an unknown key changes nothing.
+    pub fn set_value(&mut self, key: &str, value: Value) {
+        if let Some(slot) = self.index(key).and_then(|i| self.values.get_mut(i)) {
+            *slot = value;
+        }
     }
 
     /// Back to the defaults (the camera too).
     pub fn reset(&mut self) {
+        let before = self.clone();
         *self = State { res_cap: self.res_cap, ..State::new(self.desc(), u32::MAX) };
         self.common.res = self.common.res.min(self.res_cap);
-        (self.desc().normalize)(self, "");
+        (self.desc().normalize)(&before, self);
     }
 
     /// Set one control from text. On error nothing changes; on success a note may
     /// say how the value was adjusted (clamped to range or to the device).
     pub fn apply(&mut self, key: &str, value: &str) -> Result<Option<String>, InputError> {
+        let before = self.clone();
         let note = self.apply_one(key, value)?;
-        (self.desc().normalize)(self, key);
+        (self.desc().normalize)(&before, self);
         Ok(note)
     }
 
@@ -180,24 +275,14 @@ impl State {
             }
             "camera" => {
                 let eye = parse_vec3(key, value)?;
-                self.common.camera = crate::camera::OrbitCamera::from_eye(eye, self.common.camera.target).ok_or(InputError::CameraOnTarget)?;
+                self.common.camera = crate::camera::OrbitCamera::from_eye(eye, self.common.camera.target)
+                    .ok_or(InputError::CameraOnTarget)?;
                 Ok(None)
             }
-            "res" => {
-                let knob = self.desc().res;
-                let spec = Spec { key: "res", label: knob.label, kind: Kind::Int { min: knob.min as i32, max: knob.max as i32 }, default: Value::Int(knob.default as i32) };
-                let (Value::Int(v), mut note) = spec.parse(value)? else { unreachable!("an Int spec parses to Int") };
-                let mut res = v as u32;
-                if res > self.res_cap {
-                    note = Some(format!("res = {value} is more than this device allows; using {}", self.res_cap));
-                    res = self.res_cap;
-                }
-                self.common.res = res;
-                Ok(note)
-            }
+            "res" => self.apply_res(value),
             _ => {
-                let specs = self.desc().specs;
-                let Some(i) = specs.iter().position(|s| s.key == key) else {
+                let specs = self.desc().specs();
+                let Some(i) = self.index(key) else {
                     let known: Vec<&str> = COMMON_KEYS.iter().copied().chain(specs.iter().map(|s| s.key)).collect();
                     return Err(InputError::UnknownKey { key: key.into(), known: known.join(", ") });
                 };
@@ -212,15 +297,31 @@ impl State {
         }
     }
 
+    /// The resolution knob: the lesson's range, then the device's cap.
+    fn apply_res(&mut self, value: &str) -> Result<Option<String>, InputError> {
+        let knob = self.desc().res;
+        let (mut res, mut note) = knob.parse(value)?;
+        if res > self.res_cap {
+            note = Some(format!("res = {value} is more than this device allows; using {}", self.res_cap));
+            res = self.res_cap;
+        }
+        self.common.res = res;
+        Ok(note)
+    }
+
     /// Set several controls at once, all or nothing. A light and a plane normal
     /// given together are checked together (the new light against the new plane).
-    pub fn apply_all<'a>(&mut self, pairs: impl IntoIterator<Item = (&'a str, &'a str)>) -> Result<Vec<String>, InputError> {
+    pub fn apply_all<'a>(
+        &mut self,
+        pairs: impl IntoIterator<Item = (&'a str, &'a str)>,
+    ) -> Result<Vec<String>, InputError> {
         let pairs: Vec<(&str, &str)> = pairs.into_iter().collect();
         let mut next = self.clone();
         if let Some((k, v)) = pairs.iter().find(|(k, _)| *k == "light") {
             next.common.light = parse_vec3(k, v)?;
         }
-        let normals_first = pairs.iter().filter(|(k, _)| *k == "normal").chain(pairs.iter().filter(|(k, _)| *k != "normal"));
+        let normals_first =
+            pairs.iter().filter(|(k, _)| *k == "normal").chain(pairs.iter().filter(|(k, _)| *k != "normal"));
         let mut notes = Vec::new();
         for (k, v) in normals_first {
             notes.extend(next.apply(k, v)?);
@@ -237,51 +338,10 @@ impl State {
             ("res", self.common.res.to_string()),
             ("camera", format_vec3(self.common.camera.eye())),
         ];
-        for (spec, value) in self.desc().specs.iter().zip(&self.values) {
+        for (spec, value) in self.desc().specs().iter().zip(&self.values) {
             pairs.push((spec.key, spec.format(*value)));
         }
         pairs
-    }
-
-    fn value(&self, key: &str) -> Value {
-        let i = self.desc().specs.iter().position(|s| s.key == key);
-        self.values[i.unwrap_or_else(|| panic!("lesson {} has no setting {key}", self.lesson))]
-    }
-
-    pub fn float(&self, key: &str) -> f32 {
-        match self.value(key) {
-            Value::Float(v) => v,
-            other => panic!("{key} is {other:?}, not a float"),
-        }
-    }
-
-    pub fn int(&self, key: &str) -> i32 {
-        match self.value(key) {
-            Value::Int(v) => v,
-            other => panic!("{key} is {other:?}, not an int"),
-        }
-    }
-
-    pub fn flag(&self, key: &str) -> bool {
-        match self.value(key) {
-            Value::Bool(v) => v,
-            other => panic!("{key} is {other:?}, not a bool"),
-        }
-    }
-
-    pub fn point(&self, key: &str) -> glam::Vec3 {
-        match self.value(key) {
-            Value::Point(p) => p,
-            other => panic!("{key} is {other:?}, not a point"),
-        }
-    }
-
-    pub fn choice(&self, key: &str) -> &'static str {
-        let i = self.desc().specs.iter().position(|s| s.key == key).expect("known key");
-        match (self.desc().specs[i].kind, self.values[i]) {
-            (Kind::Choice(options), Value::Choice(c)) => options[c].0,
-            _ => panic!("{key} is not a choice"),
-        }
     }
 
     /// The camera's clip_from_world for an image of this aspect.
@@ -293,6 +353,7 @@ impl State {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lessons::LESSONS;
 
     #[test]
     fn every_registry_row_round_trips_its_pairs() {

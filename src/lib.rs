@@ -13,14 +13,17 @@ pub mod gpu;
 pub mod i18n;
 pub mod lesson;
 pub mod lessons;
+pub mod lights;
 pub mod params;
 pub mod raycast;
 pub mod reference;
 pub mod scene;
+pub mod settings;
 pub mod shaders;
 pub mod stage;
 
-pub use lesson::{Lesson, LessonDesc, State, LESSONS};
+pub use lesson::{Lesson, LessonDesc, State};
+pub use lessons::LESSONS;
 pub use stage::Stage;
 
 #[cfg(not(target_arch = "wasm32"))]

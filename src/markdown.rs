@@ -8,310 +8,396 @@ pub fn options() -> Options {
     Options::ENABLE_MATH | Options::ENABLE_TABLES | Options::ENABLE_STRIKETHROUGH
 }
 
+/// TeX commands that stand for one symbol or word (a data table).
+const SYMBOLS: &[(&str, &str)] = &[
+    ("cdot", "·"),
+    ("times", "×"),
+    ("le", "≤"),
+    ("leq", "≤"),
+    ("ge", "≥"),
+    ("geq", "≥"),
+    ("ne", "≠"),
+    ("neq", "≠"),
+    ("approx", "≈"),
+    ("to", "→"),
+    ("rightarrow", "→"),
+    ("Rightarrow", "⇒"),
+    ("infty", "∞"),
+    ("pm", "±"),
+    ("in", "∈"),
+    ("alpha", "α"),
+    ("beta", "β"),
+    ("theta", "θ"),
+    ("varphi", "φ"),
+    ("phi", "φ"),
+    ("lambda", "λ"),
+    ("epsilon", "ε"),
+    ("varepsilon", "ε"),
+    ("pi", "π"),
+    ("sum", "∑"),
+    ("max", "max"),
+    ("min", "min"),
+    ("cos", "cos"),
+    ("sin", "sin"),
+    ("tan", "tan"),
+    ("lVert", "‖"),
+    ("rVert", "‖"),
+    ("Vert", "‖"),
+    ("lvert", "|"),
+    ("rvert", "|"),
+    ("langle", "⟨"),
+    ("rangle", "⟩"),
+    ("ldots", "…"),
+    ("dots", "…"),
+    ("cdots", "…"),
+    ("mid", "|"),
+    ("top", "ᵀ"),
+    ("quad", "  "),
+    ("qquad", "  "),
+];
+
+/// Commands whose argument is shown as it is (fonts and text).
+const PASS_THROUGH: &[&str] = &["mathbf", "mathrm", "text", "mathit", "operatorname", "boldsymbol"];
+/// Commands that only size delimiters.
+const IGNORED: &[&str] = &["left", "right", "big", "Big"];
+
 /// A readable Unicode rendering of the TeX subset the lesson texts use.
 pub fn tex_to_unicode(tex: &str) -> String {
+    let mut reader = TexReader { chars: tex.chars().collect(), i: 0 };
     let mut out = String::new();
-    let chars: Vec<char> = tex.chars().collect();
-    let mut i = 0;
-    // Read one argument: a {group} or a single character / command.
-    fn group(chars: &[char], i: &mut usize) -> String {
-        while *i < chars.len() && chars[*i] == ' ' {
-            *i += 1;
-        }
-        if *i < chars.len() && chars[*i] == '{' {
-            let mut depth = 0;
-            let start = *i + 1;
-            while *i < chars.len() {
-                match chars[*i] {
-                    '{' => depth += 1,
-                    '}' => {
-                        depth -= 1;
-                        if depth == 0 {
-                            *i += 1;
-                            return tex_to_unicode(&chars[start..*i - 1].iter().collect::<String>());
-                        }
-                    }
-                    _ => {}
-                }
-                *i += 1;
-            }
-            tex_to_unicode(&chars[start..].iter().collect::<String>())
-        } else if *i < chars.len() {
-            let c = chars[*i];
-            *i += 1;
-            if c == '\\' {
-                let start = *i;
-                while *i < chars.len() && chars[*i].is_ascii_alphabetic() {
-                    *i += 1;
-                }
-                tex_to_unicode(&format!("\\{}", chars[start..*i].iter().collect::<String>()))
-            } else {
-                c.to_string()
-            }
-        } else {
-            String::new()
-        }
-    }
-    let script = |s: &str, sup: bool| -> String {
-        let map = |c: char| -> Option<char> {
-            let (plain, up, down) = ("0123456789+-=()niTt", "⁰¹²³⁴⁵⁶⁷⁸⁹⁺⁻⁼⁽⁾ⁿⁱᵀᵗ", "₀₁₂₃₄₅₆₇₈₉₊₋₌₍₎ₙᵢ  ");
-            let k = plain.chars().position(|p| p == c)?;
-            let m = if sup { up.chars().nth(k)? } else { down.chars().nth(k)? };
-            (m != ' ').then_some(m)
-        };
-        match s.chars().map(map).collect::<Option<String>>() {
-            Some(mapped) => mapped,
-            None if sup => format!("^({s})"),
-            None => format!("_{s}"),
-        }
-    };
-    while i < chars.len() {
-        let c = chars[i];
+    while let Some(&c) = reader.chars.get(reader.i) {
+        reader.i += 1;
         match c {
-            '\\' => {
-                let start = i + 1;
-                i += 1;
-                while i < chars.len() && chars[i].is_ascii_alphabetic() {
-                    i += 1;
-                }
-                let name: String = chars[start..i].iter().collect();
-                if name.is_empty() {
-                    // \, \; \! \{ \} \|
-                    let sym = chars.get(i).copied().unwrap_or(' ');
-                    i += 1;
-                    out.push_str(match sym {
-                        ',' | ';' | ' ' => " ",
-                        '!' => "",
-                        '{' => "{",
-                        '}' => "}",
-                        '|' => "‖",
-                        _ => "",
-                    });
-                    continue;
-                }
-                match name.as_str() {
-                    "frac" => {
-                        let (a, b) = (group(&chars, &mut i), group(&chars, &mut i));
-                        let wrap = |s: String| if s.chars().count() > 1 && s.contains([' ', '+', '-', '−', '·']) { format!("({s})") } else { s };
-                        out.push_str(&format!("{} / {}", wrap(a), wrap(b)));
-                    }
-                    "mathbf" | "mathrm" | "text" | "mathit" | "operatorname" | "boldsymbol" => out.push_str(&group(&chars, &mut i)),
-                    "vec" => {
-                        out.push_str(&group(&chars, &mut i));
-                        out.push('\u{20D7}');
-                    }
-                    "sqrt" => out.push_str(&format!("√({})", group(&chars, &mut i))),
-                    "left" | "right" | "big" | "Big" => {}
-                    other => out.push_str(match other {
-                        "cdot" => "·",
-                        "times" => "×",
-                        "le" | "leq" => "≤",
-                        "ge" | "geq" => "≥",
-                        "ne" | "neq" => "≠",
-                        "approx" => "≈",
-                        "to" | "rightarrow" => "→",
-                        "Rightarrow" => "⇒",
-                        "infty" => "∞",
-                        "pm" => "±",
-                        "in" => "∈",
-                        "alpha" => "α",
-                        "beta" => "β",
-                        "theta" => "θ",
-                        "varphi" | "phi" => "φ",
-                        "lambda" => "λ",
-                        "epsilon" | "varepsilon" => "ε",
-                        "pi" => "π",
-                        "sum" => "∑",
-                        "max" => "max",
-                        "min" => "min",
-                        "cos" => "cos",
-                        "sin" => "sin",
-                        "tan" => "tan",
-                        "lVert" | "rVert" | "Vert" => "‖",
-                        "lvert" | "rvert" => "|",
-                        "langle" => "⟨",
-                        "rangle" => "⟩",
-                        "ldots" | "dots" | "cdots" => "…",
-                        "mid" => "|",
-                        "top" => "ᵀ",
-                        "quad" | "qquad" => "  ",
-                        _ => "",
-                    }),
-                }
-            }
+            '\\' => out.push_str(&reader.command()),
             '^' | '_' => {
-                i += 1;
-                let arg = group(&chars, &mut i);
+                let arg = reader.group();
                 out.push_str(&script(&arg, c == '^'));
             }
-            '{' | '}' => i += 1,
-            '-' => {
-                out.push('−');
-                i += 1;
-            }
-            '&' => i += 1,
-            _ => {
-                out.push(c);
-                i += 1;
-            }
+            '{' | '}' | '&' => {}
+            '-' => out.push('−'),
+            _ => out.push(c),
         }
     }
     out
 }
 
+/// A cursor over TeX source.
+struct TexReader {
+    chars: Vec<char>,
+    i: usize,
+}
+
+impl TexReader {
+    fn peek(&self) -> Option<char> {
+        self.chars.get(self.i).copied()
+    }
+
+    /// A command's name (letters after the backslash, already consumed).
+    fn name(&mut self) -> String {
+        let start = self.i;
+        while self.peek().is_some_and(|c| c.is_ascii_alphabetic()) {
+            self.i += 1;
+        }
+        self.chars[start..self.i].iter().collect()
+    }
+
+    /// One command, after its backslash: a symbol, a construct with arguments, or
+    /// a one-character command such as `\,`.
+    fn command(&mut self) -> String {
+        let name = self.name();
+        if name.is_empty() {
+            let sym = self.peek().unwrap_or(' ');
+            self.i += 1;
+            return match sym {
+                ',' | ';' | ' ' => " ",
+                '{' => "{",
+                '}' => "}",
+                '|' => "‖",
+                _ => "",
+            }
+            .into();
+        }
+        match name.as_str() {
+            "frac" => {
+                let (a, b) = (self.group(), self.group());
+                let wrap = |s: String| {
+                    if s.chars().count() > 1 && s.contains([' ', '+', '-', '−', '·']) {
+                        format!("({s})")
+                    } else {
+                        s
+                    }
+                };
+                format!("{} / {}", wrap(a), wrap(b))
+            }
+            "vec" => format!("{}\u{20D7}", self.group()),
+            "sqrt" => format!("√({})", self.group()),
+            n if PASS_THROUGH.contains(&n) => self.group(),
+            n if IGNORED.contains(&n) => String::new(),
+            n => SYMBOLS.iter().find(|(k, _)| *k == n).map_or("", |(_, v)| v).into(),
+        }
+    }
+
+    /// One argument: a {group} or a single character / command, rendered.
+    fn group(&mut self) -> String {
+        while self.peek() == Some(' ') {
+            self.i += 1;
+        }
+        match self.peek() {
+            Some('{') => {
+                let start = self.i + 1;
+                let mut depth = 0;
+                while let Some(c) = self.peek() {
+                    self.i += 1;
+                    depth += (c == '{') as i32 - (c == '}') as i32;
+                    if depth == 0 {
+                        return tex_to_unicode(&self.chars[start..self.i - 1].iter().collect::<String>());
+                    }
+                }
+                tex_to_unicode(&self.chars[start..].iter().collect::<String>())
+            }
+            Some('\\') => {
+                self.i += 1;
+                let name = self.name();
+                tex_to_unicode(&format!("\\{name}"))
+            }
+            Some(c) => {
+                self.i += 1;
+                c.to_string()
+            }
+            None => String::new(),
+        }
+    }
+}
+
+/// A super- or subscript in Unicode where every character has one, else spelled out.
+fn script(s: &str, sup: bool) -> String {
+    let map = |c: char| -> Option<char> {
+        let (plain, up, down) = ("0123456789+-=()niTt", "⁰¹²³⁴⁵⁶⁷⁸⁹⁺⁻⁼⁽⁾ⁿⁱᵀᵗ", "₀₁₂₃₄₅₆₇₈₉₊₋₌₍₎ₙᵢ  ");
+        let k = plain.chars().position(|p| p == c)?;
+        let m = if sup { up.chars().nth(k)? } else { down.chars().nth(k)? };
+        (m != ' ').then_some(m)
+    };
+    match s.chars().map(map).collect::<Option<String>>() {
+        Some(mapped) => mapped,
+        None if sup => format!("^({s})"),
+        None => format!("_{s}"),
+    }
+}
+
 /// Draw a Markdown document.
 pub fn markdown_ui(ui: &mut egui::Ui, text: &str) {
-    let style = ui.style().clone();
-    let body = egui::TextStyle::Body.resolve(&style);
-    let mono = egui::TextStyle::Monospace.resolve(&style);
-    let color = ui.visuals().text_color();
-    let strong_color = ui.visuals().strong_text_color();
-    let mut job = egui::text::LayoutJob::default();
-    let (mut bold, mut italic, mut heading, mut in_code) = (0, 0, None::<HeadingLevel>, false);
-    // One entry per open list: the next number of an ordered list, None for bullets.
-    let mut lists: Vec<Option<u64>> = Vec::new();
-    let mut table_row: Vec<String> = Vec::new();
-    let mut table: Vec<Vec<String>> = Vec::new();
-    let mut in_table = false;
-    let mut in_image = false;
-    let mut cell = String::new();
+    let mut view = MarkdownView::new(ui);
+    for event in Parser::new_ext(text, options()) {
+        view.event(ui, event);
+    }
+    view.flush(ui);
+}
 
-    let flush = |ui: &mut egui::Ui, job: &mut egui::text::LayoutJob| {
-        if !job.text.is_empty() {
-            let mut j = std::mem::take(job);
-            j.wrap.max_width = ui.available_width();
-            ui.label(j);
+/// The state of the walk over a document's events.
+struct MarkdownView {
+    body: egui::FontId,
+    mono: egui::FontId,
+    color: egui::Color32,
+    strong_color: egui::Color32,
+    job: egui::text::LayoutJob,
+    bold: i32,
+    italic: i32,
+    heading: Option<HeadingLevel>,
+    in_code: bool,
+    /// One entry per open list: the next number of an ordered list, None for bullets.
+    lists: Vec<Option<u64>>,
+    table: Option<Vec<Vec<String>>>,
+    row: Vec<String>,
+    cell: String,
+    in_image: bool,
+}
+
+impl MarkdownView {
+    fn new(ui: &egui::Ui) -> Self {
+        let style = ui.style();
+        Self {
+            body: egui::TextStyle::Body.resolve(style),
+            mono: egui::TextStyle::Monospace.resolve(style),
+            color: ui.visuals().text_color(),
+            strong_color: ui.visuals().strong_text_color(),
+            job: Default::default(),
+            bold: 0,
+            italic: 0,
+            heading: None,
+            in_code: false,
+            lists: Vec::new(),
+            table: None,
+            row: Vec::new(),
+            cell: String::new(),
+            in_image: false,
         }
-    };
-    let format = |bold: i32, italic: i32, heading: Option<HeadingLevel>, code: bool| {
-        let mut f = egui::TextFormat { font_id: if code { mono.clone() } else { body.clone() }, color, ..Default::default() };
+    }
+
+    fn flush(&mut self, ui: &mut egui::Ui) {
+        if !self.job.text.is_empty() {
+            let mut job = std::mem::take(&mut self.job);
+            job.wrap.max_width = ui.available_width();
+            ui.label(job);
+        }
+    }
+
+    fn format(&self, bold: i32, italic: i32, heading: Option<HeadingLevel>, code: bool) -> egui::TextFormat {
+        let font_id = if code { self.mono.clone() } else { self.body.clone() };
+        let mut f = egui::TextFormat { font_id, color: self.color, ..Default::default() };
         if let Some(level) = heading {
             f.font_id.size *= match level {
                 HeadingLevel::H1 => 1.6,
                 HeadingLevel::H2 => 1.3,
                 _ => 1.12,
             };
-            f.color = strong_color;
+            f.color = self.strong_color;
         }
         if bold > 0 {
-            f.color = strong_color;
+            f.color = self.strong_color;
         }
         f.italics = italic > 0;
         f
-    };
+    }
 
-    for event in Parser::new_ext(text, options()) {
+    /// Text in the current style.
+    fn append(&mut self, text: &str, italic: i32, code: bool) {
+        let format = self.format(self.bold, italic, self.heading, code);
+        self.job.append(text, 0.0, format);
+    }
+
+    fn event(&mut self, ui: &mut egui::Ui, event: Event<'_>) {
         match event {
-            Event::Start(Tag::Heading { level, .. }) => {
-                flush(ui, &mut job);
+            Event::Start(tag) => self.start(ui, tag),
+            Event::End(tag) => self.end(ui, tag),
+            Event::Text(t) if self.in_image => self.job.append(&t, 0.0, self.format(0, 1, None, false)),
+            Event::Text(t) | Event::Code(t) if self.table.is_some() => self.cell.push_str(&t),
+            Event::InlineMath(t) if self.table.is_some() => self.cell.push_str(&tex_to_unicode(&t)),
+            Event::Text(t) => self.append(&t, self.italic, self.in_code),
+            Event::Code(t) => self.append(&t, self.italic, true),
+            Event::InlineMath(t) => self.append(&tex_to_unicode(&t), 1, false),
+            Event::DisplayMath(t) => self.display_math(ui, &t),
+            Event::SoftBreak => self.append(" ", self.italic, self.in_code),
+            Event::HardBreak => self.append("\n", self.italic, self.in_code),
+            Event::Rule => {
+                self.flush(ui);
+                ui.separator();
+            }
+            _ => {}
+        }
+    }
+
+    fn start(&mut self, ui: &mut egui::Ui, tag: Tag<'_>) {
+        match tag {
+            Tag::Heading { level, .. } => {
+                self.flush(ui);
                 ui.add_space(if level == HeadingLevel::H1 { 2.0 } else { 8.0 });
-                heading = Some(level);
+                self.heading = Some(level);
             }
-            Event::End(TagEnd::Heading(_)) => {
-                flush(ui, &mut job);
-                heading = None;
+            Tag::Strong => self.bold += 1,
+            Tag::Emphasis => self.italic += 1,
+            Tag::List(start) => {
+                self.flush(ui);
+                self.lists.push(start);
             }
-            Event::Start(Tag::Paragraph) => {}
-            Event::End(TagEnd::Paragraph) => {
-                flush(ui, &mut job);
-                ui.add_space(4.0);
-            }
-            Event::Start(Tag::Strong) => bold += 1,
-            Event::End(TagEnd::Strong) => bold -= 1,
-            Event::Start(Tag::Emphasis) => italic += 1,
-            Event::End(TagEnd::Emphasis) => italic -= 1,
-            Event::Start(Tag::List(start)) => {
-                flush(ui, &mut job);
-                lists.push(start);
-            }
-            Event::End(TagEnd::List(_)) => {
-                flush(ui, &mut job);
-                lists.pop();
-                ui.add_space(4.0);
-            }
-            Event::Start(Tag::Item) => {
-                flush(ui, &mut job);
-                let indent = "    ".repeat(lists.len().saturating_sub(1));
-                let marker = match lists.last_mut() {
+            Tag::Item => {
+                self.flush(ui);
+                let indent = "    ".repeat(self.lists.len().saturating_sub(1));
+                let marker = match self.lists.last_mut() {
                     Some(Some(n)) => {
                         *n += 1;
                         format!("{}.", *n - 1)
                     }
                     _ => "•".to_string(),
                 };
-                job.append(&format!("{indent}{marker}  "), 0.0, format(0, 0, None, false));
+                self.job.append(&format!("{indent}{marker}  "), 0.0, self.format(0, 0, None, false));
             }
-            Event::End(TagEnd::Item) => flush(ui, &mut job),
-            Event::Start(Tag::CodeBlock(_)) => {
-                flush(ui, &mut job);
-                in_code = true;
+            Tag::CodeBlock(_) => {
+                self.flush(ui);
+                self.in_code = true;
             }
-            Event::End(TagEnd::CodeBlock) => {
-                flush(ui, &mut job);
-                in_code = false;
+            Tag::Table(_) => {
+                self.flush(ui);
+                self.table = Some(Vec::new());
             }
-            Event::Start(Tag::Table(_)) => {
-                flush(ui, &mut job);
-                in_table = true;
-                table.clear();
-            }
-            Event::End(TagEnd::Table) => {
-                in_table = false;
-                egui::Grid::new(ui.next_auto_id()).striped(true).show(ui, |ui| {
-                    for (r, row) in table.iter().enumerate() {
-                        for c in row {
-                            if r == 0 {
-                                ui.strong(c);
-                            } else {
-                                ui.label(c);
-                            }
-                        }
-                        ui.end_row();
-                    }
-                });
-                ui.add_space(6.0);
-            }
-            Event::Start(Tag::TableHead) | Event::Start(Tag::TableRow) => table_row.clear(),
-            Event::End(TagEnd::TableHead) | Event::End(TagEnd::TableRow) => table.push(std::mem::take(&mut table_row)),
-            Event::Start(Tag::TableCell) => cell.clear(),
-            Event::End(TagEnd::TableCell) => table_row.push(std::mem::take(&mut cell)),
-            Event::Text(t) if in_image => job.append(&t, 0.0, format(0, 1, None, false)),
-            Event::Text(t) if in_table => cell.push_str(&t),
-            Event::Code(t) if in_table => cell.push_str(&t),
-            Event::InlineMath(t) if in_table => cell.push_str(&tex_to_unicode(&t)),
-            Event::Text(t) => job.append(&t, 0.0, format(bold, italic, heading, in_code)),
-            Event::Code(t) => job.append(&t, 0.0, format(bold, italic, heading, true)),
-            Event::InlineMath(t) => job.append(&tex_to_unicode(&t), 0.0, format(bold, 1, heading, false)),
-            Event::DisplayMath(t) => {
-                flush(ui, &mut job);
-                let mut f = format(0, 1, None, false);
-                f.font_id.size *= 1.08;
-                f.color = strong_color;
-                let mut j = egui::text::LayoutJob::single_section(tex_to_unicode(t.trim()), f);
-                j.halign = egui::Align::Center;
-                j.wrap.max_width = ui.available_width();
-                ui.vertical_centered(|ui| ui.label(j));
-                ui.add_space(4.0);
-            }
+            Tag::TableHead | Tag::TableRow => self.row.clear(),
+            Tag::TableCell => self.cell.clear(),
             // Figures are SVG for the site; the app names them instead.
-            Event::Start(Tag::Image { .. }) => {
-                flush(ui, &mut job);
-                in_image = true;
-            }
-            Event::End(TagEnd::Image) => {
-                in_image = false;
-                flush(ui, &mut job);
-            }
-            Event::SoftBreak => job.append(" ", 0.0, format(bold, italic, heading, in_code)),
-            Event::HardBreak => job.append("\n", 0.0, format(bold, italic, heading, in_code)),
-            Event::Rule => {
-                flush(ui, &mut job);
-                ui.separator();
+            Tag::Image { .. } => {
+                self.flush(ui);
+                self.in_image = true;
             }
             _ => {}
         }
     }
-    flush(ui, &mut job);
+
+    fn end(&mut self, ui: &mut egui::Ui, tag: TagEnd) {
+        match tag {
+            TagEnd::Heading(_) => {
+                self.flush(ui);
+                self.heading = None;
+            }
+            TagEnd::Paragraph => {
+                self.flush(ui);
+                ui.add_space(4.0);
+            }
+            TagEnd::Strong => self.bold -= 1,
+            TagEnd::Emphasis => self.italic -= 1,
+            TagEnd::List(_) => {
+                self.flush(ui);
+                self.lists.pop();
+                ui.add_space(4.0);
+            }
+            TagEnd::Item => self.flush(ui),
+            TagEnd::CodeBlock => {
+                self.flush(ui);
+                self.in_code = false;
+            }
+            TagEnd::Table => {
+                if let Some(table) = self.table.take() {
+                    table_ui(ui, &table);
+                }
+            }
+            TagEnd::TableHead | TagEnd::TableRow => {
+                let row = std::mem::take(&mut self.row);
+                self.table.get_or_insert_with(Vec::new).push(row);
+            }
+            TagEnd::TableCell => self.row.push(std::mem::take(&mut self.cell)),
+            TagEnd::Image => {
+                self.in_image = false;
+                self.flush(ui);
+            }
+            _ => {}
+        }
+    }
+
+    fn display_math(&mut self, ui: &mut egui::Ui, tex: &str) {
+        self.flush(ui);
+        let mut f = self.format(0, 1, None, false);
+        f.font_id.size *= 1.08;
+        f.color = self.strong_color;
+        let mut job = egui::text::LayoutJob::single_section(tex_to_unicode(tex.trim()), f);
+        job.halign = egui::Align::Center;
+        job.wrap.max_width = ui.available_width();
+        ui.vertical_centered(|ui| ui.label(job));
+        ui.add_space(4.0);
+    }
+}
+
+/// A table, its first row as the header.
+fn table_ui(ui: &mut egui::Ui, table: &[Vec<String>]) {
+    egui::Grid::new(ui.next_auto_id()).striped(true).show(ui, |ui| {
+        for (r, row) in table.iter().enumerate() {
+            for c in row {
+                if r == 0 {
+                    ui.strong(c);
+                } else {
+                    ui.label(c);
+                }
+            }
+            ui.end_row();
+        }
+    });
+    ui.add_space(6.0);
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 //! code path behind the tests' thresholds, `shadowlab render` checks and the
 //! overview's error figures.
 
-use crate::gpu::{read_texture_rgba8, Gpu, Target};
+use crate::gpu::{read_texture_rgba8, Gpu, GpuError, Target};
 use crate::lesson::State;
 use crate::reference::{MaskStats, Truth, TruthMesh, Verdict};
 pub use crate::reference::heatmap;
@@ -23,15 +23,15 @@ pub struct Measurement {
 
 /// Render `state` at `width × height`, read back, ray-trace the same view, compare
 /// (on the pixels whose true surface has role `only`, or all).
-pub fn measure(gpu: &Gpu, state: State, width: u32, height: u32, only: Option<Role>) -> Measurement {
-    let target = Target::new(gpu, width, height).expect("a valid test size");
+pub fn measure(gpu: &Gpu, state: State, width: u32, height: u32, only: Option<Role>) -> Result<Measurement, GpuError> {
+    let target = Target::new(gpu, width, height)?;
     let mut stage = Stage::with_state(gpu, state);
     stage.render(gpu, &target);
-    let color = read_texture_rgba8(gpu, &target.color);
-    let mask = read_texture_rgba8(gpu, &target.mask);
+    let color = read_texture_rgba8(gpu, &target.color)?;
+    let mask = read_texture_rgba8(gpu, &target.mask)?;
     let clip = stage.state.clip_from_world(width, height);
     let light = stage.state.common.light;
     let truth = Truth::compute(&TruthMesh::from_scene(stage.scene(gpu)), clip, light, width, height);
     let (stats, verdicts) = MaskStats::compare(&mask, &truth, only);
-    Measurement { width, height, color, mask, truth, stats, verdicts }
+    Ok(Measurement { width, height, color, mask, truth, stats, verdicts })
 }

@@ -43,6 +43,12 @@ pub struct ResKnob {
 }
 
 impl ResKnob {
+    /// Parse and clamp to the knob's range (the device's cap is the state's business).
+    pub fn parse(&self, text: &str) -> Result<(u32, Option<String>), InputError> {
+        let (v, note) = parse_int_in("res", text, self.min as i32, self.max as i32)?;
+        Ok((v.max(0) as u32, note))
+    }
+
     /// The largest value this device allows.
     pub fn cap(&self, max_texture_dimension_2d: u32) -> u32 {
         if self.texture_sized {
@@ -94,9 +100,8 @@ impl Spec {
                 Ok((Value::Float(c), (c != v).then(|| format!("{} = {v} is out of range; using {c}", self.key))))
             }
             Kind::Int { min, max } => {
-                let v: i64 = parse_int(text).ok_or_else(|| bad(format!("a whole number in {min}..{max}")))?;
-                let c = v.clamp(min as i64, max as i64) as i32;
-                Ok((Value::Int(c), (c as i64 != v).then(|| format!("{} = {v} is out of range; using {c}", self.key))))
+                let (v, note) = parse_int_in(self.key, text, min, max)?;
+                Ok((Value::Int(v), note))
             }
             Kind::Bool => match text {
                 "1" | "true" | "on" | "yes" => Ok((Value::Bool(true), None)),
@@ -135,6 +140,18 @@ impl Spec {
         };
         format!("{}={} ({range})", self.key, self.format(self.default))
     }
+}
+
+/// A whole number, clamped to `min..=max` (the note says so when it is).
+fn parse_int_in(key: &str, text: &str, min: i32, max: i32) -> Result<(i32, Option<String>), InputError> {
+    let text = text.trim();
+    let v: i64 = parse_int(text).ok_or_else(|| InputError::BadValue {
+        key: key.into(),
+        value: text.into(),
+        expected: format!("a whole number in {min}..{max}"),
+    })?;
+    let c = v.clamp(min as i64, max as i64) as i32;
+    Ok((c, (c as i64 != v).then(|| format!("{key} = {v} is out of range; using {c}"))))
 }
 
 fn parse_int(text: &str) -> Option<i64> {

@@ -3,26 +3,28 @@
 //! the slide's erroneous second one (kept to show what goes wrong), and Blinn's 4×4
 //! matrix (J. Blinn, "Me and my (fake) shadow", IEEE CG&A 1988). Pure glam.
 
+use crate::i18n::tr;
 use crate::scene::Plane;
 use glam::{Mat4, Vec3, Vec4};
 
-/// Which formula projects the points.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Formula {
-    /// Formula 1: onto the plane XZ. V = A − L, W = V·(h1 + h2)/h2, B = L + W.
-    Xz,
-    /// Formula 2, corrected: onto a plane through the origin with normal N.
-    /// B = L + (A − L)·t, t = −(N·L)/(N·(A − L)).
-    Origin,
-    /// Formula 2 as the slide prints it: W = (A − L)·(N·A)/|N|. Wrong: its points
-    /// are not on the plane, and flipping N (the same plane) moves them. Shown to
-    /// see what goes wrong.
-    Slide,
-    /// Formula 3: onto the plane through C with normal N.
-    /// B = L + (A − L)·(N·(C − L))/(N·(A − L)).
-    General,
-    /// The same projection as one homogeneous 4×4 matrix: M = (P·L)·I − L·Pᵀ.
-    Matrix,
+crate::choice! {
+    /// Which formula projects the points (the options of the lesson's `formula`).
+    pub enum Formula {
+        /// Formula 3: onto the plane through C with normal N.
+        /// B = L + (A − L)·(N·(C − L))/(N·(A − L)).
+        General = ("general", tr("3: plane through C with normal N", "3: плоскость через C с нормалью N")),
+        /// Formula 2, corrected: onto a plane through the origin with normal N.
+        /// B = L + (A − L)·t, t = −(N·L)/(N·(A − L)).
+        Origin = ("origin", tr("2: plane through the origin (corrected)", "2: плоскость через начало координат (исправленная)")),
+        /// Formula 1: onto the plane XZ. V = A − L, W = V·(h1 + h2)/h2, B = L + W.
+        Xz = ("xz", tr("1: the plane XZ", "1: плоскость XZ")),
+        /// The same projection as one homogeneous 4×4 matrix: M = (P·L)·I − L·Pᵀ.
+        Matrix = ("matrix", tr("Blinn's 4×4 matrix", "матрица 4×4 Блинна")),
+        /// Formula 2 as the slide prints it: W = (A − L)·(N·A)/|N|. Wrong: its points
+        /// are not on the plane, and flipping N (the same plane) moves them. Shown to
+        /// see what goes wrong.
+        Slide = ("slide", tr("2 as printed on the slide (wrong)", "2 как на слайде (ошибочная)")),
+    }
 }
 
 /// Formula 1. `None` when A is not below L (h2 ≤ 0: the ray never comes down).

@@ -36,20 +36,12 @@ pub struct Truth {
     pub pixels: Vec<PixelTruth>,
 }
 
-/// Offset of shadow-ray origins along the normal, in world units. The scene is
-/// about 10 units across, so 1e-3 is far above f32 round-off (~1e-6) and far
-/// below a pixel's footprint (~1e-2 at the default view).
-const SURFACE_EPSILON: f32 = 1e-3;
-
 /// Whether `light` is visible from `point` on a surface with geometric normal
-/// `normal` (either orientation) seen from `viewer`.
+/// `normal` (either orientation) seen from `viewer`: the shared shadow-ray test,
+/// on the side of the surface the viewer sees.
 pub fn light_visible(bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3, light: Vec3) -> bool {
     let n = if normal.dot(viewer - point) < 0.0 { -normal } else { normal };
-    if n.dot(light - point) <= 0.0 {
-        return false; // the surface faces away from the light: attached shadow
-    }
-    let origin = point + n * SURFACE_EPSILON;
-    !bvh.any_hit(origin, light - origin, 0.0, 1.0 - 1e-5)
+    crate::visibility::light_reaches(bvh, point, n, light)
 }
 
 impl Truth {

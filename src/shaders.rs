@@ -1,22 +1,29 @@
-//! Every WGSL file, embedded. Each module is `common.wgsl` followed by its own
-//! file (WGSL has no `#include`), so the shared vertex layout and lighting are
-//! written once. The naga test validates exactly these strings.
+//! WGSL sources. A lesson's shaders live in its folder (`lessons/<id>/*.wgsl`) and
+//! are listed in its registry row; the shared ones are here. WGSL has no
+//! `#include`, so every module is the prelude `shaders/common.wgsl` followed by its
+//! own file: the vertex layout and the lighting are written once.
 
+/// The prelude every module starts with.
 pub const COMMON: &str = include_str!("../shaders/common.wgsl");
 
-/// (name, file contents) for every shader module.
-pub const SOURCES: &[(&str, &str)] = &[
-    ("inset", include_str!("../shaders/inset.wgsl")),
-    ("light-maps", include_str!("../shaders/light-maps.wgsl")),
-    ("lines", include_str!("../shaders/lines.wgsl")),
-    ("projected-shadows", include_str!("../shaders/projected-shadows.wgsl")),
-    ("shadow-maps", include_str!("../shaders/shadow-maps.wgsl")),
-    ("shadow-volumes", include_str!("../shaders/shadow-volumes.wgsl")),
-    ("vertex-shadows", include_str!("../shaders/vertex-shadows.wgsl")),
-];
+/// One WGSL file: its name (for messages and labels) and its text, embedded.
+#[derive(Clone, Copy, Debug)]
+pub struct Shader {
+    pub file: &'static str,
+    pub source: &'static str,
+}
 
-/// The full source of a module: the common prelude, then the file.
-pub fn source(name: &str) -> String {
-    let (_, body) = SOURCES.iter().find(|(n, _)| *n == name).unwrap_or_else(|| panic!("no shader named {name}"));
-    format!("{COMMON}\n{body}")
+impl Shader {
+    /// What is compiled: the prelude, then the file.
+    pub fn full_source(&self) -> String {
+        format!("{COMMON}\n{}", self.source)
+    }
+}
+
+/// The line renderer's shader (wireframes, frusta, silhouettes).
+pub const LINES: Shader = Shader { file: "lines.wgsl", source: include_str!("../shaders/lines.wgsl") };
+
+/// Every shader the program compiles: the shared ones and each lesson's.
+pub fn all() -> Vec<Shader> {
+    std::iter::once(LINES).chain(crate::lessons::LESSONS.iter().flat_map(|d| d.shaders.iter().copied())).collect()
 }

@@ -5,7 +5,7 @@
 
 use crate::i18n::{tr, Lang, Tr};
 use crate::lesson::State;
-use crate::params::{format_vec3, Kind, Value, LIGHT_RANGE, MAX_TILT_DEGREES};
+use crate::params::{format_vec3, Kind, Spec, Value, LIGHT_RANGE, MAX_TILT_DEGREES};
 use glam::Vec3;
 
 /// The last thing the controls have to say.
@@ -27,87 +27,116 @@ pub const LIMITED: Tr = tr("limited by this device to", "ограничено у
 /// Draw all controls; returns true when the state changed.
 pub fn controls_ui(ui: &mut egui::Ui, state: &mut State, lang: Lang, message: &mut Message) -> bool {
     let before = state.clone();
-    let mut apply = |state: &mut State, key: &str, value: String| match state.apply(key, &value) {
-        Ok(note) => *message = note.map_or(Message::None, Message::Note),
-        Err(e) => *message = Message::Error(e.to_string()),
-    };
-
-    ui.strong(LIGHT.get(lang));
-    let mut light = state.common.light;
-    let mut moved = false;
-    for (axis, name) in ["x", "y", "z"].iter().enumerate() {
-        moved |= ui.add(egui::Slider::new(&mut light[axis], -LIGHT_RANGE..=LIGHT_RANGE).text(*name).max_decimals(2)).changed();
-    }
-    if moved {
-        apply(state, "light", format_vec3(light));
-    }
-
+    let mut changes: Vec<(&'static str, String)> = Vec::new();
+    light_ui(ui, state, lang, &mut changes);
     ui.add_space(6.0);
-    ui.strong(NORMAL.get(lang));
-    let n = state.common.plane_normal;
-    let (mut tilt, mut azimuth) = (n.y.clamp(-1.0, 1.0).acos().to_degrees(), n.z.atan2(n.x).to_degrees().rem_euclid(360.0));
-    let tilted = ui.add(egui::Slider::new(&mut tilt, 0.0..=MAX_TILT_DEGREES).text(TILT.get(lang)).max_decimals(1)).changed();
-    let turned = ui.add_enabled(tilt > 0.01, egui::Slider::new(&mut azimuth, 0.0..=360.0).text(AZIMUTH.get(lang)).max_decimals(1)).changed();
-    if tilted || turned {
-        let (t, a) = (tilt.to_radians(), azimuth.to_radians());
-        apply(state, "normal", format_vec3(Vec3::new(t.sin() * a.cos(), t.cos(), t.sin() * a.sin())));
-    }
-    ui.label(format!("N = ({:.3}, {:.3}, {:.3})", n.x, n.y, n.z));
-
+    normal_ui(ui, state, lang, &mut changes);
     ui.add_space(6.0);
-    let knob = state.desc().res;
-    ui.strong(knob.label.get(lang));
-    let mut res = state.common.res;
-    if ui.add(egui::Slider::new(&mut res, knob.min..=state.res_cap).logarithmic(true)).changed() {
-        apply(state, "res", res.to_string());
-    }
-    if state.res_cap < knob.max {
-        ui.weak(format!("{} {}", LIMITED.get(lang), state.res_cap));
-    }
-
+    res_ui(ui, state, lang, &mut changes);
     ui.add_space(6.0);
-    for (i, spec) in state.desc().specs.iter().enumerate() {
-        let value = state.values[i];
-        let label = spec.label.get(lang);
-        let changed: Option<Value> = match (spec.kind, value) {
-            (Kind::Float { min, max }, Value::Float(mut v)) => ui.add(egui::Slider::new(&mut v, min..=max).text(label).max_decimals(3)).changed().then_some(Value::Float(v)),
-            (Kind::Int { min, max }, Value::Int(mut v)) => ui.add(egui::Slider::new(&mut v, min..=max).text(label)).changed().then_some(Value::Int(v)),
-            (Kind::Bool, Value::Bool(mut v)) => ui.checkbox(&mut v, label).changed().then_some(Value::Bool(v)),
-            (Kind::Point, Value::Point(mut p)) => {
-                ui.label(label);
-                let mut moved = false;
-                for (axis, name) in ["x", "y", "z"].iter().enumerate() {
-                    moved |= ui.add(egui::Slider::new(&mut p[axis], -LIGHT_RANGE..=LIGHT_RANGE).text(*name).max_decimals(2)).changed();
-                }
-                moved.then_some(Value::Point(p))
-            }
-            (Kind::Choice(options), Value::Choice(mut c)) => {
-                let mut changed = false;
-                egui::ComboBox::from_label(label).selected_text(options[c].1.get(lang)).show_ui(ui, |ui| {
-                    for (k, (_, text)) in options.iter().enumerate() {
-                        changed |= ui.selectable_value(&mut c, k, text.get(lang)).changed();
-                    }
-                });
-                changed.then_some(Value::Choice(c))
-            }
-            _ => None,
-        };
-        if let Some(v) = changed {
-            apply(state, spec.key, spec.format(v));
+    for (spec, value) in state.desc().specs().iter().zip(&state.values) {
+        if let Some(v) = spec_ui(ui, spec, *value, lang) {
+            changes.push((spec.key, spec.format(v)));
         }
     }
-
+    // Every change through the same validation as the CLI and the URL.
+    for (key, value) in changes {
+        *message = match state.apply(key, &value) {
+            Ok(note) => note.map_or(Message::None, Message::Note),
+            Err(e) => Message::Error(e.to_string()),
+        };
+    }
     for action in state.desc().actions {
         if ui.button(action.label.get(lang)).clicked() {
             (action.apply)(state);
         }
     }
-
     ui.add_space(6.0);
     if ui.button(RESET.get(lang)).clicked() {
         state.reset();
         *message = Message::None;
     }
+    message_ui(ui, message);
+    *state != before
+}
+
+/// Three sliders for a point in the light's range; `Some` when one moved.
+fn point_ui(ui: &mut egui::Ui, mut p: Vec3) -> Option<Vec3> {
+    let mut moved = false;
+    for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+        let slider = egui::Slider::new(&mut p[axis], -LIGHT_RANGE..=LIGHT_RANGE).text(*name).max_decimals(2);
+        moved |= ui.add(slider).changed();
+    }
+    moved.then_some(p)
+}
+
+fn light_ui(ui: &mut egui::Ui, state: &State, lang: Lang, changes: &mut Vec<(&'static str, String)>) {
+    ui.strong(LIGHT.get(lang));
+    if let Some(light) = point_ui(ui, state.common.light) {
+        changes.push(("light", format_vec3(light)));
+    }
+}
+
+/// The plane normal as tilt and azimuth (a unit vector by construction).
+fn normal_ui(ui: &mut egui::Ui, state: &State, lang: Lang, changes: &mut Vec<(&'static str, String)>) {
+    ui.strong(NORMAL.get(lang));
+    let n = state.common.plane_normal;
+    let mut tilt = n.y.clamp(-1.0, 1.0).acos().to_degrees();
+    let mut azimuth = n.z.atan2(n.x).to_degrees().rem_euclid(360.0);
+    let tilt_slider = egui::Slider::new(&mut tilt, 0.0..=MAX_TILT_DEGREES).text(TILT.get(lang)).max_decimals(1);
+    let tilted = ui.add(tilt_slider).changed();
+    let azimuth_slider = egui::Slider::new(&mut azimuth, 0.0..=360.0).text(AZIMUTH.get(lang)).max_decimals(1);
+    let turned = ui.add_enabled(tilt > 0.01, azimuth_slider).changed();
+    if tilted || turned {
+        let (t, a) = (tilt.to_radians(), azimuth.to_radians());
+        changes.push(("normal", format_vec3(Vec3::new(t.sin() * a.cos(), t.cos(), t.sin() * a.sin()))));
+    }
+    ui.label(format!("N = ({:.3}, {:.3}, {:.3})", n.x, n.y, n.z));
+}
+
+fn res_ui(ui: &mut egui::Ui, state: &State, lang: Lang, changes: &mut Vec<(&'static str, String)>) {
+    let knob = state.desc().res;
+    ui.strong(knob.label.get(lang));
+    let mut res = state.common.res;
+    if ui.add(egui::Slider::new(&mut res, knob.min..=state.res_cap).logarithmic(true)).changed() {
+        changes.push(("res", res.to_string()));
+    }
+    if state.res_cap < knob.max {
+        ui.weak(format!("{} {}", LIMITED.get(lang), state.res_cap));
+    }
+}
+
+/// One lesson setting's control; `Some(new value)` when the user changed it.
+fn spec_ui(ui: &mut egui::Ui, spec: &Spec, value: Value, lang: Lang) -> Option<Value> {
+    let label = spec.label.get(lang);
+    match (spec.kind, value) {
+        (Kind::Float { min, max }, Value::Float(mut v)) => {
+            let slider = egui::Slider::new(&mut v, min..=max).text(label).max_decimals(3);
+            ui.add(slider).changed().then_some(Value::Float(v))
+        }
+        (Kind::Int { min, max }, Value::Int(mut v)) => {
+            ui.add(egui::Slider::new(&mut v, min..=max).text(label)).changed().then_some(Value::Int(v))
+        }
+        (Kind::Bool, Value::Bool(mut v)) => ui.checkbox(&mut v, label).changed().then_some(Value::Bool(v)),
+        (Kind::Point, Value::Point(p)) => {
+            ui.label(label);
+            point_ui(ui, p).map(Value::Point)
+        }
+        (Kind::Choice(options), Value::Choice(mut c)) => {
+            let mut changed = false;
+            let selected = options.get(c).map_or("", |o| o.1.get(lang));
+            egui::ComboBox::from_label(label).selected_text(selected).show_ui(ui, |ui| {
+                for (k, (_, text)) in options.iter().enumerate() {
+                    changed |= ui.selectable_value(&mut c, k, text.get(lang)).changed();
+                }
+            });
+            changed.then_some(Value::Choice(c))
+        }
+        _ => None,
+    }
+}
+
+fn message_ui(ui: &mut egui::Ui, message: &Message) {
     match message {
         Message::None => {}
         Message::Note(text) => {
@@ -117,5 +146,4 @@ pub fn controls_ui(ui: &mut egui::Ui, state: &mut State, lang: Lang, message: &m
             ui.colored_label(egui::Color32::from_rgb(240, 110, 100), text.as_str());
         }
     }
-    *state != before
 }

@@ -8,9 +8,25 @@ use crate::scene::{receiver_mesh, ReceiverDesc, Role, Scene};
 use glam::Vec3;
 
 /// How far the ray starts off the surface, along the normal: against self-hits
-/// (the ray starting exactly on its own triangle). Scene units; see
-/// `reference::SURFACE_EPSILON` for the same choice.
+/// (the ray starting exactly on its own triangle). The scene is about 10 units
+/// across, so 1e-3 is far above f32 round-off (~1e-6) and far below a pixel's
+/// footprint (~1e-2 at the default view). The reference ray tracer uses the same.
 pub const EPSILON: f32 = 1e-3;
+
+/// The segment to the light stops this short of it (a fraction of its length), so
+/// a light that sits on a surface is not blocked by that surface.
+const LIGHT_END: f32 = 1.0 - 1e-5;
+
+/// Whether `light` reaches `point` on a surface with outward `normal`: the surface
+/// faces the light and nothing in `bvh` is in between. The one shadow-ray test of
+/// the course: vertex shadows, light maps and the reference all ask it.
+pub fn light_reaches(bvh: &Bvh, point: Vec3, normal: Vec3, light: Vec3) -> bool {
+    if normal.dot(light - point) <= 0.0 {
+        return false; // the surface faces away from the light: attached shadow
+    }
+    let origin = point + normal * EPSILON;
+    !bvh.any_hit(origin, light - origin, 0.0, LIGHT_END)
+}
 
 pub struct Occlusion {
     bvh: Bvh,
@@ -21,7 +37,13 @@ impl Occlusion {
     /// triangles (however finely it is tessellated for drawing, it is one plane).
     pub fn new(scene: &Scene) -> Self {
         let proxy = receiver_mesh(&ReceiverDesc { cells: 1, ..scene.receiver });
-        let triangles: Vec<[Vec3; 3]> = scene.meshes.iter().filter(|m| m.role == Role::Occluder).chain(std::iter::once(&proxy)).flat_map(|m| m.triangles()).collect();
+        let triangles: Vec<[Vec3; 3]> = scene
+            .meshes
+            .iter()
+            .filter(|m| m.role == Role::Occluder)
+            .chain(std::iter::once(&proxy))
+            .flat_map(|m| m.triangles())
+            .collect();
         Self { bvh: Bvh::new(triangles) }
     }
 
@@ -29,25 +51,10 @@ impl Occlusion {
         self.bvh.triangles().len()
     }
 
-    /// Whether `light` reaches `point` on a surface with outward `normal`: the
-    /// surface faces the light and nothing is in between.
+    /// See [`light_reaches`].
     pub fn visible(&self, point: Vec3, normal: Vec3, light: Vec3) -> bool {
-        if normal.dot(light - point) <= 0.0 {
-            return false;
-        }
-        let origin = point + normal * EPSILON;
-        !self.bvh.any_hit(origin, light - origin, 0.0, 1.0 - 1e-5)
+        light_reaches(&self.bvh, point, normal, light)
     }
-}
-
-/// The same query with no acceleration: every triangle, every time (for the tests).
-pub fn visible_brute_force(triangles: &[[Vec3; 3]], point: Vec3, normal: Vec3, light: Vec3) -> bool {
-    if normal.dot(light - point) <= 0.0 {
-        return false;
-    }
-    let origin = point + normal * EPSILON;
-    let dir = light - origin;
-    !triangles.iter().any(|t| crate::raycast::intersect_triangle(origin, dir, t, 0.0).is_some_and(|s| s < 1.0 - 1e-5))
 }
 
 #[cfg(test)]
@@ -56,6 +63,18 @@ mod tests {
     use crate::scene::Plane;
 
     use crate::clip::TestRng as Rng;
+
+    /// The same query with no acceleration: every triangle, every time.
+    fn visible_brute_force(triangles: &[[Vec3; 3]], point: Vec3, normal: Vec3, light: Vec3) -> bool {
+        if normal.dot(light - point) <= 0.0 {
+            return false;
+        }
+        let origin = point + normal * EPSILON;
+        let dir = light - origin;
+        !triangles
+            .iter()
+            .any(|t| crate::raycast::intersect_triangle(origin, dir, t, 0.0).is_some_and(|s| s < LIGHT_END))
+    }
 
     /// The BVH query equals brute force, on random scenes: random receivers, random
     /// triangle soups as occluders, random points and lights.

@@ -5,7 +5,8 @@
 
 use crate::app::{backend_name, App, Host, Mode};
 use crate::i18n::{tr, Lang, Tr};
-use crate::lesson::{self, State};
+use crate::lesson::State;
+use crate::lessons;
 use wasm_bindgen::prelude::*;
 
 /// Keys of the URL that are about the page, not the lesson's state.
@@ -54,7 +55,7 @@ impl Host for PageHost {
     fn share(&self, state: &State) -> String {
         let location = web_sys::window().map(|w| w.location());
         let base = location.and_then(|l| Some(format!("{}{}", l.origin().ok()?, l.pathname().ok()?))).unwrap_or_default();
-        let embed_lesson = if base.ends_with("embed.html") { format!("lesson={}&", state.lesson) } else { String::new() };
+        let embed_lesson = if base.ends_with("embed.html") { format!("lesson={}&", state.id()) } else { String::new() };
         format!("{base}?{embed_lesson}{}", state_query(state))
     }
 
@@ -87,7 +88,7 @@ impl WebHandle {
     /// page's `location.search`. Fails (the page shows why) when the lesson is
     /// unknown or neither WebGPU nor WebGL2 can start.
     pub async fn start(&self, canvas: web_sys::HtmlCanvasElement, lesson: String, lang: String, mode: String, query: String) -> Result<(), JsValue> {
-        let desc = lesson::find(&lesson).ok_or_else(|| JsValue::from_str(&format!("unknown lesson `{lesson}`; lessons: {}", lesson::ids())))?;
+        let desc = lessons::find(&lesson).ok_or_else(|| JsValue::from_str(&format!("unknown lesson `{lesson}`; lessons: {}", lessons::ids())))?;
         let lang = Lang::from_code(&lang).unwrap_or_default();
         let mode = if mode == "embed" { Mode::Embed } else { Mode::Page };
         let query = parse_query(&query);

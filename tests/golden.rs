@@ -26,7 +26,7 @@ fn default_states_match_their_golden_images() {
     for desc in LESSONS {
         let mut stage = Stage::new(&gpu, desc);
         stage.render(&gpu, &target);
-        let actual = read_texture_rgba8(&gpu, &target.color);
+        let actual = read_texture_rgba8(&gpu, &target.color).unwrap();
         let golden_path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/{}.png", desc.id));
         let Ok(golden) = image::open(&golden_path) else {
             failures.push(format!("{}: no reference at {}", desc.id, golden_path.display()));

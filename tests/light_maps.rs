@@ -1,6 +1,6 @@
 //! The light-maps lesson against the ray-traced truth, on lavapipe, 640×360,
 //! default view, on the receiver (the only light-mapped surface). The bake's own
-//! progressive-vs-one-shot equality is a unit test in src/lessons/light_maps/bake.rs.
+//! progressive-vs-one-shot equality is a unit test in lessons/light-maps/bake.rs.
 
 mod common;
 
@@ -51,7 +51,7 @@ fn bake_matches_the_truth_at_texel_centres() {
 
 /// The rendered mask against the per-pixel truth, at several map sizes: agreement
 /// grows with texel density. Measured: 8 → 0.9608, 32 → 0.9909, 128 → 0.9978,
-/// 1024 → 0.9997. The bar at 1024 is 0.99, above the 0.98: at 1024 texels a
+/// 1024 → 0.9997. The bar at 1024 is 0.99, above a looser 0.98: at 1024 texels a
 /// texel is 0.01 units, under a pixel here, so only the bilinear blend across the
 /// shadow's edge (about one pixel wide, ~1% of the receiver's pixels lie on an edge)
 /// can disagree; measured 0.03% — the bar leaves room for other rasterisers.
@@ -60,7 +60,7 @@ fn agreement_grows_with_texel_density() {
     let gpu = gpu();
     let mut previous = 0.0;
     for res in ["8", "32", "128", "1024"] {
-        let m = measure(&gpu, state(&gpu, "light-maps", &[("res", res)]), W, H, Some(Role::Receiver));
+        let m = measure(&gpu, state(&gpu, "light-maps", &[("res", res)]), W, H, Some(Role::Receiver)).unwrap();
         save(&format!("light-maps-{res}"), &m);
         let a = m.stats.agreement();
         eprintln!("{res} texels: receiver agreement {a:.4} {:?}", m.stats);
@@ -77,24 +77,24 @@ fn agreement_grows_with_texel_density() {
 fn the_bake_stays_until_rebaked() {
     let gpu = gpu();
     let (old, new) = ("2.5,7,3", "-3,6,2");
-    // The interface: bake at the (default) light, then move it without re-baking.
+    // The CLI/URL interface: bake at the (default) light, then move it without re-baking.
     let stale = state(&gpu, "light-maps", &[("res", "512"), ("rebake", "off"), ("moved-light", new)]);
     assert_eq!(stale.common.light, glam::Vec3::new(-3.0, 6.0, 2.0));
-    assert_eq!(stale.point("baked-light"), glam::Vec3::new(2.5, 7.0, 3.0));
+    assert_eq!(stale.settings::<shadowlab::lessons::light_maps::Settings>().baked_light, glam::Vec3::new(2.5, 7.0, 3.0));
     // The same state said as data: where it was baked, where the light is.
     let same = state(&gpu, "light-maps", &[("res", "512"), ("rebake", "0"), ("baked-light", old), ("light", new)]);
     assert_eq!(same, stale);
-    let m = measure(&gpu, stale.clone(), W, H, Some(Role::Receiver));
+    let m = measure(&gpu, stale.clone(), W, H, Some(Role::Receiver)).unwrap();
     save("light-maps-stale", &m);
     // The same image ray-traced for the old light: the stale bake matches that one.
-    let old_light = measure(&gpu, state(&gpu, "light-maps", &[("res", "512"), ("light", old)]), W, H, Some(Role::Receiver));
+    let old_light = measure(&gpu, state(&gpu, "light-maps", &[("res", "512"), ("light", old)]), W, H, Some(Role::Receiver)).unwrap();
     let (stale_vs_new, stale_vs_old) = (m.stats.agreement(), agreement(&m.mask, &old_light.truth));
     eprintln!("stale bake: {stale_vs_new:.4} against the new light, {stale_vs_old:.4} against the old one");
     assert!(stale_vs_old > 0.99 && stale_vs_new < 0.95);
 
     let mut fresh = stale;
     (fresh.desc().actions[0].apply)(&mut fresh); // "Re-bake now"
-    let m = measure(&gpu, fresh, W, H, Some(Role::Receiver));
+    let m = measure(&gpu, fresh, W, H, Some(Role::Receiver)).unwrap();
     save("light-maps-rebaked", &m);
     assert!(m.stats.agreement() > 0.99, "after the re-bake: {:.4}", m.stats.agreement());
 }

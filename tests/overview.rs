@@ -6,7 +6,7 @@ mod common;
 
 use common::{gpu, state};
 use shadowlab::gpu::{read_texture_rgba8, Target};
-use shadowlab::lessons::overview::{technique_state, TECHNIQUES};
+use shadowlab::lessons::techniques;
 use shadowlab::measure::measure;
 use shadowlab::reference::{Verdict, HEAT_FALSE_SHADOW, HEAT_MISSED_SHADOW};
 use shadowlab::Stage;
@@ -25,7 +25,7 @@ fn overview(pairs: &[(&str, &str)]) -> (Vec<u8>, shadowlab::State) {
     assert!(stage.progress().is_none(), "headless, the overview finishes in one frame");
     let status = stage.status(shadowlab::i18n::Lang::En).join("\n");
     assert!(!status.contains('…'), "every technique measured:\n{status}");
-    (read_texture_rgba8(&gpu, &target.color), s)
+    (read_texture_rgba8(&gpu, &target.color).unwrap(), s)
 }
 
 fn tile_pixels(image: &[u8], k: u32) -> Vec<[u8; 4]> {
@@ -49,8 +49,9 @@ fn heatmap_marks_exactly_the_disagreeing_pixels() {
     let pairs = [("heatmap", "1"), ("light", "-3,6,2")];
     let (image, s) = overview(&pairs);
     image::save_buffer(common::out_dir().join("overview-heatmap.png"), &image, TILE.0 * 3, TILE.1 * 2, image::ColorType::Rgba8).unwrap();
-    for (k, id) in TECHNIQUES.iter().enumerate() {
-        let m = measure(&gpu, technique_state(&s, id, gpu.max_texture_size()), TILE.0, TILE.1, None);
+    for (k, desc) in techniques().enumerate() {
+        let id = desc.id;
+        let m = measure(&gpu, desc.tile_state(&s, gpu.max_texture_size()).unwrap(), TILE.0, TILE.1, None).unwrap();
         let tile = tile_pixels(&image, k as u32);
         for (i, v) in m.verdicts.iter().enumerate() {
             let red = tile[i] == HEAT_FALSE_SHADOW;
@@ -90,9 +91,10 @@ fn compare_is_parseable_plausible_and_the_lessons_own() {
     let rows = compare(&["--frames", "3", "--size", "320x180"]);
     assert_eq!(rows.len(), 5);
     let s = state(&gpu, "overview", &[]);
-    for id in TECHNIQUES {
+    for desc in techniques() {
+        let id = desc.id;
         let row = &rows[id];
-        let m = measure(&gpu, technique_state(&s, id, gpu.max_texture_size()), 320, 180, None);
+        let m = measure(&gpu, desc.tile_state(&s, gpu.max_texture_size()).unwrap(), 320, 180, None).unwrap();
         let pct = 100.0 * (m.stats.covered - m.stats.agree) as f64 / m.stats.covered as f64;
         assert!((num(row, "error_pct") - pct).abs() < 0.0005, "{id}: compare says {}, measure says {pct:.3}", row["error_pct"]);
         assert_eq!(num(row, "covered") as usize, m.stats.covered);

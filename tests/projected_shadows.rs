@@ -14,7 +14,7 @@ const H: u32 = 360;
 
 fn run(name: &str, pairs: &[(&str, &str)]) -> Measurement {
     let gpu = gpu();
-    let m = measure(&gpu, state(&gpu, "projected-shadows", pairs), W, H, Some(Role::Receiver));
+    let m = measure(&gpu, state(&gpu, "projected-shadows", pairs), W, H, Some(Role::Receiver)).unwrap();
     save(&format!("projected-{name}"), &m);
     eprintln!("{name}: receiver agreement {:.4} {:?}", m.stats.agreement(), m.stats);
     assert!(m.stats.covered > 2000, "{name}: the receiver must be in view, not a black canvas");
@@ -27,7 +27,7 @@ fn hanging(m: &Measurement) -> usize {
 }
 
 /// With both fixes the shadow on the receiver is the occluders' true shadow on
-/// the plane. Measured 99.8%; the bar is the 99%. What is left: pixels on
+/// the plane. Measured 99.8%; the bar is 99%. What is left: pixels on
 /// the shadow's rim, where the flattened triangles' edges fall between pixel centres.
 #[test]
 fn both_fixes_agree_with_the_truth() {
@@ -55,9 +55,9 @@ fn clipping_removes_hanging_shadows() {
 fn blend_once_darkens_each_pixel_once() {
     let gpu = gpu();
     let opacity = 0.5f32;
-    let lit = measure(&gpu, state(&gpu, "projected-shadows", &[("opacity", "0")]), W, H, Some(Role::Receiver));
+    let lit = measure(&gpu, state(&gpu, "projected-shadows", &[("opacity", "0")]), W, H, Some(Role::Receiver)).unwrap();
     let ratios = |once: &str| {
-        let m = measure(&gpu, state(&gpu, "projected-shadows", &[("opacity", "0.5"), ("blend-once", once)]), W, H, Some(Role::Receiver));
+        let m = measure(&gpu, state(&gpu, "projected-shadows", &[("opacity", "0.5"), ("blend-once", once)]), W, H, Some(Role::Receiver)).unwrap();
         save(&format!("projected-blend-once-{once}"), &m);
         // Shadowed receiver pixels (by the technique's own mask), bright enough to measure.
         let mut errors = Vec::new();
@@ -118,7 +118,7 @@ fn an_area_light_gives_a_penumbra() {
 #[test]
 fn formulas_agree_and_the_slide_is_wrong() {
     let gpu = gpu();
-    let mask = |f: &str| measure(&gpu, state(&gpu, "projected-shadows", &[("formula", f)]), W, H, Some(Role::Receiver));
+    let mask = |f: &str| measure(&gpu, state(&gpu, "projected-shadows", &[("formula", f)]), W, H, Some(Role::Receiver)).unwrap();
     let general = mask("general");
     for f in ["origin", "xz", "matrix"] {
         let m = mask(f);

@@ -15,7 +15,7 @@ fn run(name: &str, pairs: &[(&str, &str)]) -> Measurement {
     let gpu = gpu();
     let mut pairs = pairs.to_vec();
     pairs.push(("inset", "0"));
-    let m = measure(&gpu, state(&gpu, "shadow-maps", &pairs), W, H, None);
+    let m = measure(&gpu, state(&gpu, "shadow-maps", &pairs), W, H, None).unwrap();
     save(&format!("shadow-maps-{name}"), &m);
     eprintln!("{name}: agreement {:.4} {:?}", m.stats.agreement(), m.stats);
     assert!(m.stats.covered > (W * H / 4) as usize, "{name}: the scene must cover the view, not a black canvas");
@@ -31,7 +31,7 @@ fn soft_pixels(m: &Measurement) -> usize {
     m.mask.chunks_exact(4).filter(|p| p[3] > 0 && p[0] > 8 && p[0] < 247).count()
 }
 
-/// A 2048² map agrees with the truth on ≥ 99% of covered pixels (the bar;
+/// A 2048² map agrees with the truth on ≥ 99% of covered pixels (the bar for a map that fine;
 /// measured 99.95%: what is left are edge pixels where the 2×2 filter is split).
 /// At 64² the stairs are real: measured 98.8%, 24× the disagreement; we ask for 5×.
 #[test]
@@ -88,8 +88,8 @@ fn filtering_softens_edges() {
 #[test]
 fn overlays_change_the_image_not_the_mask() {
     let gpu = gpu();
-    let plain = measure(&gpu, state(&gpu, "shadow-maps", &[("inset", "0"), ("frustum", "0")]), W, H, None);
-    let overlays = measure(&gpu, state(&gpu, "shadow-maps", &[("inset", "1"), ("frustum", "1")]), W, H, None);
+    let plain = measure(&gpu, state(&gpu, "shadow-maps", &[("inset", "0"), ("frustum", "0")]), W, H, None).unwrap();
+    let overlays = measure(&gpu, state(&gpu, "shadow-maps", &[("inset", "1"), ("frustum", "1")]), W, H, None).unwrap();
     save("shadow-maps-overlays", &overlays);
     assert_eq!(plain.mask, overlays.mask);
     // The inset occupies the top-right corner: a third of it must differ.

@@ -11,7 +11,7 @@ const H: u32 = 360;
 
 fn run(name: &str, pairs: &[(&str, &str)]) -> Measurement {
     let gpu = gpu();
-    let m = measure(&gpu, state(&gpu, "shadow-volumes", pairs), W, H, None);
+    let m = measure(&gpu, state(&gpu, "shadow-volumes", pairs), W, H, None).unwrap();
     save(&format!("shadow-volumes-{name}"), &m);
     eprintln!("{name}: agreement {:.4} {:?}", m.stats.agreement(), m.stats);
     assert!(m.stats.covered > 50_000, "{name}: the scene must be in view, not a black canvas");
@@ -19,7 +19,7 @@ fn run(name: &str, pairs: &[(&str, &str)]) -> Measurement {
 }
 
 /// z-fail is right from outside and from inside a volume: ≥ 99.5% of the covered
-/// pixels (the bar). Measured 99.93% outside, 99.98% inside: what is left
+/// pixels (the course's bar for an exact technique). Measured 99.93% outside, 99.98% inside: what is left
 /// are pixels on shadow edges and on the curved objects' terminators, where a
 /// triangle's lit/unlit verdict and the rasteriser's pixel centres meet.
 #[test]

@@ -14,7 +14,7 @@ const H: u32 = 360;
 
 /// Agreement grows with tessellation and the finest grid gets close to the truth.
 /// Measured on lavapipe: 4 → 0.9310, 16 → 0.9787, 64 → 0.9942, 256 → 0.9987. The bar
-/// for 256 cells is 0.99, not the suggested 0.97: at 256 cells a cell is
+/// for 256 cells is 0.99, not a looser 0.97: at 256 cells a cell is
 /// 0.04 units, 1–2 pixels in this view, so the interpolated edge can only be off by
 /// about a pixel along the shadow's rim (~1% of the receiver's pixels lie on it),
 /// and the measurement leaves 0.13% — the bar keeps room for rasteriser differences
@@ -24,7 +24,7 @@ fn agreement_grows_with_tessellation() {
     let gpu = gpu();
     let mut previous = 0.0;
     for cells in ["4", "16", "64", "256"] {
-        let m = measure(&gpu, state(&gpu, "vertex-shadows", &[("res", cells), ("light2-on", "0"), ("wireframe", "0")]), W, H, Some(Role::Receiver));
+        let m = measure(&gpu, state(&gpu, "vertex-shadows", &[("res", cells), ("light2-on", "0"), ("wireframe", "0")]), W, H, Some(Role::Receiver)).unwrap();
         save(&format!("vertex-shadows-{cells}"), &m);
         let a = m.stats.agreement();
         eprintln!("{cells} cells: receiver agreement {a:.4} {:?}", m.stats);
@@ -41,8 +41,8 @@ fn agreement_grows_with_tessellation() {
 fn one_light_of_two_gives_half() {
     let gpu = gpu();
     let s = state(&gpu, "vertex-shadows", &[("res", "256"), ("wireframe", "0")]);
-    let (l1, l2) = (s.common.light, s.point("light2"));
-    let m = measure(&gpu, s.clone(), W, H, Some(Role::Receiver));
+    let (l1, l2) = (s.common.light, s.settings::<shadowlab::lessons::vertex_shadows::Settings>().light2);
+    let m = measure(&gpu, s.clone(), W, H, Some(Role::Receiver)).unwrap();
     save("vertex-shadows-two-lights", &m);
     let scene = Scene::demo(ReceiverDesc { plane: s.common.plane(), size: 10.0, cells: 256, ..ReceiverDesc::default() });
     let clip = s.clip_from_world(W, H);

@@ -1,8 +1,7 @@
 //! The GPU parts every lesson shares: the device, the offscreen target, the scene's
-//! buffers, a line renderer and (native only) read-back.
+//! buffers, a line renderer and read-back.
 
 mod lines;
-#[cfg(not(target_arch = "wasm32"))]
 mod readback;
 mod scene_gpu;
 mod target;
@@ -10,6 +9,7 @@ mod target;
 pub use lines::{LineRenderer, LineVertex};
 #[cfg(not(target_arch = "wasm32"))]
 pub use readback::read_texture_rgba8;
+pub use readback::Readback;
 pub use scene_gpu::{SceneGpu, SceneVertex};
 pub use target::{Target, TargetError, COLOR_FORMAT, DEPTH_FORMAT, MASK_FORMAT};
 
@@ -29,6 +29,10 @@ pub enum GpuError {
     NoAdapter(String),
     #[error("the GPU adapter refused to create a device: {0}")]
     NoDevice(String),
+    #[error("reading an image back from the GPU failed: {0}")]
+    Readback(String),
+    #[error(transparent)]
+    Target(#[from] TargetError),
 }
 
 impl Gpu {
@@ -61,10 +65,12 @@ impl Gpu {
         self.limits.max_texture_dimension_2d
     }
 
-    /// A shader module from one of [`crate::shaders::SOURCES`].
-    pub fn shader(&self, name: &str) -> wgpu::ShaderModule {
-        let source = crate::shaders::source(name);
-        self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(name), source: wgpu::ShaderSource::Wgsl(source.into()) })
+    /// A shader module: the prelude, then `shader`'s file.
+    pub fn shader(&self, shader: crate::shaders::Shader) -> wgpu::ShaderModule {
+        self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(shader.file),
+            source: wgpu::ShaderSource::Wgsl(shader.full_source().into()),
+        })
     }
 
     /// A render pipeline from the parts that differ between the lessons' passes.

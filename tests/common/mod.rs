@@ -4,7 +4,8 @@
 #![allow(dead_code)]
 
 use shadowlab::gpu::Gpu;
-use shadowlab::lesson::{find, State};
+use shadowlab::lesson::State;
+use shadowlab::lessons::find;
 use shadowlab::measure::{heatmap, Measurement};
 use std::path::PathBuf;
 

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 const USAGE: &str = "usage: cargo site build            write dist/
        cargo site serve [--port N] [--no-build]   build, then serve dist/ on 127.0.0.1 (default port 8080)
-       cargo site pages            rewrite only the HTML (after editing lessons/*.md)";
+       cargo site pages            rewrite only the HTML (after editing lessons/*/*.md)";
 
 fn main() {
     if let Err(e) = run(std::env::args().skip(1).collect()) {

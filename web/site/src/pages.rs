@@ -1,4 +1,4 @@
-//! The HTML: one page per lesson and language from `lessons/<lang>/<id>.md` (the
+//! The HTML: one page per lesson and language from `lessons/<id>/<lang>.md` (the
 //! same texts the app shows), formulas typeset as MathML at build time, the live
 //! canvas after the lesson's introduction, navigation and a language switch; plus
 //! the index and the embed page. Static files come from `web/static/`.
@@ -117,7 +117,7 @@ fn live_block(desc: &LessonDesc, lang: Lang, mode: &str) -> String {
 
 fn lesson_page(index: usize, lang: Lang) -> Result<String> {
     let desc = LESSONS[index];
-    let body = markdown_to_html(desc.text(lang)).with_context(|| format!("lessons/{}/{}.md", lang.code(), desc.id))?;
+    let body = markdown_to_html(desc.text(lang)).with_context(|| format!("lessons/{}/{}.md", desc.id, lang.code()))?;
     // The canvas goes after the introduction: before the first second-level heading.
     let at = body.find("<h2").unwrap_or(body.len());
     let (intro, rest) = body.split_at(at);
@@ -207,11 +207,16 @@ pub fn write_all(root: &Path, dist: &Path) -> Result<()> {
     write("embed.html", &embed_page())?;
     // The no-backend explanation for the embed page, in both languages, read by the loader.
     write("messages.json", &format!(r#"{{"en": {:?}, "ru": {:?}}}"#, NO_GPU.en, NO_GPU.ru))?;
-    let figures = root.join("lessons/figures");
+    // Figures live in their lesson's folder; the texts link them as ../figures/<name>.svg.
     std::fs::create_dir_all(dist.join("figures"))?;
-    for entry in std::fs::read_dir(&figures).with_context(|| format!("reading {}", figures.display()))? {
-        let entry = entry?;
-        std::fs::copy(entry.path(), dist.join("figures").join(entry.file_name()))?;
+    for desc in LESSONS {
+        let folder = root.join("lessons").join(desc.id);
+        for entry in std::fs::read_dir(&folder).with_context(|| format!("reading {}", folder.display()))? {
+            let path = entry?.path();
+            if let (Some(name), Some("svg")) = (path.file_name(), path.extension().and_then(|e| e.to_str())) {
+                std::fs::copy(&path, dist.join("figures").join(name))?;
+            }
+        }
     }
     let statics = root.join("web/static");
     for entry in std::fs::read_dir(&statics).with_context(|| format!("reading {}", statics.display()))? {

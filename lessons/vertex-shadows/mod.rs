@@ -9,33 +9,63 @@
 //! sharpens. Two lights, each with its own switch: where one is blocked and the
 //! other not, the surface is half lit.
 
-use crate::gpu::{scene_depth, PipelineSpec, scene_targets, Gpu, LineRenderer, LineVertex, SceneVertex, Target};
+use crate::gpu::{scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, PipelineSpec, SceneVertex, Target};
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Frame, Lesson, LessonDesc, State};
+use crate::lesson::{Frame, Lesson, LessonDesc, OverviewEntry, State};
+use crate::lights::{Light, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION};
 use crate::params::{Kind, ResKnob, Spec, Value};
 use crate::scene::{ReceiverDesc, Role, Scene};
+use crate::settings::Settings as _;
+use crate::shaders::Shader;
 use crate::visibility::Occlusion;
 use glam::Vec3;
-use wgpu::util::DeviceExt;
 use web_time::Instant;
+use wgpu::util::DeviceExt;
+
+crate::settings! {
+    pub struct Settings {
+        light1_on: bool = true, "light1-on", LIGHT1_ON, Bool;
+        light2_on: bool = true, "light2-on", LIGHT2_ON, Bool;
+        light2: Vec3 = LIGHT2, "light2", LIGHT2_POSITION, Point;
+        wireframe: bool = true, "wireframe",
+            tr("Show the receiver's vertices (wireframe)", "Показать вершины приёмника (каркас)"), Bool;
+    }
+}
+
+pub const SHADER: Shader = Shader { file: "vertex-shadows.wgsl", source: include_str!("vertex-shadows.wgsl") };
 
 pub static DESC: LessonDesc = LessonDesc {
     id: "vertex-shadows",
     title: tr("Vertex shadows", "Вершинные тени"),
-    res: ResKnob { label: tr("Receiver cells per side", "Ячеек приёмника по стороне"), min: 1, max: 256, default: 16, texture_sized: false },
-    specs: &[
-        Spec { key: "light1-on", label: tr("Light 1 on", "Источник 1 включён"), kind: Kind::Bool, default: Value::Bool(true) },
-        Spec { key: "light2-on", label: tr("Light 2 on", "Источник 2 включён"), kind: Kind::Bool, default: Value::Bool(true) },
-        Spec { key: "light2", label: tr("Light 2 position", "Положение источника 2"), kind: Kind::Point, default: Value::Point(Vec3::new(-4.0, 6.0, -1.5)) },
-        Spec { key: "wireframe", label: tr("Show the receiver's vertices (wireframe)", "Показать вершины приёмника (каркас)"), kind: Kind::Bool, default: Value::Bool(true) },
-    ],
+    res: ResKnob {
+        label: tr("Receiver cells per side", "Ячеек приёмника по стороне"),
+        min: 1,
+        max: 256,
+        default: 16,
+        texture_sized: false,
+    },
+    specs: || Settings::SPECS,
     receiver: |state| ReceiverDesc { plane: state.common.plane(), size: 10.0, cells: state.common.res, ..ReceiverDesc::default() },
     create: |gpu| Box::new(VertexShadows::new(gpu)),
     normalize: crate::lesson::no_normalize,
     actions: &[],
     bench_res: &[],
-    text_en: include_str!("../../../lessons/en/vertex-shadows.md"),
-    text_ru: include_str!("../../../lessons/ru/vertex-shadows.md"),
+    shaders: &[SHADER],
+    text_en: include_str!("en.md"),
+    text_ru: include_str!("ru.md"),
+    overview: Some(OverviewEntry {
+        knob: Some(Spec {
+            key: "vs-cells",
+            label: tr("Vertex shadows: receiver cells", "Вершинные тени: ячеек приёмника"),
+            kind: Kind::Int { min: 1, max: 256 },
+            default: Value::Int(16),
+        }),
+        shared: &[],
+        tile: |state| {
+            let s = Settings { light2_on: false, wireframe: false, ..state.settings() };
+            state.set_settings(&s);
+        },
+    }),
 };
 
 #[repr(C)]
@@ -48,21 +78,22 @@ struct Uniforms {
 }
 
 /// The lights of a state: position, and whether it is on.
-pub fn lights(state: &State) -> [(Vec3, bool); 2] {
-    [(state.common.light, state.flag("light1-on")), (state.point("light2"), state.flag("light2-on"))]
+pub fn lights(state: &State) -> [Light; 2] {
+    let s: Settings = state.settings();
+    [Light { position: state.common.light, on: s.light1_on }, Light { position: s.light2, on: s.light2_on }]
 }
 
 /// Per vertex of every mesh, in the scene's order: which of the two lights it sees.
-pub fn vertex_visibility(scene: &Scene, occlusion: &Occlusion, lights: &[(Vec3, bool); 2]) -> Vec<[f32; 2]> {
+pub fn vertex_visibility(scene: &Scene, occlusion: &Occlusion, lights: &[Light; 2]) -> Vec<[f32; 2]> {
     scene
         .meshes
         .iter()
         .flat_map(|m| m.positions.iter().zip(&m.normals))
-        .map(|(p, n)| lights.map(|(light, on)| if on && occlusion.visible(*p, *n, light) { 1.0 } else { 0.0 }))
+        .map(|(p, n)| lights.map(|l| if l.on && occlusion.visible(*p, *n, l.position) { 1.0 } else { 0.0 }))
         .collect()
 }
 
-type Key = (ReceiverDesc, [(Vec3, bool); 2]);
+type Key = (ReceiverDesc, [Light; 2]);
 
 pub struct VertexShadows {
     uniforms: wgpu::Buffer,
@@ -81,7 +112,7 @@ pub struct VertexShadows {
 
 impl VertexShadows {
     pub fn new(gpu: &Gpu) -> Self {
-        let module = gpu.shader("vertex-shadows");
+        let module = gpu.shader(SHADER);
         let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } = gpu.uniform_binding("vertex-shadows", std::mem::size_of::<Uniforms>());
         let pipeline = gpu.pipeline(PipelineSpec {
             label: "vertex-shadows",
@@ -110,7 +141,7 @@ impl VertexShadows {
         if self.occlusion.as_ref().is_none_or(|(r, _)| *r != frame.scene.receiver) {
             self.occlusion = Some((frame.scene.receiver, Occlusion::new(frame.scene)));
         }
-        let (_, occlusion) = self.occlusion.as_ref().expect("built above");
+        let Some((_, occlusion)) = &self.occlusion else { return };
         let visibility = vertex_visibility(frame.scene, occlusion, &lights);
         self.last_ms = start.elapsed().as_secs_f64() * 1e3;
         self.vertices = visibility.len();
@@ -125,7 +156,7 @@ impl VertexShadows {
         if self.wire_key == Some(key) {
             return;
         }
-        let receiver = frame.scene.meshes.iter().find(|m| m.role == Role::Receiver).expect("the scene has a receiver");
+        let Some(receiver) = frame.scene.meshes.iter().find(|m| m.role == Role::Receiver) else { return };
         let n = frame.scene.receiver.cells as usize;
         let lift = frame.scene.receiver.plane.normal * 2e-3;
         let color = Vec3::new(0.25, 0.45, 0.9);
@@ -142,15 +173,15 @@ impl VertexShadows {
 impl Lesson for VertexShadows {
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
         self.update_visibility(gpu, frame);
-        let wireframe = frame.state.flag("wireframe");
+        let wireframe = frame.state.settings::<Settings>().wireframe;
         if wireframe {
             self.update_wireframe(gpu, frame);
         }
-        let [(l1, on1), (l2, on2)] = lights(frame.state);
+        let [light1, light2] = lights(frame.state);
         let uniforms = Uniforms {
             clip_from_world: frame.clip_from_world.to_cols_array(),
-            light1: l1.extend(on1 as u32 as f32).to_array(),
-            light2: l2.extend(on2 as u32 as f32).to_array(),
+            light1: light1.to_uniform(),
+            light2: light2.to_uniform(),
             eye_position: frame.state.common.camera.eye().extend(1.0).to_array(),
         };
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
@@ -159,8 +190,10 @@ impl Lesson for VertexShadows {
             let mut pass = target.scene_pass(&mut encoder, "vertex-shadows");
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
-            pass.set_vertex_buffer(1, self.visibility.as_ref().expect("computed above").slice(..));
-            frame.scene_gpu.draw_all(&mut pass);
+            if let Some(visibility) = &self.visibility {
+                pass.set_vertex_buffer(1, visibility.slice(..));
+                frame.scene_gpu.draw_all(&mut pass);
+            }
         }
         if wireframe {
             let mut pass = target.overlay_pass(&mut encoder, "vertex-shadows wireframe", false, false);

@@ -15,37 +15,71 @@ mod frustum;
 
 pub use frustum::{LightFrustum, MAX_FOV_DEGREES};
 
-use crate::gpu::{color_target, scene_depth, PipelineSpec, scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, SceneVertex, Target};
+use crate::gpu::{
+    color_target, scene_depth, scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, PipelineSpec,
+    SceneVertex, Target,
+};
 use crate::i18n::{tr, Lang};
-use crate::lesson::{default_receiver, Frame, Lesson, LessonDesc};
-use crate::params::{Kind, ResKnob, Spec, Value};
+use crate::lesson::{default_receiver, Frame, Lesson, LessonDesc, OverviewEntry};
+use crate::params::ResKnob;
+use crate::settings::Settings as _;
+use crate::shaders::Shader;
 use glam::Vec3;
 
-pub const FILTERS: &[(&str, crate::i18n::Tr)] = &[
-    ("none", tr("none (one sample)", "нет (одна выборка)")),
-    ("hardware", tr("hardware 2×2 comparison", "аппаратное сравнение 2×2")),
-    ("pcf", tr("PCF N×N", "PCF N×N")),
-];
+crate::choice! {
+    /// How the camera pass reads the map. The shader has the same numbers
+    /// (`FILTER_*` in shadow-maps.wgsl).
+    pub enum Filter {
+        None = ("none", tr("none (one sample)", "нет (одна выборка)")),
+        Hardware = ("hardware", tr("hardware 2×2 comparison", "аппаратное сравнение 2×2")),
+        Pcf = ("pcf", tr("PCF N×N", "PCF N×N")),
+    }
+}
+
+crate::settings! {
+    pub struct Settings {
+        bias: f32 = 0.02, "bias", tr("Constant bias (world units)", "Постоянное смещение (ед. сцены)"),
+            Float { min: 0.0, max: 3.0 };
+        slope: f32 = 1.5, "slope", tr("Slope-scaled bias (texels)", "Смещение по наклону (тексели)"),
+            Float { min: 0.0, max: 10.0 };
+        filter: Filter = Filter::Hardware, "filter", tr("Filtering", "Фильтрация"), Choice;
+        pcf: u32 = 3, "pcf", tr("PCF kernel N", "Ядро PCF N"), Int { min: 1, max: 9 };
+        inset: bool = true, "inset", tr("Show the depth map", "Показать карту глубины"), Bool;
+        frustum: bool = false, "frustum", tr("Show the light's frustum", "Показать пирамиду света"), Bool;
+    }
+}
+
+pub const SHADER: Shader = Shader { file: "shadow-maps.wgsl", source: include_str!("shadow-maps.wgsl") };
+/// The depth-map inset: a full-screen triangle that shows the preview texture.
+pub const INSET: Shader = Shader { file: "inset.wgsl", source: include_str!("inset.wgsl") };
 
 pub static DESC: LessonDesc = LessonDesc {
     id: "shadow-maps",
     title: tr("Shadow maps", "Карты теней"),
-    res: ResKnob { label: tr("Shadow map size", "Размер карты теней"), min: 16, max: 8192, default: 1024, texture_sized: true },
-    specs: &[
-        Spec { key: "bias", label: tr("Constant bias (world units)", "Постоянное смещение (ед. сцены)"), kind: Kind::Float { min: 0.0, max: 3.0 }, default: Value::Float(0.02) },
-        Spec { key: "slope", label: tr("Slope-scaled bias (texels)", "Смещение по наклону (тексели)"), kind: Kind::Float { min: 0.0, max: 10.0 }, default: Value::Float(1.5) },
-        Spec { key: "filter", label: tr("Filtering", "Фильтрация"), kind: Kind::Choice(FILTERS), default: Value::Choice(1) },
-        Spec { key: "pcf", label: tr("PCF kernel N", "Ядро PCF N"), kind: Kind::Int { min: 1, max: 9 }, default: Value::Int(3) },
-        Spec { key: "inset", label: tr("Show the depth map", "Показать карту глубины"), kind: Kind::Bool, default: Value::Bool(true) },
-        Spec { key: "frustum", label: tr("Show the light's frustum", "Показать пирамиду света"), kind: Kind::Bool, default: Value::Bool(false) },
-    ],
+    res: ResKnob {
+        label: tr("Shadow map size", "Размер карты теней"),
+        min: 16,
+        max: 8192,
+        default: 1024,
+        texture_sized: true,
+    },
+    specs: || Settings::SPECS,
     receiver: default_receiver,
     create: |gpu| Box::new(ShadowMaps::new(gpu)),
     normalize: crate::lesson::no_normalize,
     actions: &[],
     bench_res: &[],
-    text_en: include_str!("../../../lessons/en/shadow-maps.md"),
-    text_ru: include_str!("../../../lessons/ru/shadow-maps.md"),
+    shaders: &[SHADER, INSET],
+    text_en: include_str!("en.md"),
+    text_ru: include_str!("ru.md"),
+    overview: Some(OverviewEntry {
+        knob: None,
+        shared: &[],
+        tile: |state| {
+            let s = Settings { inset: false, frustum: false, ..state.settings() };
+            state.set_settings(&s);
+        },
+    }),
 };
 
 const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -101,7 +135,7 @@ pub struct ShadowMaps {
 impl ShadowMaps {
     pub fn new(gpu: &Gpu) -> Self {
         let device = &gpu.device;
-        let module = gpu.shader("shadow-maps");
+        let module = gpu.shader(SHADER);
         let uniforms = gpu.uniform_buffer("shadow-maps uniforms", std::mem::size_of::<Uniforms>());
 
         // The depth pass sees only the uniforms: the map it writes cannot be bound too.
@@ -135,7 +169,7 @@ impl ShadowMaps {
                 },
             ],
         });
-        let inset_module = gpu.shader("inset");
+        let inset_module = gpu.shader(INSET);
         let compare_sampler = |label, filter| {
             device.create_sampler(&wgpu::SamplerDescriptor {
                 label: Some(label),
@@ -162,7 +196,7 @@ impl ShadowMaps {
     }
 
     /// (Re)create the map when its size changes.
-    fn map(&mut self, gpu: &Gpu, size: u32) -> &ShadowMap {
+    fn update_map(&mut self, gpu: &Gpu, size: u32) {
         if self.map.as_ref().is_none_or(|m| m.size != size) {
             let texture_desc = wgpu::TextureDescriptor {
                 label: Some("shadow map"),
@@ -202,7 +236,6 @@ impl ShadowMaps {
             });
             self.map = Some(ShadowMap { size, view, bind_groups, preview_view, inset_bind_group });
         }
-        self.map.as_ref().expect("just created")
     }
 }
 
@@ -222,84 +255,93 @@ fn frustum_lines(frustum: &LightFrustum, light: Vec3) -> Vec<LineVertex> {
     lines
 }
 
+impl ShadowMaps {
+    /// Step 1: the scene from the light, depth only (and its picture for the inset).
+    fn depth_pass(&self, encoder: &mut wgpu::CommandEncoder, map: &ShadowMap, frame: &Frame<'_>, inset: bool) {
+        let preview = [inset.then_some(wgpu::RenderPassColorAttachment {
+            view: &map.preview_view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color { r: 0.05, g: 0.05, b: 0.05, a: 1.0 }),
+                store: wgpu::StoreOp::Store,
+            },
+        })];
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("shadow map"),
+            color_attachments: if inset { &preview } else { &[] },
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &map.view,
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                stencil_ops: None,
+            }),
+            ..Default::default()
+        });
+        pass.set_pipeline(if inset { &self.depth_preview_pipeline } else { &self.depth_pipeline });
+        pass.set_bind_group(0, &self.depth_bind_group, &[]);
+        frame.scene_gpu.draw_all(&mut pass);
+    }
+
+    /// Teaching overlays, on the image only: the light's frustum and the map inset.
+    fn overlay_pass(&self, encoder: &mut wgpu::CommandEncoder, map: &ShadowMap, target: &Target, s: &Settings) {
+        let mut pass = target.overlay_pass(encoder, "overlays", false, false);
+        if s.frustum {
+            self.lines.draw(&mut pass);
+        }
+        if s.inset {
+            let side = (target.width.min(target.height) as f32 * 0.3).floor().max(1.0);
+            let margin = (side * 0.04).floor();
+            pass.set_viewport(target.width as f32 - side - margin, margin, side, side, 0.0, 1.0);
+            pass.set_pipeline(&self.inset_pipeline);
+            pass.set_bind_group(0, &map.inset_bind_group, &[]);
+            pass.draw(0..3, 0..1);
+        }
+    }
+}
+
 impl Lesson for ShadowMaps {
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
         let state = frame.state;
+        let s: Settings = state.settings();
         let light = state.common.light;
         let frustum = light_frustum(frame.scene, light);
         self.frustum = Some(frustum);
-        let filter_mode = FILTERS.iter().position(|f| f.0 == state.choice("filter")).unwrap_or(0) as u32;
         let uniforms = Uniforms {
             clip_from_world: frame.clip_from_world.to_cols_array(),
             light_clip_from_world: frustum.light_clip_from_world.to_cols_array(),
             light_position: light.extend(1.0).to_array(),
             eye_position: state.common.camera.eye().extend(1.0).to_array(),
             light_axis: frustum.axis.extend(0.0).to_array(),
-            constant_bias: state.float("bias"),
-            slope_bias: state.float("slope"),
-            filter_mode,
-            pcf_size: state.int("pcf").max(1) as u32,
+            constant_bias: s.bias,
+            slope_bias: s.slope,
+            filter_mode: s.filter as u32,
+            pcf_size: s.pcf.max(1),
             light_near: frustum.near,
             light_far: frustum.far,
             tan_half_fov: (frustum.fov_y * 0.5).tan(),
             map_size: state.common.res as f32,
         };
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
-        let show_frustum = state.flag("frustum");
-        if show_frustum {
+        if s.frustum {
             self.lines.set(gpu, frame.clip_from_world, &frustum_lines(&frustum, light));
         }
-        let size = state.common.res;
-        self.map(gpu, size);
-        let map = self.map.as_ref().expect("created above");
+        self.update_map(gpu, state.common.res);
+        let Some(map) = &self.map else { return };
 
-        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-maps") });
-        {
-            // Step 1: the scene from the light, depth only (and its picture for the inset).
-            let inset = state.flag("inset");
-            let preview = [inset.then_some(wgpu::RenderPassColorAttachment {
-                view: &map.preview_view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color { r: 0.05, g: 0.05, b: 0.05, a: 1.0 }), store: wgpu::StoreOp::Store },
-            })];
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("shadow map"),
-                color_attachments: if inset { &preview } else { &[] },
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &map.view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
-                    stencil_ops: None,
-                }),
-                ..Default::default()
-            });
-            pass.set_pipeline(if inset { &self.depth_preview_pipeline } else { &self.depth_pipeline });
-            pass.set_bind_group(0, &self.depth_bind_group, &[]);
-            frame.scene_gpu.draw_all(&mut pass);
-        }
+        let mut encoder =
+            gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-maps") });
+        self.depth_pass(&mut encoder, map, frame, s.inset);
         {
             // Step 2: the camera pass compares against the map.
             let mut pass = target.scene_pass(&mut encoder, "camera");
             // The hardware 2×2 filter reads through the linear comparison sampler.
-            let bind_group = &map.bind_groups[(filter_mode == 1) as usize];
+            let bind_group = &map.bind_groups[(s.filter == Filter::Hardware) as usize];
             pass.set_pipeline(&self.main_pipeline);
             pass.set_bind_group(0, bind_group, &[]);
             frame.scene_gpu.draw_all(&mut pass);
         }
-        if show_frustum || state.flag("inset") {
-            // Teaching overlays, on the image only.
-            let mut pass = target.overlay_pass(&mut encoder, "overlays", false, false);
-            if show_frustum {
-                self.lines.draw(&mut pass);
-            }
-            if state.flag("inset") {
-                let side = (target.width.min(target.height) as f32 * 0.3).floor().max(1.0);
-                let margin = (side * 0.04).floor();
-                pass.set_viewport(target.width as f32 - side - margin, margin, side, side, 0.0, 1.0);
-                pass.set_pipeline(&self.inset_pipeline);
-                pass.set_bind_group(0, &map.inset_bind_group, &[]);
-                pass.draw(0..3, 0..1);
-            }
+        if s.frustum || s.inset {
+            self.overlay_pass(&mut encoder, map, target, &s);
         }
         gpu.queue.submit([encoder.finish()]);
     }
@@ -335,3 +377,17 @@ pub fn light_frustum(scene: &crate::scene::Scene, light: Vec3) -> LightFrustum {
     LightFrustum::fit(light, &points)
 }
 
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::settings::Choice;
+
+    #[test]
+    fn the_shader_numbers_the_filters_as_the_enum() {
+        for (filter, (key, _)) in Filter::ALL.iter().zip(Filter::OPTIONS) {
+            let line = format!("const FILTER_{}: u32 = {}u;", key.to_uppercase(), *filter as u32);
+            assert!(SHADER.source.contains(&line), "shadow-maps.wgsl lacks `{line}`");
+        }
+    }
+}

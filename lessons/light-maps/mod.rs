@@ -10,79 +10,131 @@
 
 pub mod bake;
 
-use crate::gpu::{scene_depth, PipelineSpec, scene_targets, uniform_entry, Gpu, SceneVertex, Target};
+use crate::gpu::{scene_depth, scene_targets, uniform_entry, Gpu, PipelineSpec, SceneVertex, Target};
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Action, Frame, Lesson, LessonDesc, State};
-use crate::lessons::projected_shadows::light_samples;
-use crate::params::{Kind, ResKnob, Spec, Value};
+use crate::lesson::{Action, Frame, Lesson, LessonDesc, OverviewEntry, State};
+use crate::lights::{light_samples, Light, AREA_RADIUS, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION};
+use crate::params::{Kind, ResKnob, Spec, Value, DEFAULT_LIGHT};
 use crate::scene::Role;
+use crate::settings::Settings as _;
+use crate::shaders::Shader;
 use crate::visibility::Occlusion;
 use bake::{Bake, BakeInput};
 use glam::Vec3;
 
-pub const FILTERS: &[(&str, crate::i18n::Tr)] = &[("bilinear", tr("bilinear", "билинейная")), ("nearest", tr("nearest (show the texels)", "ближайший (видны тексели)"))];
+crate::choice! {
+    /// How the map is sampled: blended between texels, or each texel shown.
+    pub enum Filter {
+        Bilinear = ("bilinear", tr("bilinear", "билинейная")),
+        Nearest = ("nearest", tr("nearest (show the texels)", "ближайший (видны тексели)")),
+    }
+}
 
-const LIGHT2: Vec3 = Vec3::new(-4.0, 6.0, -1.5);
+crate::settings! {
+    pub struct Settings {
+        rebake: bool = true, "rebake", tr("Re-bake automatically", "Пересчитывать автоматически"), Bool;
+        light1_on: bool = true, "light1-on", LIGHT1_ON, Bool;
+        light2_on: bool = false, "light2-on", LIGHT2_ON, Bool;
+        light2: Vec3 = LIGHT2, "light2", LIGHT2_POSITION, Point;
+        baked_light: Vec3 = DEFAULT_LIGHT, "baked-light", tr("Light 1 as baked", "Источник 1 при расчёте"), Point;
+        moved_light: Vec3 = DEFAULT_LIGHT, "moved-light",
+            tr("Move the light to (after the bake)", "Переместить источник в (после расчёта)"), Point;
+        baked_light2: Vec3 = LIGHT2, "baked-light2", tr("Light 2 as baked", "Источник 2 при расчёте"), Point;
+        filter: Filter = Filter::Bilinear, "filter", tr("Filtering", "Фильтрация"), Choice;
+        samples: u32 = 1, "samples",
+            tr("Area-light samples per texel", "Выборок протяжённого источника на тексель"), Int { min: 1, max: 16 };
+        radius: f32 = 0.6, "radius", AREA_RADIUS, Float { min: 0.0, max: 2.0 };
+    }
+}
+
+pub const SHADER: Shader = Shader { file: "light-maps.wgsl", source: include_str!("light-maps.wgsl") };
 
 pub static DESC: LessonDesc = LessonDesc {
     id: "light-maps",
     title: tr("Light maps", "Карты освещения"),
-    res: ResKnob { label: tr("Light-map texels per side", "Текселей карты освещения по стороне"), min: 8, max: 1024, default: 128, texture_sized: true },
-    specs: &[
-        Spec { key: "rebake", label: tr("Re-bake automatically", "Пересчитывать автоматически"), kind: Kind::Bool, default: Value::Bool(true) },
-        Spec { key: "light1-on", label: tr("Light 1 on", "Источник 1 включён"), kind: Kind::Bool, default: Value::Bool(true) },
-        Spec { key: "light2-on", label: tr("Light 2 on", "Источник 2 включён"), kind: Kind::Bool, default: Value::Bool(false) },
-        Spec { key: "light2", label: tr("Light 2 position", "Положение источника 2"), kind: Kind::Point, default: Value::Point(LIGHT2) },
-        Spec { key: "baked-light", label: tr("Light 1 as baked", "Источник 1 при расчёте"), kind: Kind::Point, default: Value::Point(crate::params::DEFAULT_LIGHT) },
-        Spec { key: "moved-light", label: tr("Move the light to (after the bake)", "Переместить источник в (после расчёта)"), kind: Kind::Point, default: Value::Point(crate::params::DEFAULT_LIGHT) },
-        Spec { key: "baked-light2", label: tr("Light 2 as baked", "Источник 2 при расчёте"), kind: Kind::Point, default: Value::Point(LIGHT2) },
-        Spec { key: "filter", label: tr("Filtering", "Фильтрация"), kind: Kind::Choice(FILTERS), default: Value::Choice(0) },
-        Spec { key: "samples", label: tr("Area-light samples per texel", "Выборок протяжённого источника на тексель"), kind: Kind::Int { min: 1, max: 16 }, default: Value::Int(1) },
-        Spec { key: "radius", label: tr("Area-light radius", "Радиус протяжённого источника"), kind: Kind::Float { min: 0.0, max: 2.0 }, default: Value::Float(0.6) },
-    ],
+    res: ResKnob {
+        label: tr("Light-map texels per side", "Текселей карты освещения по стороне"),
+        min: 8,
+        max: 1024,
+        default: 128,
+        texture_sized: true,
+    },
+    specs: || Settings::SPECS,
     receiver: crate::lesson::default_receiver,
     create: |gpu| Box::new(LightMaps::new(gpu)),
     normalize: follow_lights,
     actions: &[Action { label: tr("Re-bake now", "Пересчитать сейчас"), apply: rebake }],
     bench_res: &[128, 256, 512, 1024],
-    text_en: include_str!("../../../lessons/en/light-maps.md"),
-    text_ru: include_str!("../../../lessons/ru/light-maps.md"),
+    shaders: &[SHADER],
+    text_en: include_str!("en.md"),
+    text_ru: include_str!("ru.md"),
+    overview: Some(OverviewEntry {
+        knob: Some(Spec {
+            key: "lm-texels",
+            label: tr("Light maps: texels per side", "Карты освещения: текселей по стороне"),
+            kind: Kind::Int { min: 8, max: 1024 },
+            default: Value::Int(128),
+        }),
+        shared: &[
+            (
+                Spec {
+                    key: "lm-rebake",
+                    label: tr("Light maps: re-bake automatically", "Карты освещения: пересчитывать автоматически"),
+                    kind: Kind::Bool,
+                    default: Value::Bool(false),
+                },
+                "rebake",
+            ),
+            (
+                Spec {
+                    key: "lm-baked-light",
+                    label: tr("Light maps: light as baked", "Карты освещения: источник при расчёте"),
+                    kind: Kind::Point,
+                    default: Value::Point(DEFAULT_LIGHT),
+                },
+                "baked-light",
+            ),
+        ],
+        tile: |state| {
+            let s = Settings { light2_on: false, ..state.settings() };
+            state.set_settings(&s);
+        },
+    }),
 };
 
 /// "Re-bake now": the baked lights become the current ones.
 fn rebake(state: &mut State) {
-    let (l1, l2) = (crate::params::format_vec3(state.common.light), crate::params::format_vec3(state.point("light2")));
-    // Both are current, valid light positions, so these cannot fail.
-    let _ = state.apply("baked-light", &l1);
-    let _ = state.apply("baked-light2", &l2);
+    let s: Settings = state.settings();
+    state.set_settings(&Settings { baked_light: state.common.light, baked_light2: s.light2, ..s });
 }
 
 /// With "re-bake automatically" on, the baked lights follow the lights.
-/// `moved-light` (the issue's `--set rebake=off --set moved-light=X,Y,Z`) moves the
-/// light *after* the bake: the bake keeps the old position, the light takes the
-/// new one. Otherwise it just mirrors the light.
-fn follow_lights(state: &mut State, changed: &str) {
-    let specs = state.desc().specs;
-    let find = |key: &str| specs.iter().position(|s| s.key == key).expect("light-maps specs");
-    let moved = state.point("moved-light");
-    if changed == "moved-light" && moved != state.common.light {
-        state.values[find("baked-light")] = Value::Point(state.common.light);
-        state.common.light = moved;
+/// `moved-light` (`--set rebake=off --set moved-light=X,Y,Z`) moves the light
+/// *after* the bake: the bake keeps the old position, the light takes the new one.
+/// Otherwise it just mirrors the light.
+fn follow_lights(before: &State, state: &mut State) {
+    let mut s: Settings = state.settings();
+    let moved_before = before.settings::<Settings>().moved_light;
+    if s.moved_light != moved_before && s.moved_light != state.common.light {
+        s.baked_light = state.common.light;
+        state.common.light = s.moved_light;
     }
-    if state.flag("rebake") {
-        state.values[find("baked-light")] = Value::Point(state.common.light);
-        state.values[find("baked-light2")] = state.values[find("light2")];
+    if s.rebake {
+        s.baked_light = state.common.light;
+        s.baked_light2 = s.light2;
     }
-    state.values[find("moved-light")] = Value::Point(state.common.light);
+    s.moved_light = state.common.light;
+    state.set_settings(&s);
 }
 
 /// What the bake of a state uses: the *baked* light positions.
 pub fn bake_input(state: &State, receiver: crate::scene::ReceiverDesc) -> BakeInput {
-    let (n, radius) = (state.int("samples").max(1) as u32, state.float("radius"));
+    let s: Settings = state.settings();
+    let (n, radius) = (s.samples.max(1), s.radius);
     let light = |on: bool, p: Vec3| if on { light_samples(p, &receiver.plane, n, radius) } else { Vec::new() };
     BakeInput {
         receiver,
-        lights: vec![light(state.flag("light1-on"), state.point("baked-light")), light(state.flag("light2-on"), state.point("baked-light2"))],
+        lights: vec![light(s.light1_on, s.baked_light), light(s.light2_on, s.baked_light2)],
         size: state.common.res,
     }
 }
@@ -121,7 +173,7 @@ pub struct LightMaps {
 impl LightMaps {
     pub fn new(gpu: &Gpu) -> Self {
         let device = &gpu.device;
-        let module = gpu.shader("light-maps");
+        let module = gpu.shader(SHADER);
         let uniforms = gpu.uniform_buffer("light-maps uniforms", std::mem::size_of::<Uniforms>());
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("light-maps"),
@@ -164,7 +216,7 @@ impl LightMaps {
         }
     }
 
-    fn map_texture(&mut self, gpu: &Gpu, size: u32) -> &MapTexture {
+    fn update_map_texture(&mut self, gpu: &Gpu, size: u32) {
         if self.map.as_ref().is_none_or(|m| m.size != size) {
             let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
                 label: Some("light map"),
@@ -190,7 +242,6 @@ impl LightMaps {
             });
             self.map = Some(MapTexture { size, texture, bind_groups });
         }
-        self.map.as_ref().expect("created above")
     }
 
     /// Start a bake when its input changed, advance it within the budget, upload the
@@ -204,8 +255,10 @@ impl LightMaps {
             self.occlusion = Some((frame.scene.receiver, Occlusion::new(frame.scene)));
         }
         let size = frame.state.common.res;
-        self.map_texture(gpu, size);
-        let (bake, (_, occlusion), map) = (self.bake.as_mut().expect("set above"), self.occlusion.as_ref().expect("set above"), self.map.as_ref().expect("set above"));
+        self.update_map_texture(gpu, size);
+        let (Some(bake), Some((_, occlusion)), Some(map)) = (&mut self.bake, &self.occlusion, &self.map) else {
+            return;
+        };
         if bake.done() {
             return;
         }
@@ -229,21 +282,22 @@ impl LightMaps {
 impl Lesson for LightMaps {
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
         self.advance_bake(gpu, frame);
-        let s = frame.state;
+        let state = frame.state;
+        let s: Settings = state.settings();
         let plane = frame.scene.receiver.plane;
         let (tu, tv) = plane.tangents();
         let uniforms = Uniforms {
             clip_from_world: frame.clip_from_world.to_cols_array(),
-            light1: s.common.light.extend(s.flag("light1-on") as u32 as f32).to_array(),
-            light2: s.point("light2").extend(s.flag("light2-on") as u32 as f32).to_array(),
-            eye_position: s.common.camera.eye().extend(1.0).to_array(),
+            light1: Light { position: state.common.light, on: s.light1_on }.to_uniform(),
+            light2: Light { position: s.light2, on: s.light2_on }.to_uniform(),
+            eye_position: state.common.camera.eye().extend(1.0).to_array(),
             plane_point: plane.point.extend(1.0).to_array(),
             tangent_u: tu.extend(frame.scene.receiver.size).to_array(),
             tangent_v: tv.extend(0.0).to_array(),
         };
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
-        let map = self.map.as_ref().expect("created by advance_bake");
-        let bind_group = &map.bind_groups[(s.choice("filter") == "nearest") as usize];
+        let Some(map) = &self.map else { return };
+        let bind_group = &map.bind_groups[s.filter as usize];
         let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("light-maps") });
         {
             let mut pass = target.scene_pass(&mut encoder, "light-maps");

@@ -11,37 +11,83 @@
 //! 2. the volumes into the stencil buffer, depth test on, depth writes off;
 //! 3. the lit scene where the stencil is zero.
 
-use crate::gpu::{color_target, scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, SceneVertex, Target, COLOR_FORMAT, MASK_FORMAT};
+use crate::gpu::{
+    color_target, scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, SceneVertex, Target, COLOR_FORMAT,
+    MASK_FORMAT,
+};
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Frame, Lesson, LessonDesc, State};
+use crate::lesson::{Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::params::{Kind, ResKnob, Spec, Value};
 use crate::scene::{SPHERE_CENTRE, SPHERE_RADIUS};
+use crate::settings::Settings as _;
+use crate::shaders::Shader;
 use crate::silhouette::{shadow_volume, Adjacency};
 use glam::{Mat4, Vec3, Vec4};
 use wgpu::util::DeviceExt;
 
-pub const METHODS: &[(&str, crate::i18n::Tr)] = &[("zfail", tr("z-fail (Carmack's reverse), capped", "z-fail («обратный Кармак»), с крышками")), ("zpass", tr("z-pass", "z-pass"))];
-pub const VIEWS: &[(&str, crate::i18n::Tr)] = &[("free", tr("as set", "как задана")), ("inside", tr("inside the sphere's shadow volume", "внутри теневого объёма сферы"))];
+crate::choice! {
+    pub enum Method {
+        ZFail = ("zfail", tr("z-fail (Carmack's reverse), capped", "z-fail («обратный Кармак»), с крышками")),
+        ZPass = ("zpass", tr("z-pass", "z-pass")),
+    }
+}
+
+crate::choice! {
+    /// A camera preset; `Inside` is a command that moves the camera, then reads
+    /// `Free` again.
+    pub enum View {
+        Free = ("free", tr("as set", "как задана")),
+        Inside = ("inside", tr("inside the sphere's shadow volume", "внутри теневого объёма сферы")),
+    }
+}
+
+crate::settings! {
+    pub struct Settings {
+        method: Method = Method::ZFail, "method", tr("Method", "Метод"), Choice;
+        view: View = View::Free, "view", tr("Camera preset", "Положение камеры"), Choice;
+        show_volumes: bool = false, "show-volumes",
+            tr("Show volumes and silhouettes", "Показать объёмы и силуэты"), Bool;
+        show_stencil: bool = false, "show-stencil", tr("Show the stencil count", "Показать значения стенсила"), Bool;
+    }
+}
+
+pub const SHADER: Shader = Shader { file: "shadow-volumes.wgsl", source: include_str!("shadow-volumes.wgsl") };
 
 pub static DESC: LessonDesc = LessonDesc {
     id: "shadow-volumes",
     title: tr("Shadow volumes", "Теневые объёмы"),
     // The technique has no resolution of its own (it is exact per pixel); its cost
     // grows with the silhouette, so the knob is the sphere's tessellation.
-    res: ResKnob { label: tr("Sphere segments (volume cost)", "Сегментов сферы (цена объёма)"), min: 8, max: 512, default: 32, texture_sized: false },
-    specs: &[
-        Spec { key: "method", label: tr("Method", "Метод"), kind: Kind::Choice(METHODS), default: Value::Choice(0) },
-        Spec { key: "view", label: tr("Camera preset", "Положение камеры"), kind: Kind::Choice(VIEWS), default: Value::Choice(0) },
-        Spec { key: "show-volumes", label: tr("Show volumes and silhouettes", "Показать объёмы и силуэты"), kind: Kind::Bool, default: Value::Bool(false) },
-        Spec { key: "show-stencil", label: tr("Show the stencil count", "Показать значения стенсила"), kind: Kind::Bool, default: Value::Bool(false) },
-    ],
-    receiver: |state| crate::scene::ReceiverDesc { plane: state.common.plane(), sphere_segments: state.common.res, ..Default::default() },
+    res: ResKnob {
+        label: tr("Sphere segments (volume cost)", "Сегментов сферы (цена объёма)"),
+        min: 8,
+        max: 512,
+        default: 32,
+        texture_sized: false,
+    },
+    specs: || Settings::SPECS,
+    receiver: |state| crate::scene::ReceiverDesc {
+        plane: state.common.plane(),
+        sphere_segments: state.common.res,
+        ..Default::default()
+    },
     create: |gpu| Box::new(ShadowVolumes::new(gpu)),
     normalize: apply_view,
     actions: &[],
     bench_res: &[32, 512],
-    text_en: include_str!("../../../lessons/en/shadow-volumes.md"),
-    text_ru: include_str!("../../../lessons/ru/shadow-volumes.md"),
+    shaders: &[SHADER],
+    text_en: include_str!("en.md"),
+    text_ru: include_str!("ru.md"),
+    overview: Some(OverviewEntry {
+        knob: Some(Spec {
+            key: "sv-segments",
+            label: tr("Shadow volumes: sphere segments", "Теневые объёмы: сегментов сферы"),
+            kind: Kind::Int { min: 8, max: 512 },
+            default: Value::Int(32),
+        }),
+        shared: &[],
+        tile: |_| {},
+    }),
 };
 
 /// The camera just under the sphere, inside its shadow volume, looking across the
@@ -54,13 +100,13 @@ pub fn inside_view(light: Vec3) -> Option<crate::camera::OrbitCamera> {
 
 /// `view=inside` is a command: it moves the camera, then reads "free" again (so the
 /// learner can orbit from there, and the state's camera says where it is).
-fn apply_view(state: &mut State, _changed: &str) {
-    if state.choice("view") == "inside" {
+fn apply_view(_before: &State, state: &mut State) {
+    let s: Settings = state.settings();
+    if s.view == View::Inside {
         if let Some(camera) = inside_view(state.common.light) {
             state.common.camera = camera;
         }
-        let i = state.desc().specs.iter().position(|s| s.key == "view").expect("the view spec");
-        state.values[i] = Value::Choice(0);
+        state.set_settings(&Settings { view: View::Free, ..s });
     }
 }
 
@@ -123,7 +169,7 @@ pub struct ShadowVolumes {
 
 impl ShadowVolumes {
     pub fn new(gpu: &Gpu) -> Self {
-        let module = gpu.shader("shadow-volumes");
+        let module = gpu.shader(SHADER);
         let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } = gpu.uniform_binding("shadow-volumes", std::mem::size_of::<Uniforms>());
         let volume_layout = wgpu::VertexBufferLayout { array_stride: 16, step_mode: wgpu::VertexStepMode::Vertex, attributes: &wgpu::vertex_attr_array![0 => Float32x4] };
         let pipeline = |label: &str, vs: &str, fs: &str, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], depth: wgpu::DepthStencilState, targets: &[Option<wgpu::ColorTargetState>]| {
@@ -172,7 +218,8 @@ impl ShadowVolumes {
         let mut silhouette = Vec::new();
         let mut skipped = Vec::new();
         let (mut sides, mut caps) = (0, 0);
-        for adjacency in &self.adjacency.as_ref().expect("built above").1 {
+        let adjacencies = self.adjacency.as_ref().map_or(&[][..], |(_, a)| a);
+        for adjacency in adjacencies {
             let adjacency = match adjacency {
                 Ok(a) => a,
                 Err(e) => {
@@ -201,20 +248,20 @@ impl ShadowVolumes {
 
 impl Lesson for ShadowVolumes {
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
-        let s = frame.state;
-        let zfail = s.choice("method") == "zfail";
+        let (state, s) = (frame.state, frame.state.settings::<Settings>());
+        let zfail = s.method == Method::ZFail;
+        let clip_from_world = state.common.camera.clip_from_world_infinite(target.aspect());
         self.update_volumes(gpu, frame, zfail);
-        let clip_from_world = s.common.camera.clip_from_world_infinite(target.aspect());
-        let volumes = self.volumes.as_ref().expect("built above");
+        let Some(volumes) = &self.volumes else { return };
         self.overdraw = volumes.triangles.iter().map(|t| screen_coverage(clip_from_world, t)).sum();
         let uniforms = Uniforms {
             clip_from_world: clip_from_world.to_cols_array(),
-            light_position: s.common.light.extend(1.0).to_array(),
-            eye_position: s.common.camera.eye().extend(1.0).to_array(),
+            light_position: state.common.light.extend(1.0).to_array(),
+            eye_position: state.common.camera.eye().extend(1.0).to_array(),
             overlay_color: [1.0, 0.85, 0.2, 0.12],
         };
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
-        let (show_volumes, show_stencil) = (s.flag("show-volumes"), s.flag("show-stencil"));
+        let (show_volumes, show_stencil) = (s.show_volumes, s.show_stencil);
         if show_volumes {
             self.lines.set(gpu, clip_from_world, &volumes.silhouette);
         }

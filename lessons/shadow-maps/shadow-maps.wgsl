@@ -3,6 +3,11 @@
 // (2) render from the camera and project the map onto the objects: a point is lit
 // when its depth seen from the light is not behind the depth stored in the map.
 
+// The filter modes, numbered as the lesson's `Filter` enum (its test checks).
+const FILTER_NONE: u32 = 0u;
+const FILTER_HARDWARE: u32 = 1u;
+const FILTER_PCF: u32 = 2u;
+
 struct Uniforms {
     clip_from_world: mat4x4<f32>,
     light_clip_from_world: mat4x4<f32>,
@@ -105,7 +110,7 @@ fn visibility(world: vec3<f32>, face: vec3<f32>) -> f32 {
         return 1.0; // outside the light's frustum: the map knows nothing, call it lit
     }
     let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
-    if u.filter_mode == 2u {
+    if u.filter_mode == FILTER_PCF {
         return pcf(uv, ndc.z, u.pcf_size);
     }
     // One comparison: a single texel (nearest) or the hardware's 2×2 blend (linear).

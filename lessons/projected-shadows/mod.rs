@@ -12,42 +12,67 @@
 //! 2. for each light sample, project every occluder triangle onto the plane
 //!    (`crate::projection`), and draw it dark where the stencil test allows.
 
-use crate::gpu::{PipelineSpec, color_target, mask_target, scene_depth, scene_targets, Gpu, SceneVertex, Target};
-use crate::i18n::{tr, Lang, Tr};
-use crate::lesson::{Frame, Lesson, LessonDesc, State};
+use crate::gpu::{color_target, mask_target, scene_depth, scene_targets, Gpu, PipelineSpec, SceneVertex, Target};
+use crate::i18n::{tr, Lang};
+use crate::lesson::{Frame, Lesson, LessonDesc, OverviewEntry};
+use crate::lights::{light_samples, AREA_RADIUS};
 use crate::params::{Kind, ResKnob, Spec, Value};
 use crate::projection::{clip_to_shadow_slab, project, Formula};
-use crate::scene::{Plane, ReceiverDesc, Role, Scene};
+use crate::scene::{ReceiverDesc, Role, Scene};
+use crate::settings::Settings as _;
+use crate::shaders::Shader;
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
-pub const FORMULAS: &[(&str, Tr)] = &[
-    ("general", tr("3: plane through C with normal N", "3: плоскость через C с нормалью N")),
-    ("origin", tr("2: plane through the origin (corrected)", "2: плоскость через начало координат (исправленная)")),
-    ("xz", tr("1: the plane XZ", "1: плоскость XZ")),
-    ("matrix", tr("Blinn's 4×4 matrix", "матрица 4×4 Блинна")),
-    ("slide", tr("2 as printed on the slide (wrong)", "2 как на слайде (ошибочная)")),
-];
+crate::settings! {
+    pub struct Settings {
+        formula: Formula = Formula::General, "formula", tr("Formula", "Формула"), Choice;
+        size: f32 = 10.0, "size", tr("Receiver size", "Размер приёмника"), Float { min: 1.0, max: 20.0 };
+        opacity: f32 = 0.6, "opacity", tr("Shadow opacity", "Непрозрачность тени"), Float { min: 0.0, max: 1.0 };
+        clip: bool = true, "clip",
+            tr("Fix: clip to the receiver (stencil)", "Исправление: только на приёмнике (стенсил)"), Bool;
+        blend_once: bool = true, "blend-once",
+            tr("Fix: blend each pixel once (stencil)", "Исправление: смешивать пиксель один раз (стенсил)"), Bool;
+        radius: f32 = 0.6, "radius", AREA_RADIUS, Float { min: 0.0, max: 2.0 };
+    }
+}
+
+pub const SHADER: Shader = Shader { file: "projected-shadows.wgsl", source: include_str!("projected-shadows.wgsl") };
 
 pub static DESC: LessonDesc = LessonDesc {
     id: "projected-shadows",
     title: tr("Projected shadows", "Проекционные тени"),
-    res: ResKnob { label: tr("Area-light samples N", "Выборки протяжённого источника N"), min: 1, max: 64, default: 1, texture_sized: false },
-    specs: &[
-        Spec { key: "formula", label: tr("Formula", "Формула"), kind: Kind::Choice(FORMULAS), default: Value::Choice(0) },
-        Spec { key: "size", label: tr("Receiver size", "Размер приёмника"), kind: Kind::Float { min: 1.0, max: 20.0 }, default: Value::Float(10.0) },
-        Spec { key: "opacity", label: tr("Shadow opacity", "Непрозрачность тени"), kind: Kind::Float { min: 0.0, max: 1.0 }, default: Value::Float(0.6) },
-        Spec { key: "clip", label: tr("Fix: clip to the receiver (stencil)", "Исправление: только на приёмнике (стенсил)"), kind: Kind::Bool, default: Value::Bool(true) },
-        Spec { key: "blend-once", label: tr("Fix: blend each pixel once (stencil)", "Исправление: смешивать пиксель один раз (стенсил)"), kind: Kind::Bool, default: Value::Bool(true) },
-        Spec { key: "radius", label: tr("Area-light radius", "Радиус протяжённого источника"), kind: Kind::Float { min: 0.0, max: 2.0 }, default: Value::Float(0.6) },
-    ],
-    receiver: |state| ReceiverDesc { plane: state.common.plane(), size: state.float("size"), cells: 1, ..ReceiverDesc::default() },
+    res: ResKnob {
+        label: tr("Area-light samples N", "Выборки протяжённого источника N"),
+        min: 1,
+        max: 64,
+        default: 1,
+        texture_sized: false,
+    },
+    specs: || Settings::SPECS,
+    receiver: |state| ReceiverDesc {
+        plane: state.common.plane(),
+        size: state.settings::<Settings>().size,
+        cells: 1,
+        ..ReceiverDesc::default()
+    },
     create: |gpu| Box::new(ProjectedShadows::new(gpu)),
     normalize: crate::lesson::no_normalize,
     actions: &[],
     bench_res: &[],
-    text_en: include_str!("../../../lessons/en/projected-shadows.md"),
-    text_ru: include_str!("../../../lessons/ru/projected-shadows.md"),
+    shaders: &[SHADER],
+    text_en: include_str!("en.md"),
+    text_ru: include_str!("ru.md"),
+    overview: Some(OverviewEntry {
+        knob: Some(Spec {
+            key: "ps-samples",
+            label: tr("Projected shadows: light samples", "Проекционные тени: выборок света"),
+            kind: Kind::Int { min: 1, max: 64 },
+            default: Value::Int(1),
+        }),
+        shared: &[],
+        tile: |_| {},
+    }),
 };
 
 /// Shadow polygons float this far above the receiver (world units): enough to win
@@ -77,22 +102,6 @@ pub struct ShadowGeometry {
     /// Occluder triangles wholly or partly cut away (above the light or below the plane).
     pub clipped: usize,
     pub light_inside: Option<&'static str>,
-}
-
-/// The light samples: the point light itself, or N points of a disk of `radius`
-/// parallel to the receiver (Vogel's golden-angle spiral: even, deterministic).
-pub fn light_samples(light: Vec3, plane: &Plane, n: u32, radius: f32) -> Vec<Vec3> {
-    if n <= 1 || radius <= 0.0 {
-        return vec![light];
-    }
-    let (u, v) = plane.tangents();
-    (0..n)
-        .map(|k| {
-            let r = radius * ((k as f32 + 0.5) / n as f32).sqrt();
-            let a = k as f32 * 2.399_963; // the golden angle, radians
-            light + (u * a.cos() + v * a.sin()) * r
-        })
-        .collect()
 }
 
 /// Project every occluder triangle for every light sample.
@@ -129,16 +138,6 @@ fn light_inside(scene: &Scene, light: Vec3) -> Option<&'static str> {
         let hits = mesh.triangles().filter(|t| crate::raycast::intersect_triangle(light, dir, t, 0.0).is_some()).count();
         (hits % 2 == 1).then_some(mesh.name)
     })
-}
-
-pub fn formula_of(state: &State) -> Formula {
-    match state.choice("formula") {
-        "origin" => Formula::Origin,
-        "xz" => Formula::Xz,
-        "matrix" => Formula::Matrix,
-        "slide" => Formula::Slide,
-        _ => Formula::General,
-    }
 }
 
 /// What the shadow geometry depends on: light, plane normal, samples, radius, formula.
@@ -180,7 +179,7 @@ fn shadow_stencil(clip: bool, once: bool) -> wgpu::StencilState {
 
 impl ProjectedShadows {
     pub fn new(gpu: &Gpu) -> Self {
-        let module = gpu.shader("projected-shadows");
+        let module = gpu.shader(SHADER);
         let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } = gpu.uniform_binding("projected-shadows", std::mem::size_of::<Uniforms>());
 
         let scene_pipeline_with = |label, depth: wgpu::DepthStencilState, targets: &[Option<wgpu::ColorTargetState>]| {
@@ -227,14 +226,14 @@ impl ProjectedShadows {
     }
 
     fn update_geometry(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
-        let s = frame.state;
-        let key = (s.common.light, s.common.plane_normal, s.common.res, s.float("radius").to_bits(), formula_of(s));
+        let (state, s) = (frame.state, frame.state.settings::<Settings>());
+        let key = (state.common.light, state.common.plane_normal, state.common.res, s.radius.to_bits(), s.formula);
         if self.key == Some(key) {
             return;
         }
-        self.formula = formula_of(s);
-        self.tilted = s.common.plane_normal.y < 1.0 - 1e-6;
-        let lights = light_samples(s.common.light, &frame.scene.receiver.plane, s.common.res, s.float("radius"));
+        self.formula = s.formula;
+        self.tilted = state.common.plane_normal.y < 1.0 - 1e-6;
+        let lights = light_samples(state.common.light, &frame.scene.receiver.plane, state.common.res, s.radius);
         self.geometry = shadow_geometry(frame.scene, self.formula, &lights);
         self.buffer = (!self.geometry.vertices.is_empty()).then(|| {
             gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("projected shadows"), contents: bytemuck::cast_slice(&self.geometry.vertices), usage: wgpu::BufferUsages::VERTEX })
@@ -245,21 +244,21 @@ impl ProjectedShadows {
 
 impl Lesson for ProjectedShadows {
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
-        let s = frame.state;
+        let (state, s) = (frame.state, frame.state.settings::<Settings>());
         self.update_geometry(gpu, frame);
         let n = self.geometry.samples.len().max(1) as f32;
-        let opacity = s.float("opacity").clamp(0.0, 1.0);
+        let opacity = s.opacity.clamp(0.0, 1.0);
         let uniforms = Uniforms {
             clip_from_world: frame.clip_from_world.to_cols_array(),
-            light_position: s.common.light.extend(1.0).to_array(),
-            eye_position: s.common.camera.eye().extend(1.0).to_array(),
+            light_position: state.common.light.extend(1.0).to_array(),
+            eye_position: state.common.camera.eye().extend(1.0).to_array(),
             // N samples that all cover a pixel darken it by `opacity` in all.
             sample_alpha: 1.0 - (1.0 - opacity).powf(1.0 / n),
             sample_weight: 1.0 / n,
             _pad: [0.0; 2],
         };
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
-        let (clip, once) = (s.flag("clip"), s.flag("blend-once"));
+        let (clip, once) = (s.clip, s.blend_once);
 
         let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("projected-shadows") });
         // The receiver's visible pixels get the tag 255; occluders in front reset theirs to 0.

@@ -1,0 +1,404 @@
+//! # Overview: the lecture's comparison table, measured
+//!
+//! What the learner should see: the same scene and light rendered by all five
+//! techniques at once, beside a ray-traced reference, with each technique's time
+//! and its share of wrong pixels; the heatmap paints the wrong pixels (red: false
+//! shadow, blue: missed shadow). Move the light: every tile follows except the
+//! light map, until it is re-baked.
+//!
+//! The error figures come from the same `Truth` and `MaskStats::compare` as every
+//! lesson's own tests (`measure`), on the same states: one code path, not two.
+
+use crate::gpu::{Gpu, Readback, Target};
+use crate::i18n::{tr, Lang};
+use crate::lesson::{Action, Frame, Lesson, LessonDesc, State};
+use crate::lessons::techniques;
+use crate::params::{ResKnob, Spec};
+use crate::reference::{heatmap, MaskStats, Tracer, Truth, TruthMesh, Verdict};
+use crate::scene::Scene;
+use crate::settings::Settings as _;
+use crate::stage::Stage;
+use glam::Vec3;
+use std::sync::LazyLock;
+use web_time::Instant;
+
+crate::settings! {
+    /// The overview's own controls, after those its techniques bring.
+    pub struct Settings {
+        heatmap: bool = false, "heatmap", tr("Error heatmap", "Карта ошибок"), Bool;
+    }
+}
+
+pub static DESC: LessonDesc = LessonDesc {
+    id: "overview",
+    title: tr("Overview: all five compared", "Обзор: все пять рядом"),
+    res: ResKnob {
+        label: tr("Shadow map size (its tile)", "Размер карты теней (её плитка)"),
+        min: 16,
+        max: 8192,
+        default: 1024,
+        texture_sized: true,
+    },
+    specs,
+    receiver: crate::lesson::default_receiver,
+    create: |gpu| Box::new(Overview::new(gpu)),
+    normalize: follow_techniques,
+    actions: &[Action { label: tr("Re-bake what is baked", "Пересчитать запечённое"), apply: run_tile_actions }],
+    bench_res: &[],
+    shaders: &[],
+    text_en: include_str!("en.md"),
+    text_ru: include_str!("ru.md"),
+    overview: None,
+};
+
+/// The overview's controls: every technique's knob and shared settings, in
+/// registry order, then its own [`Settings`].
+fn specs() -> &'static [Spec] {
+    static SPECS: LazyLock<Vec<Spec>> = LazyLock::new(|| {
+        techniques()
+            .filter_map(|d| d.overview.as_ref())
+            .flat_map(|e| e.knob.iter().copied().chain(e.shared.iter().map(|(spec, _)| *spec)))
+            .chain(Settings::SPECS.iter().copied())
+            .collect()
+    });
+    &SPECS
+}
+
+/// The overview's own settings: the last values of its state.
+fn own_settings(state: &State) -> Settings {
+    let start = state.values.len().saturating_sub(Settings::SPECS.len());
+    Settings::from_values(&state.values[start..])
+}
+
+/// Write a tile's shared settings back into the overview's state.
+fn copy_shared_back(desc: &LessonDesc, tile: &State, overview: &mut State) {
+    for (spec, key) in desc.overview.as_ref().map_or(&[][..], |e| e.shared) {
+        if let Some(value) = tile.value(key) {
+            overview.set_value(spec.key, value);
+        }
+    }
+}
+
+/// Each technique keeps its derived values in step inside the overview as it does
+/// on its own page (light maps: the baked light follows the light when re-baking
+/// automatically).
+fn follow_techniques(before: &State, state: &mut State) {
+    for desc in techniques() {
+        if let (Some(tile_before), Some(mut tile)) = (desc.tile_state(before, u32::MAX), desc.tile_state(state, u32::MAX)) {
+            (desc.normalize)(&tile_before, &mut tile);
+            copy_shared_back(desc, &tile, state);
+        }
+    }
+}
+
+/// The techniques' own buttons (light maps: "Re-bake now"), on their tiles.
+fn run_tile_actions(state: &mut State) {
+    for desc in techniques() {
+        if let Some(mut tile) = desc.tile_state(state, u32::MAX) {
+            for action in desc.actions {
+                (action.apply)(&mut tile);
+            }
+            copy_shared_back(desc, &tile, state);
+        }
+    }
+}
+
+/// Tiles in a grid: the techniques, then the reference; two rows while they fit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grid {
+    pub cols: u32,
+    pub rows: u32,
+}
+
+impl Grid {
+    pub fn for_tiles(tiles: u32) -> Self {
+        let cols = tiles.div_ceil(2).max(1);
+        Self { cols, rows: tiles.div_ceil(cols).max(1) }
+    }
+
+    /// The top-left pixel of tile `k` of size `tile`.
+    fn origin(self, k: u32, tile: (u32, u32)) -> wgpu::Origin3d {
+        wgpu::Origin3d { x: (k % self.cols) * tile.0, y: (k / self.cols) * tile.1, z: 0 }
+    }
+}
+
+struct Tile {
+    desc: &'static LessonDesc,
+    stage: Stage,
+    target: Target,
+    cpu_ms: f64,
+    /// The state and size the mask below belongs to.
+    measured: Option<(State, u32, u32)>,
+    readback: Option<Readback>,
+    mask: Option<Vec<u8>>,
+    stats: Option<(MaskStats, Vec<Verdict>)>,
+}
+
+impl Tile {
+    /// Take the mask once the GPU has it, then score it against the truth.
+    fn collect(&mut self, truth: Option<&Truth>) {
+        if let Some(result) = self.readback.as_ref().and_then(Readback::try_take) {
+            match result {
+                Ok(mask) => self.mask = Some(mask),
+                Err(e) => log::error!("overview, {}: {e}", self.desc.id),
+            }
+            self.readback = None;
+        }
+        if let (Some(mask), Some(truth), None) = (&self.mask, truth, &self.stats) {
+            self.stats = Some(MaskStats::compare(mask, truth, None));
+        }
+    }
+}
+
+type TruthKey = (Vec3, Vec3, crate::camera::OrbitCamera, u32, u32);
+
+pub struct Overview {
+    tiles: Vec<Tile>,
+    tile_size: (u32, u32),
+    grid: Grid,
+    view_height: u32,
+    tracer: Option<(TruthKey, Tracer)>,
+    truth: Option<(TruthKey, Truth)>,
+}
+
+impl Overview {
+    pub fn new(_gpu: &Gpu) -> Self {
+        let grid = Grid::for_tiles(techniques().count() as u32 + 1);
+        Self { tiles: Vec::new(), tile_size: (0, 0), grid, view_height: 0, tracer: None, truth: None }
+    }
+
+    /// A tile row's height as a fraction of the view's.
+    fn row_fraction(&self) -> f32 {
+        self.tile_size.1 as f32 / self.view_height.max(1) as f32
+    }
+
+    fn ensure_tiles(&mut self, gpu: &Gpu, size: (u32, u32), overview: &State) {
+        if self.tile_size == size && !self.tiles.is_empty() {
+            return;
+        }
+        self.tiles.clear();
+        for desc in techniques() {
+            let Some(state) = desc.tile_state(overview, gpu.max_texture_size()) else { continue };
+            let target = match Target::new(gpu, size.0, size.1) {
+                Ok(target) => target,
+                Err(e) => {
+                    log::error!("overview tile {}: {e}", desc.id);
+                    continue;
+                }
+            };
+            let stage = Stage::with_state(gpu, state);
+            self.tiles.push(Tile {
+                desc,
+                stage,
+                target,
+                cpu_ms: 0.0,
+                measured: None,
+                readback: None,
+                mask: None,
+                stats: None,
+            });
+        }
+        self.tile_size = size;
+    }
+
+    fn advance_truth(&mut self, frame: &Frame<'_>) {
+        let s = frame.state;
+        let (w, h) = self.tile_size;
+        let key = (s.common.light, s.common.plane_normal, s.common.camera, w, h);
+        if self.truth.as_ref().is_some_and(|(k, _)| *k == key) {
+            return;
+        }
+        if self.tracer.as_ref().is_none_or(|(k, _)| *k != key) {
+            let scene = Scene::demo(frame.scene.receiver);
+            let clip_from_world = s.clip_from_world(w, h);
+            let tracer = Tracer::new(&TruthMesh::from_scene(&scene), clip_from_world, s.common.light, w, h);
+            self.tracer = Some((key, tracer));
+        }
+        let Some((_, tracer)) = &mut self.tracer else { return };
+        let start = Instant::now();
+        while !tracer.done() {
+            tracer.rows(4);
+            if frame.budget.is_some_and(|b| start.elapsed() >= b) {
+                break;
+            }
+        }
+        if tracer.done() {
+            if let Some((key, tracer)) = self.tracer.take() {
+                self.truth = Some((key, tracer.finish()));
+            }
+        }
+    }
+
+    /// Render every tile into its own target, copy it into place, and start the
+    /// read-back of masks whose state changed.
+    fn render_tiles(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target, encoder: &mut wgpu::CommandEncoder) {
+        let size = self.tile_size;
+        for (k, tile) in self.tiles.iter_mut().enumerate() {
+            if let Some(state) = tile.desc.tile_state(frame.state, gpu.max_texture_size()) {
+                tile.stage.state = state;
+            }
+            tile.stage.budget = frame.budget;
+            let start = Instant::now();
+            tile.stage.render(gpu, &tile.target);
+            tile.cpu_ms = start.elapsed().as_secs_f64() * 1e3;
+            let origin = self.grid.origin(k as u32, size);
+            for (from, to) in [(&tile.target.color, &target.color), (&tile.target.mask, &target.mask)] {
+                let to = wgpu::TexelCopyTextureInfo { texture: to, mip_level: 0, origin, aspect: wgpu::TextureAspect::All };
+                encoder.copy_texture_to_texture(from.as_image_copy(), to, from.size());
+            }
+            // A new state (once its slow work is done) gets its mask read back.
+            let key = (tile.stage.state.clone(), size.0, size.1);
+            if tile.stage.progress().is_none() && tile.measured.as_ref() != Some(&key) {
+                tile.readback = Some(Readback::copy(gpu, encoder, &tile.target.mask));
+                tile.measured = Some(key);
+                tile.mask = None;
+                tile.stats = None;
+            }
+        }
+    }
+
+    /// Paint `image` (a tile-sized RGBA8 picture) over tile `k`.
+    fn write_tile(&self, gpu: &Gpu, target: &Target, image: &[u8], k: u32) {
+        let (w, h) = self.tile_size;
+        gpu.queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &target.color,
+                mip_level: 0,
+                origin: self.grid.origin(k, self.tile_size),
+                aspect: wgpu::TextureAspect::All,
+            },
+            image,
+            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(w * 4), rows_per_image: Some(h) },
+            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+        );
+    }
+}
+
+/// The reference tile as a picture: lit surfaces light, shadowed ones dark.
+fn reference_image(truth: &Truth) -> Vec<u8> {
+    truth
+        .pixels
+        .iter()
+        .flat_map(|p| match (p.mesh, p.lit) {
+            (None, _) => [53, 56, 66, 255],
+            (Some(_), true) => [225, 222, 212, 255],
+            (Some(_), false) => [70, 70, 72, 255],
+        })
+        .collect()
+}
+
+impl Lesson for Overview {
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+        // Tiles in the grid, none taller than 4:3 (a narrow view would stretch them).
+        let tile_w = (target.width / self.grid.cols).max(1);
+        let size = (tile_w, (target.height / self.grid.rows).min(tile_w * 3 / 4).max(1));
+        self.ensure_tiles(gpu, size, frame.state);
+        self.view_height = target.height;
+        self.advance_truth(frame);
+        let mut encoder =
+            gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("overview") });
+        // Clear the whole view (tiles may not fill it to the last pixel).
+        drop(target.scene_pass(&mut encoder, "overview clear"));
+        self.render_tiles(gpu, frame, target, &mut encoder);
+        gpu.queue.submit([encoder.finish()]);
+        for readback in self.tiles.iter_mut().filter_map(|t| t.readback.as_mut()) {
+            readback.request();
+        }
+        if frame.budget.is_none() {
+            // Headless (CLI, tests): finish now.
+            if let Err(e) = gpu.device.poll(wgpu::PollType::wait_indefinitely()) {
+                log::error!("overview: waiting for the GPU: {e}");
+            }
+        }
+        let truth = self.truth.as_ref().map(|(_, t)| t);
+        for tile in &mut self.tiles {
+            tile.collect(truth);
+        }
+        // The reference tile, and the heatmaps over the technique tiles.
+        if let Some(truth) = truth {
+            self.write_tile(gpu, target, &reference_image(truth), self.tiles.len() as u32);
+        }
+        if own_settings(frame.state).heatmap {
+            for (k, tile) in self.tiles.iter().enumerate() {
+                if let (Some((_, verdicts)), Some(mask)) = (&tile.stats, &tile.mask) {
+                    self.write_tile(gpu, target, &heatmap(verdicts, mask), k as u32);
+                }
+            }
+        }
+    }
+
+    fn progress(&self) -> Option<f32> {
+        let pending = self.tiles.iter().any(|t| t.stats.is_none() || t.stage.progress().is_some());
+        match (&self.tracer, pending) {
+            (Some((_, tracer)), _) => Some(tracer.progress()),
+            (None, true) => Some(0.99),
+            (None, false) => None,
+        }
+    }
+
+    fn status(&self, lang: Lang) -> Vec<String> {
+        let en = lang == Lang::En;
+        let mut lines = vec![if en {
+            "CPU time per tile (encode + submit; the GPU works on asynchronously), wrong pixels against the ray tracer:"
+        } else {
+            "Время CPU на плитку (кодирование и отправка; GPU работает асинхронно), неверные пиксели относительно трассировки:"
+        }
+        .to_string()];
+        for tile in &self.tiles {
+            let title = tile.desc.title.get(lang);
+            let res = tile.stage.state.common.res;
+            lines.push(match &tile.stats {
+                Some((st, _)) => {
+                    let pct = |n: usize| 100.0 * n as f64 / st.covered.max(1) as f64;
+                    let (wrong, false_shadow, missed) = (pct(st.covered - st.agree), pct(st.false_shadow), pct(st.missed_shadow));
+                    if en {
+                        format!("{title} ({res}): {:.1} ms, {wrong:.2}% wrong ({false_shadow:.2}% false shadow, {missed:.2}% missed)", tile.cpu_ms)
+                    } else {
+                        format!("{title} ({res}): {:.1} мс, {wrong:.2}% неверно ({false_shadow:.2}% ложной тени, {missed:.2}% пропущенной)", tile.cpu_ms)
+                    }
+                }
+                None => format!("{title}: {:.1} ms, …", tile.cpu_ms),
+            });
+        }
+        lines
+    }
+
+    fn labels(&self, lang: Lang) -> Vec<([f32; 2], String)> {
+        let (cols, row) = (self.grid.cols as f32, self.row_fraction());
+        let at = |k: usize| [(k as u32 % self.grid.cols) as f32 / cols, (k as u32 / self.grid.cols) as f32 * row];
+        let mut labels: Vec<([f32; 2], String)> = self
+            .tiles
+            .iter()
+            .enumerate()
+            .map(|(k, tile)| {
+                let title = tile.desc.title.get(lang);
+                let figure = tile.stats.as_ref().map(|(s, _)| format!(" · {:.2}%", 100.0 * (1.0 - s.agreement()))).unwrap_or_default();
+                (at(k), format!("{title}{figure}"))
+            })
+            .collect();
+        labels.push((at(self.tiles.len()), tr("Ray-traced reference", "Эталон: трассировка лучей").get(lang).to_string()));
+        labels
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_grid_fits_every_technique_and_the_reference() {
+        assert_eq!(Grid::for_tiles(6), Grid { cols: 3, rows: 2 });
+        assert_eq!(Grid::for_tiles(7), Grid { cols: 4, rows: 2 });
+        assert_eq!(Grid::for_tiles(2), Grid { cols: 1, rows: 2 });
+        for n in 1..20 {
+            let g = Grid::for_tiles(n);
+            assert!(g.cols * g.rows >= n);
+        }
+    }
+
+    #[test]
+    fn the_controls_come_from_the_registry_in_order() {
+        let keys: Vec<&str> = specs().iter().map(|s| s.key).collect();
+        assert_eq!(keys, ["vs-cells", "ps-samples", "sv-segments", "lm-texels", "lm-rebake", "lm-baked-light", "heatmap"]);
+    }
+}
