@@ -16,7 +16,8 @@ const FRAME_BUDGET: web_time::Duration = web_time::Duration::from_millis(12);
 const LESSON: Tr = tr("Lesson", "Урок");
 const CONTROLS: Tr = tr("Controls", "Управление");
 const DRAG_HINT: Tr = tr("Drag to orbit, scroll to zoom.", "Тяните мышью — вращение, колесо — масштаб.");
-const TOO_SMALL: Tr = tr("The viewport is too small to draw into.", "Область просмотра слишком мала для рисования.");
+const TOO_SMALL: Tr =
+    tr("The viewport is too small to draw into.", "Область просмотра слишком мала для рисования.");
 
 /// Where the app runs, which decides its layout.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -78,7 +79,13 @@ impl App {
         Self::with(cc, lesson, lang, Mode::Desktop, Box::new(DesktopHost))
     }
 
-    pub fn with(cc: &eframe::CreationContext<'_>, lesson: Option<&str>, lang: Lang, mode: Mode, host: Box<dyn Host>) -> Result<Self, String> {
+    pub fn with(
+        cc: &eframe::CreationContext<'_>,
+        lesson: Option<&str>,
+        lang: Lang,
+        mode: Mode,
+        host: Box<dyn Host>,
+    ) -> Result<Self, String> {
         let rs = cc.wgpu_render_state.as_ref().ok_or("eframe started without wgpu; shadowlab needs it")?;
         // Dark everywhere: the viewport's background and the site are dark.
         cc.egui_ctx.set_theme(egui::Theme::Dark);
@@ -154,11 +161,13 @@ impl App {
             ui.separator();
             ui.label(LESSON.get(self.lang));
             let mut selected = self.stage.desc().id;
-            egui::ComboBox::from_id_salt("lesson").selected_text(self.stage.desc().title.get(self.lang)).show_ui(ui, |ui| {
-                for desc in LESSONS {
-                    ui.selectable_value(&mut selected, desc.id, desc.title.get(self.lang));
-                }
-            });
+            egui::ComboBox::from_id_salt("lesson")
+                .selected_text(self.stage.desc().title.get(self.lang))
+                .show_ui(ui, |ui| {
+                    for desc in LESSONS {
+                        ui.selectable_value(&mut selected, desc.id, desc.title.get(self.lang));
+                    }
+                });
             self.switch_lesson(selected);
             ui.separator();
             for lang in Lang::ALL {
@@ -171,7 +180,8 @@ impl App {
         let size = ui.available_size();
         let ppp = ui.ctx().pixels_per_point();
         let max = self.gpu.max_texture_size() as f32;
-        let (w, h) = ((size.x * ppp).round().clamp(0.0, max) as u32, (size.y * ppp).round().clamp(0.0, max) as u32);
+        let (w, h) =
+            ((size.x * ppp).round().clamp(0.0, max) as u32, (size.y * ppp).round().clamp(0.0, max) as u32);
         if w == 0 || h == 0 {
             ui.label(TOO_SMALL.get(self.lang));
             return;
@@ -184,10 +194,19 @@ impl App {
             let mut renderer = self.renderer.write();
             let texture = match &self.viewport {
                 Some(old) => {
-                    renderer.update_egui_texture_from_wgpu_texture(&self.gpu.device, &target.color_view, wgpu::FilterMode::Linear, old.texture);
+                    renderer.update_egui_texture_from_wgpu_texture(
+                        &self.gpu.device,
+                        &target.color_view,
+                        wgpu::FilterMode::Linear,
+                        old.texture,
+                    );
                     old.texture
                 }
-                None => renderer.register_native_texture(&self.gpu.device, &target.color_view, wgpu::FilterMode::Linear),
+                None => renderer.register_native_texture(
+                    &self.gpu.device,
+                    &target.color_view,
+                    wgpu::FilterMode::Linear,
+                ),
             };
             self.viewport = Some(Viewport { target, texture });
             self.shown = None;
@@ -212,14 +231,21 @@ impl App {
             self.frames += 1;
             self.host.rendered(self.frames, &self.stage.state);
         }
-        let image = egui::Image::new(egui::load::SizedTexture::new(viewport.texture, size)).sense(egui::Sense::click_and_drag());
+        let image = egui::Image::new(egui::load::SizedTexture::new(viewport.texture, size))
+            .sense(egui::Sense::click_and_drag());
         let response = ui.add(image).on_hover_text(DRAG_HINT.get(self.lang));
         // Captions the lesson asks for (the overview's tile names), over the image.
         let rect = response.rect;
         for ([x, y], text) in self.stage.labels(self.lang) {
             let at = rect.min + egui::vec2(x * rect.width() + 6.0, y * rect.height() + 4.0);
             let font = egui::FontId::proportional(13.0);
-            ui.painter().text(at + egui::vec2(1.0, 1.0), egui::Align2::LEFT_TOP, &text, font.clone(), egui::Color32::BLACK);
+            ui.painter().text(
+                at + egui::vec2(1.0, 1.0),
+                egui::Align2::LEFT_TOP,
+                &text,
+                font.clone(),
+                egui::Color32::BLACK,
+            );
             ui.painter().text(at, egui::Align2::LEFT_TOP, &text, font, egui::Color32::WHITE);
         }
         let camera = &mut self.stage.state.common.camera;
@@ -274,12 +300,25 @@ impl App {
         let step = 0.25;
         let (moves, res_change, toggle, reset) = ctx.input(|i| {
             let mut d = glam::Vec3::ZERO;
-            for (key, v) in [(Key::ArrowLeft, -glam::Vec3::X), (Key::ArrowRight, glam::Vec3::X), (Key::ArrowUp, -glam::Vec3::Z), (Key::ArrowDown, glam::Vec3::Z), (Key::PageUp, glam::Vec3::Y), (Key::PageDown, -glam::Vec3::Y)] {
+            for (key, v) in [
+                (Key::ArrowLeft, -glam::Vec3::X),
+                (Key::ArrowRight, glam::Vec3::X),
+                (Key::ArrowUp, -glam::Vec3::Z),
+                (Key::ArrowDown, glam::Vec3::Z),
+                (Key::PageUp, glam::Vec3::Y),
+                (Key::PageDown, -glam::Vec3::Y),
+            ] {
                 if i.key_pressed(key) {
                     d += v * step;
                 }
             }
-            let res = if i.key_pressed(Key::CloseBracket) { 2.0 } else if i.key_pressed(Key::OpenBracket) { 0.5 } else { 1.0 };
+            let res = if i.key_pressed(Key::CloseBracket) {
+                2.0
+            } else if i.key_pressed(Key::OpenBracket) {
+                0.5
+            } else {
+                1.0
+            };
             (d, res, i.key_pressed(Key::H), i.key_pressed(Key::R))
         });
         let state = &mut self.stage.state;
@@ -327,27 +366,40 @@ impl eframe::App for App {
         match self.mode {
             Mode::Desktop => {
                 egui::Panel::top("top").show(ui, |ui| self.top_bar_ui(ui));
-                egui::Panel::left("controls").default_size(310.0).resizable(true).show(ui, |ui| self.controls_panel_ui(ui));
-                egui::Panel::right("text").default_size(440.0).max_size(560.0).resizable(true).show(ui, |ui| {
-                    egui::ScrollArea::vertical().show(ui, |ui| markdown_ui(ui, self.stage.desc().text(self.lang)));
-                });
+                egui::Panel::left("controls")
+                    .default_size(310.0)
+                    .resizable(true)
+                    .show(ui, |ui| self.controls_panel_ui(ui));
+                egui::Panel::right("text").default_size(440.0).max_size(560.0).resizable(true).show(
+                    ui,
+                    |ui| {
+                        egui::ScrollArea::vertical()
+                            .show(ui, |ui| markdown_ui(ui, self.stage.desc().text(self.lang)));
+                    },
+                );
             }
             Mode::Page | Mode::Embed => {
                 self.shortcuts(ui.ctx());
                 if self.show_controls {
                     let width = if self.mode == Mode::Embed { 250.0 } else { 290.0 };
-                    egui::Panel::left("controls").default_size(width).resizable(true).show(ui, |ui| self.controls_panel_ui(ui));
+                    egui::Panel::left("controls")
+                        .default_size(width)
+                        .resizable(true)
+                        .show(ui, |ui| self.controls_panel_ui(ui));
                 }
             }
         }
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
             if self.mode != Mode::Desktop && !self.show_controls {
                 // A small button to bring the controls back, over the viewport.
-                egui::Area::new(egui::Id::unique("show-controls")).fixed_pos(ui.max_rect().min + egui::vec2(8.0, 8.0)).order(egui::Order::Foreground).show(ui.ctx(), |ui| {
-                    if ui.button(SHOW_CONTROLS.get(self.lang)).clicked() {
-                        self.show_controls = true;
-                    }
-                });
+                egui::Area::new(egui::Id::unique("show-controls"))
+                    .fixed_pos(ui.max_rect().min + egui::vec2(8.0, 8.0))
+                    .order(egui::Order::Foreground)
+                    .show(ui.ctx(), |ui| {
+                        if ui.button(SHOW_CONTROLS.get(self.lang)).clicked() {
+                            self.show_controls = true;
+                        }
+                    });
             }
             self.viewport_ui(ui)
         });
@@ -365,6 +417,10 @@ pub fn run_native(lesson: Option<&str>, lang: Lang) -> anyhow::Result<()> {
         ..Default::default()
     };
     let lesson = lesson.map(str::to_owned);
-    eframe::run_native("shadowlab", options, Box::new(move |cc| Ok(Box::new(App::new(cc, lesson.as_deref(), lang)?))))
-        .map_err(|e| anyhow::anyhow!("cannot open the window: {e}"))
+    eframe::run_native(
+        "shadowlab",
+        options,
+        Box::new(move |cc| Ok(Box::new(App::new(cc, lesson.as_deref(), lang)?))),
+    )
+    .map_err(|e| anyhow::anyhow!("cannot open the window: {e}"))
 }

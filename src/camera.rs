@@ -68,7 +68,8 @@ impl OrbitCamera {
     /// The same view with the far plane at infinity (the same pixels, other depths):
     /// shadow volumes extruded to infinity stay inside it.
     pub fn clip_from_world_infinite(&self, aspect: f32) -> Mat4 {
-        Mat4::perspective_infinite_rh(self.fov_y, aspect.max(1e-3), NEAR) * Mat4::look_at_rh(self.eye(), self.target, Vec3::Y)
+        Mat4::perspective_infinite_rh(self.fov_y, aspect.max(1e-3), NEAR)
+            * Mat4::look_at_rh(self.eye(), self.target, Vec3::Y)
     }
 
     /// Drag by (dx, dy) in radians.

@@ -94,12 +94,16 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
         flags.push((flag.clone(), v.clone()));
     }
     let check_lesson = |id: &str| -> anyhow::Result<String> {
-        lessons::find(id).map(|d| d.id.to_string()).ok_or_else(|| usage(format!("unknown lesson `{id}`; lessons: {}", lessons::ids())))
+        lessons::find(id)
+            .map(|d| d.id.to_string())
+            .ok_or_else(|| usage(format!("unknown lesson `{id}`; lessons: {}", lessons::ids())))
     };
     let done = |flags: &Vec<(String, String)>| -> anyhow::Result<()> {
         match flags.first() {
             None => Ok(()),
-            Some((f, _)) => Err(usage(format!("unknown or repeated option `{f}` for `{sub}`; try `shadowlab --help`"))),
+            Some((f, _)) => {
+                Err(usage(format!("unknown or repeated option `{f}` for `{sub}`; try `shadowlab --help`")))
+            }
         }
     };
     let command = match sub {
@@ -112,24 +116,31 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
             let lesson = take_flag(&mut flags, "--lesson").map(|l| check_lesson(&l)).transpose()?;
             let lang = match take_flag(&mut flags, "--lang") {
                 None => Lang::En,
-                Some(code) => Lang::from_code(&code).ok_or_else(|| usage(format!("--lang: expected en or ru, got `{code}`")))?,
+                Some(code) => Lang::from_code(&code)
+                    .ok_or_else(|| usage(format!("--lang: expected en or ru, got `{code}`")))?,
             };
             done(&flags)?;
             Command::App { lesson, lang }
         }
         "compare" => {
             let frames = take_frames(&mut flags)?;
-            let size = take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((640, 360));
+            let size =
+                take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((640, 360));
             let settings = take_settings(&mut flags)?;
             done(&flags)?;
             Command::Compare { settings, frames, size }
         }
         "render" => {
-            let lesson = check_lesson(&take_flag(&mut flags, "--lesson").ok_or_else(|| usage("render needs --lesson ID"))?)?;
-            let out = PathBuf::from(take_flag(&mut flags, "--out").ok_or_else(|| usage("render needs --out img.png"))?);
+            let lesson = check_lesson(
+                &take_flag(&mut flags, "--lesson").ok_or_else(|| usage("render needs --lesson ID"))?,
+            )?;
+            let out = PathBuf::from(
+                take_flag(&mut flags, "--out").ok_or_else(|| usage("render needs --out img.png"))?,
+            );
             let mask = take_flag(&mut flags, "--mask").map(PathBuf::from);
             let scene = take_flag(&mut flags, "--scene").map(PathBuf::from);
-            let size = take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
+            let size =
+                take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
             let settings = take_settings(&mut flags)?;
             done(&flags)?;
             Command::Render(RenderArgs { lesson, out, mask, scene, size, settings })
@@ -137,7 +148,8 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
         "bench" => {
             let lesson = take_flag(&mut flags, "--lesson").map(|l| check_lesson(&l)).transpose()?;
             let frames = take_frames(&mut flags)?;
-            let size = take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
+            let size =
+                take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
             done(&flags)?;
             Command::Bench { lesson, frames, size }
         }
@@ -154,20 +166,27 @@ fn take_flag(flags: &mut Vec<(String, String)>, name: &str) -> Option<String> {
 fn take_frames(flags: &mut Vec<(String, String)>) -> anyhow::Result<usize> {
     match take_flag(flags, "--frames") {
         None => Ok(30),
-        Some(f) => f.parse::<usize>().ok().filter(|n| *n > 0).ok_or_else(|| usage(format!("--frames: expected a positive number, got `{f}`"))),
+        Some(f) => f
+            .parse::<usize>()
+            .ok()
+            .filter(|n| *n > 0)
+            .ok_or_else(|| usage(format!("--frames: expected a positive number, got `{f}`"))),
     }
 }
 
 /// The state flags (`--light`, `--plane-normal`, `--res`, `--camera`, `--set k=v`) as key=value pairs.
 fn take_settings(flags: &mut Vec<(String, String)>) -> anyhow::Result<Vec<(String, String)>> {
     let mut settings = Vec::new();
-    for (flag, key) in [("--light", "light"), ("--plane-normal", "normal"), ("--res", "res"), ("--camera", "camera")] {
+    for (flag, key) in
+        [("--light", "light"), ("--plane-normal", "normal"), ("--res", "res"), ("--camera", "camera")]
+    {
         if let Some(v) = take_flag(flags, flag) {
             settings.push((key.to_string(), v));
         }
     }
     while let Some(kv) = take_flag(flags, "--set") {
-        let (k, v) = kv.split_once('=').ok_or_else(|| usage(format!("--set: expected key=value, got `{kv}`")))?;
+        let (k, v) =
+            kv.split_once('=').ok_or_else(|| usage(format!("--set: expected key=value, got `{kv}`")))?;
         settings.push((k.trim().to_string(), v.trim().to_string()));
     }
     Ok(settings)
@@ -179,7 +198,10 @@ pub fn compare(settings: &[(String, String)], frames: usize, (w, h): (u32, u32))
     let gpu = headless_gpu()?;
     let overview = state_from(&gpu, "overview", settings)?;
     let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
-    println!("# adapter: {} ({:?}); size {w}x{h}; frame_ms = median of {frames} frames, render + GPU wait", gpu.adapter_info.name, gpu.adapter_info.backend);
+    println!(
+        "# adapter: {} ({:?}); size {w}x{h}; frame_ms = median of {frames} frames, render + GPU wait",
+        gpu.adapter_info.name, gpu.adapter_info.backend
+    );
     for desc in lessons::techniques() {
         let id = desc.id;
         let Some(state) = desc.tile_state(&overview, gpu.max_texture_size()) else { continue };
@@ -207,7 +229,9 @@ pub fn headless_gpu() -> anyhow::Result<Gpu> {
 pub fn state_from(gpu: &Gpu, lesson: &str, settings: &[(String, String)]) -> anyhow::Result<State> {
     let desc = lessons::find(lesson).ok_or_else(|| usage(format!("unknown lesson `{lesson}`")))?;
     let mut state = State::new(desc, gpu.max_texture_size());
-    let notes = state.apply_all(settings.iter().map(|(k, v)| (k.as_str(), v.as_str()))).map_err(|e| usage(e.to_string()))?;
+    let notes = state
+        .apply_all(settings.iter().map(|(k, v)| (k.as_str(), v.as_str())))
+        .map_err(|e| usage(e.to_string()))?;
     for note in notes {
         eprintln!("note: {note}");
     }
@@ -222,17 +246,20 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
     let mut stage = Stage::with_state(&gpu, state);
     stage.render(&gpu, &target);
     let color = read_texture_rgba8(&gpu, &target.color)?;
-    image::save_buffer(&args.out, &color, w, h, image::ColorType::Rgba8).with_context(|| format!("writing {}", args.out.display()))?;
+    image::save_buffer(&args.out, &color, w, h, image::ColorType::Rgba8)
+        .with_context(|| format!("writing {}", args.out.display()))?;
     if let Some(path) = &args.mask {
         let mask = read_texture_rgba8(&gpu, &target.mask)?;
         let la: Vec<u8> = mask.chunks_exact(4).flat_map(|p| [p[0], if p[3] > 0 { 255 } else { 0 }]).collect();
-        image::save_buffer(path, &la, w, h, image::ColorType::La8).with_context(|| format!("writing {}", path.display()))?;
+        image::save_buffer(path, &la, w, h, image::ColorType::La8)
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     if let Some(path) = &args.scene {
         let clip = stage.state.clip_from_world(w, h);
         let light = stage.state.common.light;
         let json = SceneJson::new(&args.lesson, stage.scene(&gpu), clip, light, w, h);
-        std::fs::write(path, serde_json::to_string(&json)?).with_context(|| format!("writing {}", path.display()))?;
+        std::fs::write(path, serde_json::to_string(&json)?)
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(())
 }
@@ -274,10 +301,17 @@ pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize,
 pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow::Result<()> {
     let gpu = headless_gpu()?;
     let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
-    println!("# adapter: {} ({:?}, {})", gpu.adapter_info.name, gpu.adapter_info.backend, gpu.adapter_info.driver);
+    println!(
+        "# adapter: {} ({:?}, {})",
+        gpu.adapter_info.name, gpu.adapter_info.backend, gpu.adapter_info.driver
+    );
     for desc in LESSONS.iter().filter(|d| lesson.is_none_or(|l| l == d.id)) {
         let mut stage = Stage::new(&gpu, desc);
-        let resolutions = if desc.bench_res.is_empty() { vec![stage.state.common.res, stage.state.res_cap] } else { desc.bench_res.iter().map(|r| (*r).min(stage.state.res_cap)).collect() };
+        let resolutions = if desc.bench_res.is_empty() {
+            vec![stage.state.common.res, stage.state.res_cap]
+        } else {
+            desc.bench_res.iter().map(|r| (*r).min(stage.state.res_cap)).collect()
+        };
         for res in resolutions {
             stage.state.common.res = res;
             let median_ms = time_frames(&gpu, &mut stage, &target, frames, false);

@@ -27,7 +27,14 @@ pub struct MeshJson {
 }
 
 impl SceneJson {
-    pub fn new(lesson: &str, scene: &Scene, clip_from_world: Mat4, light: Vec3, width: u32, height: u32) -> Self {
+    pub fn new(
+        lesson: &str,
+        scene: &Scene,
+        clip_from_world: Mat4,
+        light: Vec3,
+        width: u32,
+        height: u32,
+    ) -> Self {
         Self {
             lesson: lesson.into(),
             width,
@@ -37,7 +44,12 @@ impl SceneJson {
             meshes: scene
                 .meshes
                 .iter()
-                .map(|m| MeshJson { name: m.name.into(), role: m.role.as_str().into(), positions: m.positions.iter().map(|p| p.to_array()).collect(), indices: m.indices.clone() })
+                .map(|m| MeshJson {
+                    name: m.name.into(),
+                    role: m.role.as_str().into(),
+                    positions: m.positions.iter().map(|p| p.to_array()).collect(),
+                    indices: m.indices.clone(),
+                })
                 .collect(),
         }
     }
@@ -48,7 +60,11 @@ impl SceneJson {
             .iter()
             .map(|m| TruthMesh {
                 role: if m.role == "receiver" { Role::Receiver } else { Role::Occluder },
-                triangles: m.indices.chunks_exact(3).map(|t| [0, 1, 2].map(|k| Vec3::from_array(m.positions[t[k] as usize]))).collect(),
+                triangles: m
+                    .indices
+                    .chunks_exact(3)
+                    .map(|t| [0, 1, 2].map(|k| Vec3::from_array(m.positions[t[k] as usize])))
+                    .collect(),
             })
             .collect()
     }

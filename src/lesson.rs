@@ -283,7 +283,8 @@ impl State {
             _ => {
                 let specs = self.desc().specs();
                 let Some(i) = self.index(key) else {
-                    let known: Vec<&str> = COMMON_KEYS.iter().copied().chain(specs.iter().map(|s| s.key)).collect();
+                    let known: Vec<&str> =
+                        COMMON_KEYS.iter().copied().chain(specs.iter().map(|s| s.key)).collect();
                     return Err(InputError::UnknownKey { key: key.into(), known: known.join(", ") });
                 };
                 let (mut v, mut note) = specs[i].parse(value)?;
@@ -375,7 +376,14 @@ mod tests {
         let desc = LESSONS[0];
         let mut state = State::new(desc, 8192);
         let before = state.clone();
-        for (k, v) in [("light", "1,0,1"), ("normal", "0,0,0"), ("res", "lots"), ("nope", "1"), ("camera", "garbage"), ("light", "1,2")] {
+        for (k, v) in [
+            ("light", "1,0,1"),
+            ("normal", "0,0,0"),
+            ("res", "lots"),
+            ("nope", "1"),
+            ("camera", "garbage"),
+            ("light", "1,2"),
+        ] {
             assert!(state.apply(k, v).is_err(), "{k}={v}");
             assert_eq!(state, before, "{k}={v} changed the state");
         }
@@ -407,7 +415,14 @@ mod tests {
 
     #[test]
     fn lesson_ids_are_the_course_ids() {
-        let course = ["vertex-shadows", "projected-shadows", "shadow-volumes", "shadow-maps", "light-maps", "overview"];
+        let course = [
+            "vertex-shadows",
+            "projected-shadows",
+            "shadow-volumes",
+            "shadow-maps",
+            "light-maps",
+            "overview",
+        ];
         for desc in LESSONS {
             assert!(course.contains(&desc.id), "{} is not a course id", desc.id);
             assert!(!desc.text_en.is_empty() && !desc.text_ru.is_empty());

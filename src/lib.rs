@@ -26,17 +26,17 @@ pub use lesson::{Lesson, LessonDesc, State};
 pub use lessons::LESSONS;
 pub use stage::Stage;
 
+pub mod app;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod export;
-pub mod app;
 pub mod markdown;
-pub mod ui;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod measure;
+pub mod projection;
+pub mod silhouette;
+pub mod ui;
+pub mod visibility;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
-pub mod projection;
-pub mod visibility;
-pub mod silhouette;

@@ -3,7 +3,8 @@
 // wgpu's GLES probe logs an error on machines without an EGL driver even when
 // Vulkan works; that noise is silenced unless RUST_LOG asks for it.
 fn main() {
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn,wgpu_hal::gles=off")).init();
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn,wgpu_hal::gles=off"))
+        .init();
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = shadowlab::cli::parse(&args).and_then(|command| match command {
         shadowlab::cli::Command::App { lesson, lang } => shadowlab::app::run_native(lesson.as_deref(), lang),

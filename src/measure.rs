@@ -4,8 +4,8 @@
 
 use crate::gpu::{read_texture_rgba8, Gpu, GpuError, Target};
 use crate::lesson::State;
-use crate::reference::{MaskStats, Truth, TruthMesh, Verdict};
 pub use crate::reference::heatmap;
+use crate::reference::{MaskStats, Truth, TruthMesh, Verdict};
 use crate::scene::Role;
 use crate::stage::Stage;
 
@@ -23,7 +23,13 @@ pub struct Measurement {
 
 /// Render `state` at `width × height`, read back, ray-trace the same view, compare
 /// (on the pixels whose true surface has role `only`, or all).
-pub fn measure(gpu: &Gpu, state: State, width: u32, height: u32, only: Option<Role>) -> Result<Measurement, GpuError> {
+pub fn measure(
+    gpu: &Gpu,
+    state: State,
+    width: u32,
+    height: u32,
+    only: Option<Role>,
+) -> Result<Measurement, GpuError> {
     let target = Target::new(gpu, width, height)?;
     let mut stage = Stage::with_state(gpu, state);
     stage.render(gpu, &target);

@@ -70,8 +70,14 @@ pub struct Spec {
 
 #[derive(Clone, Copy, Debug)]
 pub enum Kind {
-    Float { min: f32, max: f32 },
-    Int { min: i32, max: i32 },
+    Float {
+        min: f32,
+        max: f32,
+    },
+    Int {
+        min: i32,
+        max: i32,
+    },
     Bool,
     /// Options as (key, label).
     Choice(&'static [(&'static str, Tr)]),
@@ -91,13 +97,21 @@ pub enum Value {
 impl Spec {
     /// Parse and clamp; a value out of range is clamped and reported in the note.
     pub fn parse(&self, text: &str) -> Result<(Value, Option<String>), InputError> {
-        let bad = |expected: String| InputError::BadValue { key: self.key.into(), value: text.into(), expected };
+        let bad =
+            |expected: String| InputError::BadValue { key: self.key.into(), value: text.into(), expected };
         let text = text.trim();
         match self.kind {
             Kind::Float { min, max } => {
-                let v: f32 = text.parse().ok().filter(|v: &f32| v.is_finite()).ok_or_else(|| bad(format!("a number in {min}..{max}")))?;
+                let v: f32 = text
+                    .parse()
+                    .ok()
+                    .filter(|v: &f32| v.is_finite())
+                    .ok_or_else(|| bad(format!("a number in {min}..{max}")))?;
                 let c = v.clamp(min, max);
-                Ok((Value::Float(c), (c != v).then(|| format!("{} = {v} is out of range; using {c}", self.key))))
+                Ok((
+                    Value::Float(c),
+                    (c != v).then(|| format!("{} = {v} is out of range; using {c}", self.key)),
+                ))
             }
             Kind::Int { min, max } => {
                 let (v, note) = parse_int_in(self.key, text, min, max)?;
@@ -108,11 +122,11 @@ impl Spec {
                 "0" | "false" | "off" | "no" => Ok((Value::Bool(false), None)),
                 _ => Err(bad("on/off (1, 0, true, false)".into())),
             },
-            Kind::Choice(options) => options
-                .iter()
-                .position(|(k, _)| *k == text)
-                .map(|i| (Value::Choice(i), None))
-                .ok_or_else(|| bad(format!("one of {}", options.iter().map(|o| o.0).collect::<Vec<_>>().join(", ")))),
+            Kind::Choice(options) => {
+                options.iter().position(|(k, _)| *k == text).map(|i| (Value::Choice(i), None)).ok_or_else(
+                    || bad(format!("one of {}", options.iter().map(|o| o.0).collect::<Vec<_>>().join(", "))),
+                )
+            }
             // The plane check needs the state: `State::apply` does it.
             Kind::Point => Ok((Value::Point(parse_vec3(self.key, text)?), None)),
         }
@@ -178,10 +192,15 @@ pub fn format_vec3(v: Vec3) -> String {
 
 /// Parse "x,y,z" into finite floats.
 pub fn parse_vec3(key: &str, text: &str) -> Result<Vec3, InputError> {
-    let parts: Vec<f32> = text.split(',').map(|p| p.trim().parse::<f32>()).collect::<Result<_, _>>().unwrap_or_default();
+    let parts: Vec<f32> =
+        text.split(',').map(|p| p.trim().parse::<f32>()).collect::<Result<_, _>>().unwrap_or_default();
     match parts.as_slice() {
         [x, y, z] if x.is_finite() && y.is_finite() && z.is_finite() => Ok(Vec3::new(*x, *y, *z)),
-        _ => Err(InputError::BadValue { key: key.into(), value: text.into(), expected: "three numbers x,y,z".into() }),
+        _ => Err(InputError::BadValue {
+            key: key.into(),
+            value: text.into(),
+            expected: "three numbers x,y,z".into(),
+        }),
     }
 }
 
@@ -215,7 +234,13 @@ impl Common {
         if distance < MIN_LIGHT_HEIGHT {
             return Err(InputError::LightBelowPlane { distance });
         }
-        let note = (clamped != light).then(|| format!("light {} is out of range ±{LIGHT_RANGE}; using {}", format_vec3(light), format_vec3(clamped)));
+        let note = (clamped != light).then(|| {
+            format!(
+                "light {} is out of range ±{LIGHT_RANGE}; using {}",
+                format_vec3(light),
+                format_vec3(clamped)
+            )
+        });
         Ok((clamped, note))
     }
 
@@ -230,7 +255,13 @@ impl Common {
         let (n, note) = if tilt > max_tilt {
             let horizontal = Vec3::new(n.x, 0.0, n.z).try_normalize().unwrap_or(Vec3::X);
             let c = horizontal * max_tilt.sin() + Vec3::Y * max_tilt.cos();
-            (c, Some(format!("the plane may tilt at most {MAX_TILT_DEGREES}° from +Y; using {}", format_vec3(c))))
+            (
+                c,
+                Some(format!(
+                    "the plane may tilt at most {MAX_TILT_DEGREES}° from +Y; using {}",
+                    format_vec3(c)
+                )),
+            )
         } else {
             (n, None)
         };
@@ -253,8 +284,14 @@ mod tests {
         kind: Kind::Choice(&[("none", tr("none", "нет")), ("pcf", tr("PCF", "PCF"))]),
         default: Value::Choice(0),
     };
-    const BIAS: Spec = Spec { key: "bias", label: tr("Bias", "Смещение"), kind: Kind::Float { min: 0.0, max: 1.0 }, default: Value::Float(0.1) };
-    const N: Spec = Spec { key: "n", label: tr("N", "N"), kind: Kind::Int { min: 1, max: 7 }, default: Value::Int(3) };
+    const BIAS: Spec = Spec {
+        key: "bias",
+        label: tr("Bias", "Смещение"),
+        kind: Kind::Float { min: 0.0, max: 1.0 },
+        default: Value::Float(0.1),
+    };
+    const N: Spec =
+        Spec { key: "n", label: tr("N", "N"), kind: Kind::Int { min: 1, max: 7 }, default: Value::Int(3) };
 
     #[test]
     fn values_parse_clamp_and_reject() {
@@ -308,7 +345,10 @@ mod tests {
 
     #[test]
     fn texture_sized_knob_is_capped_by_the_device() {
-        let knob = ResKnob { label: tr("Map", "Карта"), min: 16, max: 8192, default: 1024, texture_sized: true };
+        let knob =
+            ResKnob {
+                label: tr("Map", "Карта"), min: 16, max: 8192, default: 1024, texture_sized: true
+            };
         assert_eq!(knob.cap(4096), 4096);
         assert_eq!(knob.cap(16384), 8192);
     }

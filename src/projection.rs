@@ -190,17 +190,25 @@ mod tests {
         assert!(b1.y.abs() > 0.1, "not on the plane: {b1}");
         assert!((b1 - b2).length() > 0.1, "depends on the orientation of N");
         let right = onto_plane_through_origin(a, l, Vec3::Y).unwrap();
-        assert!((right - onto_plane_through_origin(a, l, -Vec3::Y * 3.0).unwrap()).length() < 1e-5, "the correct form does not care");
+        assert!(
+            (right - onto_plane_through_origin(a, l, -Vec3::Y * 3.0).unwrap()).length() < 1e-5,
+            "the correct form does not care"
+        );
     }
 
     #[test]
     fn degenerate_rays_cast_nothing() {
         let plane = Plane { point: Vec3::ZERO, normal: Vec3::Y };
         // Parallel: A at the light's height.
-        assert!(project(Formula::General, Vec3::new(2.0, 3.0, 0.0), Vec3::new(0.0, 3.0, 0.0), &plane).is_none());
+        assert!(
+            project(Formula::General, Vec3::new(2.0, 3.0, 0.0), Vec3::new(0.0, 3.0, 0.0), &plane).is_none()
+        );
         // Above the light: t < 0, an "anti-shadow".
         for f in [Formula::General, Formula::Origin, Formula::Matrix, Formula::Xz] {
-            assert!(project(f, Vec3::new(0.5, 4.0, 0.0), Vec3::new(0.0, 3.0, 0.0), &plane).is_none(), "{f:?}");
+            assert!(
+                project(f, Vec3::new(0.5, 4.0, 0.0), Vec3::new(0.0, 3.0, 0.0), &plane).is_none(),
+                "{f:?}"
+            );
         }
     }
 

@@ -115,12 +115,14 @@ impl Bvh {
     /// Whether anything is hit with t in (t_min, t_max): a shadow ray.
     pub fn any_hit(&self, origin: Vec3, dir: Vec3, t_min: f32, t_max: f32) -> bool {
         let mut found = false;
-        self.traverse(origin, dir, t_max, |tri, limit| match intersect_triangle(origin, dir, &self.triangles[tri], t_min) {
-            Some(t) if t < limit => {
-                found = true;
-                Step::Stop
+        self.traverse(origin, dir, t_max, |tri, limit| {
+            match intersect_triangle(origin, dir, &self.triangles[tri], t_min) {
+                Some(t) if t < limit => {
+                    found = true;
+                    Step::Stop
+                }
+                _ => Step::Continue,
             }
-            _ => Step::Continue,
         });
         found
     }
@@ -162,7 +164,15 @@ enum Step {
     Stop,
 }
 
-fn build(tris: &[[Vec3; 3]], centroids: &[Vec3], order: &mut [u32], nodes: &mut Vec<Node>, node: usize, start: usize, end: usize) {
+fn build(
+    tris: &[[Vec3; 3]],
+    centroids: &[Vec3],
+    order: &mut [u32],
+    nodes: &mut Vec<Node>,
+    node: usize,
+    start: usize,
+    end: usize,
+) {
     let slice = &mut order[start..end];
     let bounds = slice.iter().fold(Aabb::EMPTY, |b, &i| {
         let t = &tris[i as usize];
@@ -174,9 +184,17 @@ fn build(tris: &[[Vec3; 3]], centroids: &[Vec3], order: &mut [u32], nodes: &mut 
     }
     let cb = slice.iter().fold(Aabb::EMPTY, |b, &i| b.grow(centroids[i as usize]));
     let extent = cb.hi - cb.lo;
-    let axis = if extent.x >= extent.y && extent.x >= extent.z { 0 } else if extent.y >= extent.z { 1 } else { 2 };
+    let axis = if extent.x >= extent.y && extent.x >= extent.z {
+        0
+    } else if extent.y >= extent.z {
+        1
+    } else {
+        2
+    };
     let mid = slice.len() / 2;
-    slice.select_nth_unstable_by(mid, |&a, &b| centroids[a as usize][axis].total_cmp(&centroids[b as usize][axis]));
+    slice.select_nth_unstable_by(mid, |&a, &b| {
+        centroids[a as usize][axis].total_cmp(&centroids[b as usize][axis])
+    });
     let left = nodes.len();
     nodes.push(Node { bounds: Aabb::EMPTY, start: 0, count: 0 });
     nodes.push(Node { bounds: Aabb::EMPTY, start: 0, count: 0 });
@@ -196,7 +214,9 @@ mod tests {
     use crate::clip::TestRng;
 
     fn brute_closest(tris: &[[Vec3; 3]], o: Vec3, d: Vec3) -> Option<f32> {
-        tris.iter().filter_map(|t| intersect_triangle(o, d, t, 1e-4)).fold(None, |a: Option<f32>, t| Some(a.map_or(t, |a| a.min(t))))
+        tris.iter()
+            .filter_map(|t| intersect_triangle(o, d, t, 1e-4))
+            .fold(None, |a: Option<f32>, t| Some(a.map_or(t, |a| a.min(t))))
     }
 
     #[test]

@@ -47,7 +47,13 @@ pub fn light_visible(bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3, light: 
 impl Truth {
     /// Ray-trace a `width × height` image. Pixel (i, j) has its centre at NDC
     /// x = (i + 0.5)/W·2 − 1, y = 1 − (j + 0.5)/H·2, exactly as the rasteriser samples.
-    pub fn compute(meshes: &[TruthMesh], clip_from_world: Mat4, light: Vec3, width: u32, height: u32) -> Truth {
+    pub fn compute(
+        meshes: &[TruthMesh],
+        clip_from_world: Mat4,
+        light: Vec3,
+        width: u32,
+        height: u32,
+    ) -> Truth {
         let mut tracer = Tracer::new(meshes, clip_from_world, light, width, height);
         tracer.rows(height);
         tracer.finish()
@@ -117,7 +123,11 @@ impl Tracer {
                         let point = near + dir * hit.t;
                         let normal = (tri[1] - tri[0]).cross(tri[2] - tri[0]).normalize();
                         let mesh = self.owner[hit.triangle];
-                        PixelTruth { mesh: Some(mesh), role: Some(self.roles[mesh as usize]), lit: light_visible(&self.bvh, point, normal, near, light) }
+                        PixelTruth {
+                            mesh: Some(mesh),
+                            role: Some(self.roles[mesh as usize]),
+                            lit: light_visible(&self.bvh, point, normal, near, light),
+                        }
                     }
                 };
                 self.pixels.push(pixel);

@@ -44,11 +44,7 @@ impl Mesh {
     /// The triangles as world-space corner triples.
     pub fn triangles(&self) -> impl Iterator<Item = [Vec3; 3]> + '_ {
         self.indices.chunks_exact(3).map(|t| {
-            [
-                self.positions[t[0] as usize],
-                self.positions[t[1] as usize],
-                self.positions[t[2] as usize],
-            ]
+            [self.positions[t[0] as usize], self.positions[t[1] as usize], self.positions[t[2] as usize]]
         })
     }
 
@@ -103,10 +99,7 @@ pub struct ReceiverDesc {
 impl Default for ReceiverDesc {
     fn default() -> Self {
         Self {
-            plane: Plane {
-                point: Vec3::ZERO,
-                normal: Vec3::Y,
-            },
+            plane: Plane { point: Vec3::ZERO, normal: Vec3::Y },
             size: 10.0,
             cells: 1,
             sphere_segments: 32,
@@ -137,7 +130,8 @@ impl Scene {
                 Quat::from_rotation_y(0.5),
                 Vec3::new(-1.8, 0.6, 0.4),
             )),
-            uv_sphere(SPHERE_RADIUS, receiver.sphere_segments.max(4), (receiver.sphere_segments / 2).max(3)).transformed(Mat4::from_translation(SPHERE_CENTRE)),
+            uv_sphere(SPHERE_RADIUS, receiver.sphere_segments.max(4), (receiver.sphere_segments / 2).max(3))
+                .transformed(Mat4::from_translation(SPHERE_CENTRE)),
             torus(0.85, 0.28, 40, 16).transformed(Mat4::from_rotation_translation(
                 Quat::from_rotation_x(0.9) * Quat::from_rotation_z(0.3),
                 Vec3::new(0.2, 1.6, 1.6),
@@ -226,7 +220,8 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
         let theta = std::f32::consts::PI * r as f32 / rings as f32;
         for s in 0..segments {
             let phi = std::f32::consts::TAU * s as f32 / segments as f32;
-            positions.push(Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin()) * radius);
+            positions
+                .push(Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin()) * radius);
         }
     }
     positions.push(-Vec3::Y * radius);
@@ -306,7 +301,12 @@ mod tests {
     #[test]
     fn receiver_lies_in_its_plane_for_any_normal() {
         for normal in [Vec3::Y, Vec3::new(0.3, 1.0, -0.2).normalize(), Vec3::new(1.0, 0.2, 0.0).normalize()] {
-            let desc = ReceiverDesc { plane: Plane { point: Vec3::new(0.5, -1.0, 2.0), normal }, size: 4.0, cells: 3, ..Default::default() };
+            let desc = ReceiverDesc {
+                plane: Plane { point: Vec3::new(0.5, -1.0, 2.0), normal },
+                size: 4.0,
+                cells: 3,
+                ..Default::default()
+            };
             let mesh = receiver_mesh(&desc);
             assert_eq!(mesh.positions.len(), 16);
             assert_eq!(mesh.triangle_count(), 18);

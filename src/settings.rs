@@ -210,7 +210,8 @@ mod tests {
 
     #[test]
     fn a_value_of_the_wrong_kind_reads_as_the_default() {
-        let values = [Value::Bool(true), Value::Int(-1), Value::Float(1.0), Value::Choice(0), Value::Choice(9)];
+        let values =
+            [Value::Bool(true), Value::Int(-1), Value::Float(1.0), Value::Choice(0), Value::Choice(9)];
         assert_eq!(Demo::from_values(&values), Demo::default());
         assert_eq!(Demo::from_values(&[]), Demo::default());
     }

@@ -25,5 +25,7 @@ pub const LINES: Shader = Shader { file: "lines.wgsl", source: include_str!("../
 
 /// Every shader the program compiles: the shared ones and each lesson's.
 pub fn all() -> Vec<Shader> {
-    std::iter::once(LINES).chain(crate::lessons::LESSONS.iter().flat_map(|d| d.shaders.iter().copied())).collect()
+    std::iter::once(LINES)
+        .chain(crate::lessons::LESSONS.iter().flat_map(|d| d.shaders.iter().copied()))
+        .collect()
 }

@@ -44,7 +44,11 @@ impl Adjacency {
                 })
             })
             .collect();
-        let triangles: Vec<[u32; 3]> = mesh.indices.chunks_exact(3).map(|t| [remap[t[0] as usize], remap[t[1] as usize], remap[t[2] as usize]]).collect();
+        let triangles: Vec<[u32; 3]> = mesh
+            .indices
+            .chunks_exact(3)
+            .map(|t| [remap[t[0] as usize], remap[t[1] as usize], remap[t[2] as usize]])
+            .collect();
         // Directed edge → (triangle, edge index).
         let mut directed: HashMap<(u32, u32), Vec<(u32, usize)>> = HashMap::new();
         for (t, tri) in triangles.iter().enumerate() {

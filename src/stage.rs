@@ -25,7 +25,14 @@ impl Stage {
         let desc = state.desc();
         let receiver = (desc.receiver)(&state);
         let scene = Scene::demo(receiver);
-        Self { budget: None, lesson: (desc.create)(gpu), scene_gpu: SceneGpu::new(gpu, &scene), receiver, scene, state }
+        Self {
+            budget: None,
+            lesson: (desc.create)(gpu),
+            scene_gpu: SceneGpu::new(gpu, &scene),
+            receiver,
+            scene,
+            state,
+        }
     }
 
     pub fn desc(&self) -> &'static LessonDesc {
@@ -45,7 +52,13 @@ impl Stage {
 
     pub fn render(&mut self, gpu: &Gpu, target: &Target) {
         self.scene(gpu);
-        let frame = Frame { state: &self.state, scene: &self.scene, scene_gpu: &self.scene_gpu, clip_from_world: self.state.clip_from_world(target.width, target.height), budget: self.budget };
+        let frame = Frame {
+            state: &self.state,
+            scene: &self.scene,
+            scene_gpu: &self.scene_gpu,
+            clip_from_world: self.state.clip_from_world(target.width, target.height),
+            budget: self.budget,
+        };
         self.lesson.render(gpu, &frame, target);
     }
 

@@ -83,7 +83,8 @@ fn normal_ui(ui: &mut egui::Ui, state: &State, lang: Lang, changes: &mut Vec<(&'
     let n = state.common.plane_normal;
     let mut tilt = n.y.clamp(-1.0, 1.0).acos().to_degrees();
     let mut azimuth = n.z.atan2(n.x).to_degrees().rem_euclid(360.0);
-    let tilt_slider = egui::Slider::new(&mut tilt, 0.0..=MAX_TILT_DEGREES).text(TILT.get(lang)).max_decimals(1);
+    let tilt_slider =
+        egui::Slider::new(&mut tilt, 0.0..=MAX_TILT_DEGREES).text(TILT.get(lang)).max_decimals(1);
     let tilted = ui.add(tilt_slider).changed();
     let azimuth_slider = egui::Slider::new(&mut azimuth, 0.0..=360.0).text(AZIMUTH.get(lang)).max_decimals(1);
     let turned = ui.add_enabled(tilt > 0.01, azimuth_slider).changed();

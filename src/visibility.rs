@@ -83,7 +83,11 @@ mod tests {
         let mut rng = Rng(0xfeed);
         for scene_no in 0..20 {
             let normal = (Vec3::Y + rng.v(0.4)).normalize();
-            let receiver = ReceiverDesc { plane: Plane { point: Vec3::ZERO, normal }, size: 8.0, ..ReceiverDesc::default() };
+            let receiver = ReceiverDesc {
+                plane: Plane { point: Vec3::ZERO, normal },
+                size: 8.0,
+                ..ReceiverDesc::default()
+            };
             let mut scene = Scene::demo(receiver);
             // Replace the occluders with a random soup.
             scene.meshes.truncate(1);
@@ -108,7 +112,8 @@ mod tests {
                 let point = Vec3::new(rng.f() * 4.0, 0.0, rng.f() * 4.0);
                 let point = point - normal * normal.dot(point); // on the receiver
                 let light = rng.v(5.0) + Vec3::Y * 7.0;
-                disagree += (occlusion.visible(point, normal, light) != visible_brute_force(&all, point, normal, light)) as usize;
+                disagree += (occlusion.visible(point, normal, light)
+                    != visible_brute_force(&all, point, normal, light)) as usize;
             }
             assert_eq!(disagree, 0, "scene {scene_no}");
         }

@@ -18,7 +18,12 @@ fn warn(text: &str) {
 
 /// `?a=1&b=2,3` → pairs, percent-decoded.
 pub fn parse_query(query: &str) -> Vec<(String, String)> {
-    let decode = |s: &str| js_sys::decode_uri_component(&s.replace('+', " ")).ok().and_then(|v| v.as_string()).unwrap_or_else(|| s.to_string());
+    let decode = |s: &str| {
+        js_sys::decode_uri_component(&s.replace('+', " "))
+            .ok()
+            .and_then(|v| v.as_string())
+            .unwrap_or_else(|| s.to_string())
+    };
     query
         .trim_start_matches('?')
         .split('&')
@@ -54,8 +59,11 @@ impl Host for PageHost {
 
     fn share(&self, state: &State) -> String {
         let location = web_sys::window().map(|w| w.location());
-        let base = location.and_then(|l| Some(format!("{}{}", l.origin().ok()?, l.pathname().ok()?))).unwrap_or_default();
-        let embed_lesson = if base.ends_with("embed.html") { format!("lesson={}&", state.id()) } else { String::new() };
+        let base = location
+            .and_then(|l| Some(format!("{}{}", l.origin().ok()?, l.pathname().ok()?)))
+            .unwrap_or_default();
+        let embed_lesson =
+            if base.ends_with("embed.html") { format!("lesson={}&", state.id()) } else { String::new() };
         format!("{base}?{embed_lesson}{}", state_query(state))
     }
 
@@ -87,15 +95,29 @@ impl WebHandle {
     /// Start `lesson` on `canvas`. `mode` is "page" or "embed"; `query` is the
     /// page's `location.search`. Fails (the page shows why) when the lesson is
     /// unknown or neither WebGPU nor WebGL2 can start.
-    pub async fn start(&self, canvas: web_sys::HtmlCanvasElement, lesson: String, lang: String, mode: String, query: String) -> Result<(), JsValue> {
-        let desc = lessons::find(&lesson).ok_or_else(|| JsValue::from_str(&format!("unknown lesson `{lesson}`; lessons: {}", lessons::ids())))?;
+    pub async fn start(
+        &self,
+        canvas: web_sys::HtmlCanvasElement,
+        lesson: String,
+        lang: String,
+        mode: String,
+        query: String,
+    ) -> Result<(), JsValue> {
+        let desc = lessons::find(&lesson).ok_or_else(|| {
+            JsValue::from_str(&format!("unknown lesson `{lesson}`; lessons: {}", lessons::ids()))
+        })?;
         let lang = Lang::from_code(&lang).unwrap_or_default();
         let mode = if mode == "embed" { Mode::Embed } else { Mode::Page };
         let query = parse_query(&query);
         let page_value = |key: &str| query.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone());
-        let settings: Vec<(String, String)> = query.iter().filter(|(k, _)| !PAGE_KEYS.contains(&k.as_str())).cloned().collect();
-        let bench = page_value("bench").and_then(|v| v.parse::<usize>().ok()).filter(|n| (1..=10_000).contains(n));
-        let scale = page_value("scale").and_then(|v| v.parse::<f32>().ok()).filter(|s| s.is_finite()).map(|s| s.clamp(0.5, 3.0));
+        let settings: Vec<(String, String)> =
+            query.iter().filter(|(k, _)| !PAGE_KEYS.contains(&k.as_str())).cloned().collect();
+        let bench =
+            page_value("bench").and_then(|v| v.parse::<usize>().ok()).filter(|n| (1..=10_000).contains(n));
+        let scale = page_value("scale")
+            .and_then(|v| v.parse::<f32>().ok())
+            .filter(|s| s.is_finite())
+            .map(|s| s.clamp(0.5, 3.0));
         // Slides are small: an embedded lesson starts with its controls folded away
         // (H or the button brings them back) unless the canvas is wide; `controls=`
         // overrides either way.
@@ -135,7 +157,9 @@ impl WebHandle {
                     app.gpu().device.set_device_lost_callback(move |reason, message| {
                         warn(&format!("shadowlab: GPU device lost ({reason:?}): {message}; restarting"));
                         if let Some(window) = web_sys::window() {
-                            if let Ok(restart) = js_sys::Reflect::get(&window, &JsValue::from_str("shadowlabRestart")) {
+                            if let Ok(restart) =
+                                js_sys::Reflect::get(&window, &JsValue::from_str("shadowlabRestart"))
+                            {
                                 if let Some(f) = restart.dyn_ref::<js_sys::Function>() {
                                     let _ = f.call0(&JsValue::NULL);
                                 }

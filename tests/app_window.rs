@@ -7,7 +7,12 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 fn screenshot(path: &std::path::Path) -> image::RgbaImage {
-    let ok = Command::new("import").args(["-window", "root"]).arg(path).status().expect("ImageMagick's import").success();
+    let ok = Command::new("import")
+        .args(["-window", "root"])
+        .arg(path)
+        .status()
+        .expect("ImageMagick's import")
+        .success();
     assert!(ok, "import failed");
     image::open(path).expect("a screenshot").to_rgba8()
 }
@@ -30,7 +35,12 @@ fn app_opens_renders_and_orbits() {
     std::env::var("DISPLAY").expect("DISPLAY must point at an X server (Xvfb)");
     let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/out");
     std::fs::create_dir_all(&dir).unwrap();
-    let mut app = Command::new(env!("CARGO_BIN_EXE_shadowlab")).args(["app", "--lesson", "shadow-maps"]).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().expect("start the app");
+    let mut app = Command::new(env!("CARGO_BIN_EXE_shadowlab"))
+        .args(["app", "--lesson", "shadow-maps"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start the app");
 
     // Wait for the window and its first frames (lavapipe compiles pipelines on first use).
     let start = Instant::now();
@@ -45,13 +55,19 @@ fn app_opens_renders_and_orbits() {
         assert!(start.elapsed() < Duration::from_secs(60), "no window after 60 s");
         std::thread::sleep(Duration::from_millis(300));
     };
-    Command::new("xdotool").args(["windowmove", &window, "0", "0", "windowsize", &window, "1440", "860"]).status().unwrap();
+    Command::new("xdotool")
+        .args(["windowmove", &window, "0", "0", "windowsize", &window, "1440", "860"])
+        .status()
+        .unwrap();
     std::thread::sleep(Duration::from_secs(6));
     let before = screenshot(&dir.join("app-before.png"));
 
     // The viewport sits between the controls (left) and the text (right).
     let (cx, cy) = (560, 430);
-    assert!(distinct_colours(&before, cx - 150, cy - 150, 300, 300) > 20, "the viewport looks blank; see tests/out/app-before.png");
+    assert!(
+        distinct_colours(&before, cx - 150, cy - 150, 300, 300) > 20,
+        "the viewport looks blank; see tests/out/app-before.png"
+    );
     let xdo = |args: &[&str]| assert!(Command::new("xdotool").args(args).status().unwrap().success());
     xdo(&["mousemove", &cx.to_string(), &cy.to_string()]);
     xdo(&["mousedown", "1"]);
@@ -71,5 +87,8 @@ fn app_opens_renders_and_orbits() {
             changed += (before.get_pixel(x, y) != after.get_pixel(x, y)) as usize;
         }
     }
-    assert!(changed > 5000, "dragging did not orbit the camera ({changed} pixels changed); see tests/out/app-*.png");
+    assert!(
+        changed > 5000,
+        "dragging did not orbit the camera ({changed} pixels changed); see tests/out/app-*.png"
+    );
 }

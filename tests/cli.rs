@@ -4,7 +4,11 @@
 use std::process::Command;
 
 fn shadowlab(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_shadowlab")).args(args).env("XDG_RUNTIME_DIR", std::env::temp_dir()).output().expect("run shadowlab")
+    Command::new(env!("CARGO_BIN_EXE_shadowlab"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("run shadowlab")
 }
 
 fn stderr(o: &std::process::Output) -> String {
@@ -28,8 +32,25 @@ fn render_writes_image_mask_and_scene() {
     std::fs::create_dir_all(&dir).unwrap();
     let (img, mask, scene) = (dir.join("img.png"), dir.join("mask.png"), dir.join("scene.json"));
     let o = shadowlab(&[
-        "render", "--lesson", "shadow-maps", "--out", img.to_str().unwrap(), "--mask", mask.to_str().unwrap(), "--scene", scene.to_str().unwrap(),
-        "--size", "320x200", "--light", "1,6,2", "--res", "512", "--set", "filter=pcf", "--camera", "4,5,7",
+        "render",
+        "--lesson",
+        "shadow-maps",
+        "--out",
+        img.to_str().unwrap(),
+        "--mask",
+        mask.to_str().unwrap(),
+        "--scene",
+        scene.to_str().unwrap(),
+        "--size",
+        "320x200",
+        "--light",
+        "1,6,2",
+        "--res",
+        "512",
+        "--set",
+        "filter=pcf",
+        "--camera",
+        "4,5,7",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let img = image::open(&img).unwrap();
@@ -63,10 +84,31 @@ fn scene_json_is_enough_for_the_truth() {
     let dir = std::env::temp_dir().join(format!("shadowlab-truth-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (img, mask, scene) = (dir.join("img.png"), dir.join("mask.png"), dir.join("scene.json"));
-    let o = shadowlab(&["render", "--lesson", "shadow-maps", "--out", img.to_str().unwrap(), "--mask", mask.to_str().unwrap(), "--scene", scene.to_str().unwrap(), "--size", "320x180", "--res", "2048"]);
+    let o = shadowlab(&[
+        "render",
+        "--lesson",
+        "shadow-maps",
+        "--out",
+        img.to_str().unwrap(),
+        "--mask",
+        mask.to_str().unwrap(),
+        "--scene",
+        scene.to_str().unwrap(),
+        "--size",
+        "320x180",
+        "--res",
+        "2048",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let json: shadowlab::export::SceneJson = serde_json::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
-    let truth = shadowlab::reference::Truth::compute(&json.truth_meshes(), glam::Mat4::from_cols_array(&json.clip_from_world), json.light_position.into(), json.width, json.height);
+    let json: shadowlab::export::SceneJson =
+        serde_json::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
+    let truth = shadowlab::reference::Truth::compute(
+        &json.truth_meshes(),
+        glam::Mat4::from_cols_array(&json.clip_from_world),
+        json.light_position.into(),
+        json.width,
+        json.height,
+    );
     let mask = image::open(&mask).unwrap().to_luma_alpha8();
     let rgba: Vec<u8> = mask.pixels().flat_map(|p| [p.0[0], 0, 0, p.0[1]]).collect();
     let (stats, _) = shadowlab::reference::MaskStats::compare(&rgba, &truth, None);
@@ -96,7 +138,8 @@ fn bad_input_is_one_line_and_exit_2() {
         let o = shadowlab(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         let text = stderr(&o);
-        let err: Vec<&str> = text.lines().filter(|l| l.starts_with("error: ") && !l.contains("XDG_RUNTIME_DIR")).collect();
+        let err: Vec<&str> =
+            text.lines().filter(|l| l.starts_with("error: ") && !l.contains("XDG_RUNTIME_DIR")).collect();
         assert_eq!(err.len(), 1, "{args:?}: {}", stderr(&o));
         assert!(!stderr(&o).contains("panicked"), "{args:?}");
     }
@@ -107,8 +150,27 @@ fn bad_input_is_one_line_and_exit_2() {
 #[test]
 fn out_of_range_values_are_clamped_with_a_note() {
     let out = std::env::temp_dir().join(format!("shadowlab-clamp-{}.png", std::process::id()));
-    let o = shadowlab(&["render", "--lesson", "shadow-maps", "--out", out.to_str().unwrap(), "--size", "64x64", "--res", "100000", "--set", "bias=99", "--plane-normal", "1,0.01,0"]);
+    let o = shadowlab(&[
+        "render",
+        "--lesson",
+        "shadow-maps",
+        "--out",
+        out.to_str().unwrap(),
+        "--size",
+        "64x64",
+        "--res",
+        "100000",
+        "--set",
+        "bias=99",
+        "--plane-normal",
+        "1,0.01,0",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let notes = stderr(&o);
-    assert!(notes.contains("note: res") && notes.contains("note: bias") && notes.contains("note: the plane may tilt"), "{notes}");
+    assert!(
+        notes.contains("note: res")
+            && notes.contains("note: bias")
+            && notes.contains("note: the plane may tilt"),
+        "{notes}"
+    );
 }

@@ -27,7 +27,8 @@ fn default_states_match_their_golden_images() {
         let mut stage = Stage::new(&gpu, desc);
         stage.render(&gpu, &target);
         let actual = read_texture_rgba8(&gpu, &target.color).unwrap();
-        let golden_path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/{}.png", desc.id));
+        let golden_path =
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/{}.png", desc.id));
         let Ok(golden) = image::open(&golden_path) else {
             failures.push(format!("{}: no reference at {}", desc.id, golden_path.display()));
             continue;
@@ -47,10 +48,32 @@ fn default_states_match_their_golden_images() {
         eprintln!("{}: mean difference {mean:.4}, {:.3}% pixels over 0.25", desc.id, large * 100.0);
         if mean > 0.02 || large > 0.01 {
             let dir = out_dir();
-            image::save_buffer(dir.join(format!("golden-{}.actual.png", desc.id)), &actual, W, H, image::ColorType::Rgba8).unwrap();
-            let diff: Vec<u8> = diffs.iter().flat_map(|d| [(d * 4.0).min(1.0).mul_add(255.0, 0.0) as u8, 0, 0, 255]).collect();
-            image::save_buffer(dir.join(format!("golden-{}.diff.png", desc.id)), &diff, W, H, image::ColorType::Rgba8).unwrap();
-            failures.push(format!("{}: mean {mean:.4}, {:.2}% large; see tests/out/golden-{}.*.png", desc.id, large * 100.0, desc.id));
+            image::save_buffer(
+                dir.join(format!("golden-{}.actual.png", desc.id)),
+                &actual,
+                W,
+                H,
+                image::ColorType::Rgba8,
+            )
+            .unwrap();
+            let diff: Vec<u8> = diffs
+                .iter()
+                .flat_map(|d| [(d * 4.0).min(1.0).mul_add(255.0, 0.0) as u8, 0, 0, 255])
+                .collect();
+            image::save_buffer(
+                dir.join(format!("golden-{}.diff.png", desc.id)),
+                &diff,
+                W,
+                H,
+                image::ColorType::Rgba8,
+            )
+            .unwrap();
+            failures.push(format!(
+                "{}: mean {mean:.4}, {:.2}% large; see tests/out/golden-{}.*.png",
+                desc.id,
+                large * 100.0,
+                desc.id
+            ));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

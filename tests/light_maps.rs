@@ -5,7 +5,10 @@
 mod common;
 
 use common::{gpu, save, state};
-use shadowlab::lessons::light_maps::{bake::{bake_texel, texel_centre, Bake}, bake_input};
+use shadowlab::lessons::light_maps::{
+    bake::{bake_texel, texel_centre, Bake},
+    bake_input,
+};
 use shadowlab::measure::measure;
 use shadowlab::raycast::Bvh;
 use shadowlab::reference::{light_visible, TruthMesh};
@@ -41,7 +44,10 @@ fn bake_matches_the_truth_at_texel_centres() {
             let truth = light_visible(&bvh, p, receiver.plane.normal, viewer, light);
             let baked = bake.texels[(j * n + i) as usize][1] == 255;
             differ += (truth != baked) as usize;
-            assert_eq!(bake.texels[(j * n + i) as usize], bake_texel(&occlusion, &receiver.plane, p, &input.lights));
+            assert_eq!(
+                bake.texels[(j * n + i) as usize],
+                bake_texel(&occlusion, &receiver.plane, p, &input.lights)
+            );
         }
     }
     eprintln!("{differ} of {} texels differ from the reference", n * n);
@@ -60,7 +66,8 @@ fn agreement_grows_with_texel_density() {
     let gpu = gpu();
     let mut previous = 0.0;
     for res in ["8", "32", "128", "1024"] {
-        let m = measure(&gpu, state(&gpu, "light-maps", &[("res", res)]), W, H, Some(Role::Receiver)).unwrap();
+        let m =
+            measure(&gpu, state(&gpu, "light-maps", &[("res", res)]), W, H, Some(Role::Receiver)).unwrap();
         save(&format!("light-maps-{res}"), &m);
         let a = m.stats.agreement();
         eprintln!("{res} texels: receiver agreement {a:.4} {:?}", m.stats);
@@ -80,14 +87,25 @@ fn the_bake_stays_until_rebaked() {
     // The CLI/URL interface: bake at the (default) light, then move it without re-baking.
     let stale = state(&gpu, "light-maps", &[("res", "512"), ("rebake", "off"), ("moved-light", new)]);
     assert_eq!(stale.common.light, glam::Vec3::new(-3.0, 6.0, 2.0));
-    assert_eq!(stale.settings::<shadowlab::lessons::light_maps::Settings>().baked_light, glam::Vec3::new(2.5, 7.0, 3.0));
+    assert_eq!(
+        stale.settings::<shadowlab::lessons::light_maps::Settings>().baked_light,
+        glam::Vec3::new(2.5, 7.0, 3.0)
+    );
     // The same state said as data: where it was baked, where the light is.
-    let same = state(&gpu, "light-maps", &[("res", "512"), ("rebake", "0"), ("baked-light", old), ("light", new)]);
+    let same =
+        state(&gpu, "light-maps", &[("res", "512"), ("rebake", "0"), ("baked-light", old), ("light", new)]);
     assert_eq!(same, stale);
     let m = measure(&gpu, stale.clone(), W, H, Some(Role::Receiver)).unwrap();
     save("light-maps-stale", &m);
     // The same image ray-traced for the old light: the stale bake matches that one.
-    let old_light = measure(&gpu, state(&gpu, "light-maps", &[("res", "512"), ("light", old)]), W, H, Some(Role::Receiver)).unwrap();
+    let old_light = measure(
+        &gpu,
+        state(&gpu, "light-maps", &[("res", "512"), ("light", old)]),
+        W,
+        H,
+        Some(Role::Receiver),
+    )
+    .unwrap();
     let (stale_vs_new, stale_vs_old) = (m.stats.agreement(), agreement(&m.mask, &old_light.truth));
     eprintln!("stale bake: {stale_vs_new:.4} against the new light, {stale_vs_old:.4} against the old one");
     assert!(stale_vs_old > 0.99 && stale_vs_new < 0.95);

@@ -44,7 +44,9 @@ fn fs_main(in: SceneVaryings) -> SceneOut {
 static DESC: LessonDesc = LessonDesc {
     id: "unshadowed",
     title: tr("No shadows", "Без теней"),
-    res: ResKnob { label: tr("Unused", "Не используется"), min: 1, max: 1, default: 1, texture_sized: false },
+    res: ResKnob {
+        label: tr("Unused", "Не используется"), min: 1, max: 1, default: 1, texture_sized: false
+    },
     specs: || Settings::SPECS,
     receiver: shadowlab::lesson::default_receiver,
     create: |gpu| Box::new(Unshadowed::new(gpu)),
@@ -57,7 +59,12 @@ static DESC: LessonDesc = LessonDesc {
     overview: Some(OverviewEntry {
         knob: None,
         shared: &[(
-            Spec { key: "un-brightness", label: tr("b", "b"), kind: Kind::Float { min: 0.25, max: 1.0 }, default: Value::Float(0.5) },
+            Spec {
+                key: "un-brightness",
+                label: tr("b", "b"),
+                kind: Kind::Float { min: 0.25, max: 1.0 },
+                default: Value::Float(0.5),
+            },
             "brightness",
         )],
         tile: |_| {},

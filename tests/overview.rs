@@ -48,10 +48,18 @@ fn heatmap_marks_exactly_the_disagreeing_pixels() {
     let gpu = gpu();
     let pairs = [("heatmap", "1"), ("light", "-3,6,2")];
     let (image, s) = overview(&pairs);
-    image::save_buffer(common::out_dir().join("overview-heatmap.png"), &image, TILE.0 * 3, TILE.1 * 2, image::ColorType::Rgba8).unwrap();
+    image::save_buffer(
+        common::out_dir().join("overview-heatmap.png"),
+        &image,
+        TILE.0 * 3,
+        TILE.1 * 2,
+        image::ColorType::Rgba8,
+    )
+    .unwrap();
     for (k, desc) in techniques().enumerate() {
         let id = desc.id;
-        let m = measure(&gpu, desc.tile_state(&s, gpu.max_texture_size()).unwrap(), TILE.0, TILE.1, None).unwrap();
+        let m = measure(&gpu, desc.tile_state(&s, gpu.max_texture_size()).unwrap(), TILE.0, TILE.1, None)
+            .unwrap();
         let tile = tile_pixels(&image, k as u32);
         for (i, v) in m.verdicts.iter().enumerate() {
             let red = tile[i] == HEAT_FALSE_SHADOW;
@@ -65,14 +73,24 @@ fn heatmap_marks_exactly_the_disagreeing_pixels() {
 
 /// Parse `compare key=value ...` lines.
 fn compare(args: &[&str]) -> HashMap<String, HashMap<String, String>> {
-    let out = Command::new(env!("CARGO_BIN_EXE_shadowlab")).arg("compare").args(args).env("XDG_RUNTIME_DIR", std::env::temp_dir()).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_shadowlab"))
+        .arg("compare")
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     String::from_utf8(out.stdout)
         .unwrap()
         .lines()
         .filter(|l| l.starts_with("compare "))
         .map(|l| {
-            let kv: HashMap<String, String> = l.split_whitespace().skip(1).filter_map(|p| p.split_once('=')).map(|(k, v)| (k.into(), v.into())).collect();
+            let kv: HashMap<String, String> = l
+                .split_whitespace()
+                .skip(1)
+                .filter_map(|p| p.split_once('='))
+                .map(|(k, v)| (k.into(), v.into()))
+                .collect();
             (kv["technique"].clone(), kv)
         })
         .collect()
@@ -96,13 +114,25 @@ fn compare_is_parseable_plausible_and_the_lessons_own() {
         let row = &rows[id];
         let m = measure(&gpu, desc.tile_state(&s, gpu.max_texture_size()).unwrap(), 320, 180, None).unwrap();
         let pct = 100.0 * (m.stats.covered - m.stats.agree) as f64 / m.stats.covered as f64;
-        assert!((num(row, "error_pct") - pct).abs() < 0.0005, "{id}: compare says {}, measure says {pct:.3}", row["error_pct"]);
+        assert!(
+            (num(row, "error_pct") - pct).abs() < 0.0005,
+            "{id}: compare says {}, measure says {pct:.3}",
+            row["error_pct"]
+        );
         assert_eq!(num(row, "covered") as usize, m.stats.covered);
         assert!(num(row, "frame_ms") > 0.0);
     }
     let realtime = ["vertex-shadows", "projected-shadows", "shadow-volumes", "shadow-maps"];
-    let best = realtime.iter().min_by(|a, b| num(&rows[**a], "error_pct").total_cmp(&num(&rows[**b], "error_pct"))).unwrap();
+    let best = realtime
+        .iter()
+        .min_by(|a, b| num(&rows[**a], "error_pct").total_cmp(&num(&rows[**b], "error_pct")))
+        .unwrap();
     assert_eq!(*best, "shadow-volumes", "{rows:?}");
-    let maps: Vec<f64> = ["64", "256", "2048"].iter().map(|r| num(&compare(&["--frames", "1", "--size", "320x180", "--res", r])["shadow-maps"], "error_pct")).collect();
+    let maps: Vec<f64> = ["64", "256", "2048"]
+        .iter()
+        .map(|r| {
+            num(&compare(&["--frames", "1", "--size", "320x180", "--res", r])["shadow-maps"], "error_pct")
+        })
+        .collect();
     assert!(maps[0] > maps[1] && maps[1] > maps[2], "shadow maps' error should fall with size: {maps:?}");
 }

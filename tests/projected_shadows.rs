@@ -23,7 +23,11 @@ fn run(name: &str, pairs: &[(&str, &str)]) -> Measurement {
 
 /// Shadow pixels in the mask where the truth sees no geometry at all.
 fn hanging(m: &Measurement) -> usize {
-    m.mask.chunks_exact(4).zip(&m.truth.pixels).filter(|(px, t)| px[3] > 0 && px[0] < 128 && t.mesh.is_none()).count()
+    m.mask
+        .chunks_exact(4)
+        .zip(&m.truth.pixels)
+        .filter(|(px, t)| px[3] > 0 && px[0] < 128 && t.mesh.is_none())
+        .count()
 }
 
 /// With both fixes the shadow on the receiver is the occluders' true shadow on
@@ -55,16 +59,29 @@ fn clipping_removes_hanging_shadows() {
 fn blend_once_darkens_each_pixel_once() {
     let gpu = gpu();
     let opacity = 0.5f32;
-    let lit = measure(&gpu, state(&gpu, "projected-shadows", &[("opacity", "0")]), W, H, Some(Role::Receiver)).unwrap();
+    let lit =
+        measure(&gpu, state(&gpu, "projected-shadows", &[("opacity", "0")]), W, H, Some(Role::Receiver))
+            .unwrap();
     let ratios = |once: &str| {
-        let m = measure(&gpu, state(&gpu, "projected-shadows", &[("opacity", "0.5"), ("blend-once", once)]), W, H, Some(Role::Receiver)).unwrap();
+        let m = measure(
+            &gpu,
+            state(&gpu, "projected-shadows", &[("opacity", "0.5"), ("blend-once", once)]),
+            W,
+            H,
+            Some(Role::Receiver),
+        )
+        .unwrap();
         save(&format!("projected-blend-once-{once}"), &m);
         // Shadowed receiver pixels (by the technique's own mask), bright enough to measure.
         let mut errors = Vec::new();
         let mut ratio = Vec::new();
         for i in 0..(W * H) as usize {
             let (px, l) = (&m.color[i * 4..i * 4 + 3], &lit.color[i * 4..i * 4 + 3]);
-            if m.truth.pixels[i].role == Some(Role::Receiver) && m.mask[i * 4] < 128 && m.mask[i * 4 + 3] > 0 && l[0] > 60 {
+            if m.truth.pixels[i].role == Some(Role::Receiver)
+                && m.mask[i * 4] < 128
+                && m.mask[i * 4 + 3] > 0
+                && l[0] > 60
+            {
                 let expected = l[0] as f32 * (1.0 - opacity);
                 errors.push((px[0] as f32 - expected).abs());
                 ratio.push(px[0] as f32 / l[0] as f32);
@@ -79,7 +96,10 @@ fn blend_once_darkens_each_pixel_once() {
     assert!(worst <= 1.0, "with blend-once every shadow pixel is lit × (1 − α), worst off by {worst}");
     let double = twice_ratios.iter().filter(|r| (**r - 0.25).abs() < 0.04).count();
     let single = twice_ratios.iter().filter(|r| (**r - 0.5).abs() < 0.04).count();
-    eprintln!("without the fix: {single} pixels blended once, {double} twice or more (ratio ≈ 0.25 or less: {})", twice_ratios.iter().filter(|r| **r < 0.3).count());
+    eprintln!(
+        "without the fix: {single} pixels blended once, {double} twice or more (ratio ≈ 0.25 or less: {})",
+        twice_ratios.iter().filter(|r| **r < 0.3).count()
+    );
     assert!(twice_ratios.iter().filter(|r| **r < 0.3).count() > 1000, "overlaps are darker without the fix");
 }
 
@@ -106,7 +126,8 @@ fn a_light_inside_an_occluder() {
 fn an_area_light_gives_a_penumbra() {
     let hard = run("hard", &[]);
     let soft = run("soft", &[("res", "16"), ("radius", "0.8")]);
-    let partial = |m: &Measurement| m.mask.chunks_exact(4).filter(|p| p[3] > 0 && p[0] > 20 && p[0] < 235).count();
+    let partial =
+        |m: &Measurement| m.mask.chunks_exact(4).filter(|p| p[3] > 0 && p[0] > 20 && p[0] < 235).count();
     eprintln!("partly lit pixels: hard {}, soft {}", partial(&hard), partial(&soft));
     assert!(partial(&hard) < 50);
     assert!(partial(&soft) > 2000);
@@ -118,15 +139,29 @@ fn an_area_light_gives_a_penumbra() {
 #[test]
 fn formulas_agree_and_the_slide_is_wrong() {
     let gpu = gpu();
-    let mask = |f: &str| measure(&gpu, state(&gpu, "projected-shadows", &[("formula", f)]), W, H, Some(Role::Receiver)).unwrap();
+    let mask = |f: &str| {
+        measure(&gpu, state(&gpu, "projected-shadows", &[("formula", f)]), W, H, Some(Role::Receiver))
+            .unwrap()
+    };
     let general = mask("general");
     for f in ["origin", "xz", "matrix"] {
         let m = mask(f);
-        let differ = m.mask.chunks_exact(4).zip(general.mask.chunks_exact(4)).filter(|(a, b)| (a[0] >= 128) != (b[0] >= 128)).count();
+        let differ = m
+            .mask
+            .chunks_exact(4)
+            .zip(general.mask.chunks_exact(4))
+            .filter(|(a, b)| (a[0] >= 128) != (b[0] >= 128))
+            .count();
         assert!(differ < 50, "{f} differs from the general formula on {differ} pixels");
     }
     let slide = mask("slide");
     save("projected-slide", &slide);
-    assert!(slide.stats.agreement() < 0.97, "the slide's formula should be visibly wrong: {:.4}", slide.stats.agreement());
-    assert!(slide.verdicts.iter().filter(|v| **v != Verdict::Agree && **v != Verdict::Uncovered).count() > 2000);
+    assert!(
+        slide.stats.agreement() < 0.97,
+        "the slide's formula should be visibly wrong: {:.4}",
+        slide.stats.agreement()
+    );
+    assert!(
+        slide.verdicts.iter().filter(|v| **v != Verdict::Agree && **v != Verdict::Uncovered).count() > 2000
+    );
 }

@@ -21,7 +21,9 @@ fn every_file_is_a_module() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let listed: Vec<&str> = all().iter().map(|s| s.file).collect();
     let mut dirs = vec![root.join("shaders")];
-    dirs.extend(std::fs::read_dir(root.join("lessons")).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_dir()));
+    dirs.extend(
+        std::fs::read_dir(root.join("lessons")).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_dir()),
+    );
     let mut seen = 0;
     for dir in dirs {
         for entry in std::fs::read_dir(&dir).unwrap() {
@@ -30,9 +32,17 @@ fn every_file_is_a_module() {
             if !name.ends_with(".wgsl") || name == "common.wgsl" {
                 continue;
             }
-            assert!(listed.contains(&name.as_str()), "{} is not in any registry row's shaders", path.display());
+            assert!(
+                listed.contains(&name.as_str()),
+                "{} is not in any registry row's shaders",
+                path.display()
+            );
             let text = std::fs::read_to_string(&path).unwrap();
-            assert!(all().iter().any(|s| s.file == name && s.source == text), "{} is not the embedded text", path.display());
+            assert!(
+                all().iter().any(|s| s.file == name && s.source == text),
+                "{} is not the embedded text",
+                path.display()
+            );
             seen += 1;
         }
     }

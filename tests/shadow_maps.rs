@@ -18,7 +18,10 @@ fn run(name: &str, pairs: &[(&str, &str)]) -> Measurement {
     let m = measure(&gpu, state(&gpu, "shadow-maps", &pairs), W, H, None).unwrap();
     save(&format!("shadow-maps-{name}"), &m);
     eprintln!("{name}: agreement {:.4} {:?}", m.stats.agreement(), m.stats);
-    assert!(m.stats.covered > (W * H / 4) as usize, "{name}: the scene must cover the view, not a black canvas");
+    assert!(
+        m.stats.covered > (W * H / 4) as usize,
+        "{name}: the scene must cover the view, not a black canvas"
+    );
     m
 }
 
@@ -39,7 +42,12 @@ fn resolution_matters() {
     let fine = run("res2048", &[("res", "2048")]);
     let coarse = run("res64", &[("res", "64")]);
     assert!(fine.stats.agreement() >= 0.99, "2048²: {:.4}", fine.stats.agreement());
-    assert!(disagreement(&coarse) >= 5.0 * disagreement(&fine), "64² {:.4} vs 2048² {:.4}", coarse.stats.agreement(), fine.stats.agreement());
+    assert!(
+        disagreement(&coarse) >= 5.0 * disagreement(&fine),
+        "64² {:.4} vs 2048² {:.4}",
+        coarse.stats.agreement(),
+        fine.stats.agreement()
+    );
     // Both kinds of error at the stairs: shadow spilling out and lit notches in.
     assert!(coarse.stats.false_shadow > 100 && coarse.stats.missed_shadow > 100);
 }
@@ -67,7 +75,12 @@ fn zero_bias_gives_acne() {
 fn large_bias_gives_peter_panning() {
     let default = run("default-bias", &[]);
     let m = run("peter-panning", &[("bias", "1.5")]);
-    assert!(m.stats.missed_shadow >= 10 * default.stats.missed_shadow.max(1), "{} vs {}", m.stats.missed_shadow, default.stats.missed_shadow);
+    assert!(
+        m.stats.missed_shadow >= 10 * default.stats.missed_shadow.max(1),
+        "{} vs {}",
+        m.stats.missed_shadow,
+        default.stats.missed_shadow
+    );
     assert!(m.stats.missed_shadow as f64 / m.stats.covered as f64 > 0.005);
 }
 
@@ -88,8 +101,10 @@ fn filtering_softens_edges() {
 #[test]
 fn overlays_change_the_image_not_the_mask() {
     let gpu = gpu();
-    let plain = measure(&gpu, state(&gpu, "shadow-maps", &[("inset", "0"), ("frustum", "0")]), W, H, None).unwrap();
-    let overlays = measure(&gpu, state(&gpu, "shadow-maps", &[("inset", "1"), ("frustum", "1")]), W, H, None).unwrap();
+    let plain =
+        measure(&gpu, state(&gpu, "shadow-maps", &[("inset", "0"), ("frustum", "0")]), W, H, None).unwrap();
+    let overlays =
+        measure(&gpu, state(&gpu, "shadow-maps", &[("inset", "1"), ("frustum", "1")]), W, H, None).unwrap();
     save("shadow-maps-overlays", &overlays);
     assert_eq!(plain.mask, overlays.mask);
     // The inset occupies the top-right corner: a third of it must differ.

@@ -37,8 +37,17 @@ fn z_pass_breaks_inside_a_volume() {
     let outside = run("zpass-outside", &[("method", "zpass")]);
     let zfail = run("zfail-outside-2", &[("method", "zfail")]);
     let inside = run("zpass-inside", &[("method", "zpass"), ("view", "inside")]);
-    assert!((outside.stats.agreement() - zfail.stats.agreement()).abs() < 0.002, "z-pass {:.4} vs z-fail {:.4}", outside.stats.agreement(), zfail.stats.agreement());
-    assert!(inside.stats.agreement() < 0.7, "z-pass inside a volume should be visibly wrong: {:.4}", inside.stats.agreement());
+    assert!(
+        (outside.stats.agreement() - zfail.stats.agreement()).abs() < 0.002,
+        "z-pass {:.4} vs z-fail {:.4}",
+        outside.stats.agreement(),
+        zfail.stats.agreement()
+    );
+    assert!(
+        inside.stats.agreement() < 0.7,
+        "z-pass inside a volume should be visibly wrong: {:.4}",
+        inside.stats.agreement()
+    );
 }
 
 /// Moving the light, close to an occluder too, keeps z-fail right (measured

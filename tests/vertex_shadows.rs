@@ -24,7 +24,14 @@ fn agreement_grows_with_tessellation() {
     let gpu = gpu();
     let mut previous = 0.0;
     for cells in ["4", "16", "64", "256"] {
-        let m = measure(&gpu, state(&gpu, "vertex-shadows", &[("res", cells), ("light2-on", "0"), ("wireframe", "0")]), W, H, Some(Role::Receiver)).unwrap();
+        let m = measure(
+            &gpu,
+            state(&gpu, "vertex-shadows", &[("res", cells), ("light2-on", "0"), ("wireframe", "0")]),
+            W,
+            H,
+            Some(Role::Receiver),
+        )
+        .unwrap();
         save(&format!("vertex-shadows-{cells}"), &m);
         let a = m.stats.agreement();
         eprintln!("{cells} cells: receiver agreement {a:.4} {:?}", m.stats);
@@ -44,7 +51,12 @@ fn one_light_of_two_gives_half() {
     let (l1, l2) = (s.common.light, s.settings::<shadowlab::lessons::vertex_shadows::Settings>().light2);
     let m = measure(&gpu, s.clone(), W, H, Some(Role::Receiver)).unwrap();
     save("vertex-shadows-two-lights", &m);
-    let scene = Scene::demo(ReceiverDesc { plane: s.common.plane(), size: 10.0, cells: 256, ..ReceiverDesc::default() });
+    let scene = Scene::demo(ReceiverDesc {
+        plane: s.common.plane(),
+        size: 10.0,
+        cells: 256,
+        ..ReceiverDesc::default()
+    });
     let clip = s.clip_from_world(W, H);
     let meshes = TruthMesh::from_scene(&scene);
     let (t1, t2) = (Truth::compute(&meshes, clip, l1, W, H), Truth::compute(&meshes, clip, l2, W, H));

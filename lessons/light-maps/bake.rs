@@ -84,7 +84,8 @@ impl Bake {
             let j = self.next_row;
             for i in 0..n {
                 let point = texel_centre(&self.input.receiver, n, i, j);
-                self.texels[(j * n + i) as usize] = bake_texel(occlusion, &self.input.receiver.plane, point, &self.input.lights);
+                self.texels[(j * n + i) as usize] =
+                    bake_texel(occlusion, &self.input.receiver.plane, point, &self.input.lights);
             }
             self.next_row += 1;
             if budget.is_some_and(|b| start.elapsed() >= b) {
@@ -107,7 +108,11 @@ mod tests {
     use crate::scene::Scene;
 
     fn input(size: u32) -> BakeInput {
-        BakeInput { receiver: ReceiverDesc::default(), lights: vec![vec![Vec3::new(2.5, 7.0, 3.0)], vec![Vec3::new(-4.0, 6.0, -1.5)]], size }
+        BakeInput {
+            receiver: ReceiverDesc::default(),
+            lights: vec![vec![Vec3::new(2.5, 7.0, 3.0)], vec![Vec3::new(-4.0, 6.0, -1.5)]],
+            size,
+        }
     }
 
     /// A bake spread over many tiny steps equals a one-shot bake, texel for texel.
@@ -127,14 +132,21 @@ mod tests {
         assert_eq!(calls, 64);
         assert!(once.done());
         assert_eq!(once.texels, steps.texels);
-        assert!(once.texels.iter().any(|t| t[1] == 0) && once.texels.iter().any(|t| t[1] == 255), "shadow and light both baked");
+        assert!(
+            once.texels.iter().any(|t| t[1] == 0) && once.texels.iter().any(|t| t[1] == 255),
+            "shadow and light both baked"
+        );
     }
 
     #[test]
     fn texel_centres_tile_the_receiver() {
         let r = ReceiverDesc::default();
         let c = texel_centre(&r, 4, 0, 0);
-        assert!((c - Vec3::new(-3.75, 0.0, 3.75)).length() < 1e-5 || (c - Vec3::new(-3.75, 0.0, -3.75)).length() < 1e-5, "{c}");
+        assert!(
+            (c - Vec3::new(-3.75, 0.0, 3.75)).length() < 1e-5
+                || (c - Vec3::new(-3.75, 0.0, -3.75)).length() < 1e-5,
+            "{c}"
+        );
         assert!(r.plane.signed_distance(texel_centre(&r, 7, 3, 5)).abs() < 1e-6);
         assert_eq!(Bake::new(input(256)).bytes(), 256 * 256 * 4);
     }

@@ -79,7 +79,10 @@ pub static DESC: LessonDesc = LessonDesc {
             (
                 Spec {
                     key: "lm-rebake",
-                    label: tr("Light maps: re-bake automatically", "Карты освещения: пересчитывать автоматически"),
+                    label: tr(
+                        "Light maps: re-bake automatically",
+                        "Карты освещения: пересчитывать автоматически",
+                    ),
                     kind: Kind::Bool,
                     default: Value::Bool(false),
                 },
@@ -131,7 +134,8 @@ fn follow_lights(before: &State, state: &mut State) {
 pub fn bake_input(state: &State, receiver: crate::scene::ReceiverDesc) -> BakeInput {
     let s: Settings = state.settings();
     let (n, radius) = (s.samples.max(1), s.radius);
-    let light = |on: bool, p: Vec3| if on { light_samples(p, &receiver.plane, n, radius) } else { Vec::new() };
+    let light =
+        |on: bool, p: Vec3| if on { light_samples(p, &receiver.plane, n, radius) } else { Vec::new() };
     BakeInput {
         receiver,
         lights: vec![light(s.light1_on, s.baked_light), light(s.light2_on, s.baked_light2)],
@@ -182,10 +186,19 @@ impl LightMaps {
                 wgpu::BindGroupLayoutEntry {
                     binding: 1,
                     visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Float { filterable: true }, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false },
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
                     count: None,
                 },
-                wgpu::BindGroupLayoutEntry { binding: 2, visibility: wgpu::ShaderStages::FRAGMENT, ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering), count: None },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
             ],
         });
         let sampler = |filter| {
@@ -199,9 +212,22 @@ impl LightMaps {
             })
         };
         let samplers = [sampler(wgpu::FilterMode::Linear), sampler(wgpu::FilterMode::Nearest)];
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("light-maps"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("light-maps"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
         let pipeline = |entry: &str| {
-            gpu.pipeline(PipelineSpec { label: entry, layout: &pipeline_layout, module: &module, vertex: "vs_main", buffers: &[Some(SceneVertex::LAYOUT)], fragment: Some((entry, &scene_targets())), depth: scene_depth(true, wgpu::CompareFunction::Less), primitive: Default::default() })
+            gpu.pipeline(PipelineSpec {
+                label: entry,
+                layout: &pipeline_layout,
+                module: &module,
+                vertex: "vs_main",
+                buffers: &[Some(SceneVertex::LAYOUT)],
+                fragment: Some((entry, &scene_targets())),
+                depth: scene_depth(true, wgpu::CompareFunction::Less),
+                primitive: Default::default(),
+            })
         };
         Self {
             receiver_pipeline: pipeline("fs_receiver"),
@@ -235,8 +261,14 @@ impl LightMaps {
                     layout: &self.layout,
                     entries: &[
                         wgpu::BindGroupEntry { binding: 0, resource: self.uniforms.as_entire_binding() },
-                        wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
-                        wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(&self.samplers[k]) },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: wgpu::BindingResource::TextureView(&view),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 2,
+                            resource: wgpu::BindingResource::Sampler(&self.samplers[k]),
+                        },
                     ],
                 })
             });
@@ -256,7 +288,8 @@ impl LightMaps {
         }
         let size = frame.state.common.res;
         self.update_map_texture(gpu, size);
-        let (Some(bake), Some((_, occlusion)), Some(map)) = (&mut self.bake, &self.occlusion, &self.map) else {
+        let (Some(bake), Some((_, occlusion)), Some(map)) = (&mut self.bake, &self.occlusion, &self.map)
+        else {
             return;
         };
         if bake.done() {
@@ -267,9 +300,18 @@ impl LightMaps {
             let start = (rows.start * size) as usize;
             let end = (rows.end * size) as usize;
             gpu.queue.write_texture(
-                wgpu::TexelCopyTextureInfo { texture: &map.texture, mip_level: 0, origin: wgpu::Origin3d { x: 0, y: rows.start, z: 0 }, aspect: wgpu::TextureAspect::All },
+                wgpu::TexelCopyTextureInfo {
+                    texture: &map.texture,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d { x: 0, y: rows.start, z: 0 },
+                    aspect: wgpu::TextureAspect::All,
+                },
                 bytemuck::cast_slice(&bake.texels[start..end]),
-                wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(size * 4), rows_per_image: Some(rows.len() as u32) },
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(size * 4),
+                    rows_per_image: Some(rows.len() as u32),
+                },
                 wgpu::Extent3d { width: size, height: rows.len() as u32, depth_or_array_layers: 1 },
             );
         }
@@ -298,13 +340,18 @@ impl Lesson for LightMaps {
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         let Some(map) = &self.map else { return };
         let bind_group = &map.bind_groups[s.filter as usize];
-        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("light-maps") });
+        let mut encoder =
+            gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("light-maps") });
         {
             let mut pass = target.scene_pass(&mut encoder, "light-maps");
             pass.set_bind_group(0, bind_group, &[]);
             frame.scene_gpu.bind(&mut pass);
             for mesh in &frame.scene_gpu.meshes {
-                pass.set_pipeline(if mesh.role == Role::Receiver { &self.receiver_pipeline } else { &self.occluder_pipeline });
+                pass.set_pipeline(if mesh.role == Role::Receiver {
+                    &self.receiver_pipeline
+                } else {
+                    &self.occluder_pipeline
+                });
                 pass.draw_indexed(mesh.indices.clone(), 0, 0..1);
             }
         }
@@ -320,9 +367,17 @@ impl Lesson for LightMaps {
         let n = bake.input.size;
         let mib = bake.bytes() as f64 / (1024.0 * 1024.0);
         let en = lang == Lang::En;
-        let mut lines = vec![if en { format!("Light map: {n}×{n} texels × 4 bytes = {mib:.2} MiB") } else { format!("Карта освещения: {n}×{n} текселей × 4 байта = {mib:.2} МиБ") }];
+        let mut lines = vec![if en {
+            format!("Light map: {n}×{n} texels × 4 bytes = {mib:.2} MiB")
+        } else {
+            format!("Карта освещения: {n}×{n} текселей × 4 байта = {mib:.2} МиБ")
+        }];
         lines.push(if bake.done() {
-            if en { format!("Baked in {:.0} ms", self.last_bake_ms) } else { format!("Рассчитана за {:.0} мс", self.last_bake_ms) }
+            if en {
+                format!("Baked in {:.0} ms", self.last_bake_ms)
+            } else {
+                format!("Рассчитана за {:.0} мс", self.last_bake_ms)
+            }
         } else if en {
             format!("Baking… {:.0}%", bake.progress() * 100.0)
         } else {

@@ -43,7 +43,10 @@ pub static DESC: LessonDesc = LessonDesc {
     receiver: crate::lesson::default_receiver,
     create: |gpu| Box::new(Overview::new(gpu)),
     normalize: follow_techniques,
-    actions: &[Action { label: tr("Re-bake what is baked", "Пересчитать запечённое"), apply: run_tile_actions }],
+    actions: &[Action {
+        label: tr("Re-bake what is baked", "Пересчитать запечённое"),
+        apply: run_tile_actions,
+    }],
     bench_res: &[],
     shaders: &[],
     text_en: include_str!("en.md"),
@@ -84,7 +87,9 @@ fn copy_shared_back(desc: &LessonDesc, tile: &State, overview: &mut State) {
 /// automatically).
 fn follow_techniques(before: &State, state: &mut State) {
     for desc in techniques() {
-        if let (Some(tile_before), Some(mut tile)) = (desc.tile_state(before, u32::MAX), desc.tile_state(state, u32::MAX)) {
+        if let (Some(tile_before), Some(mut tile)) =
+            (desc.tile_state(before, u32::MAX), desc.tile_state(state, u32::MAX))
+        {
             (desc.normalize)(&tile_before, &mut tile);
             copy_shared_back(desc, &tile, state);
         }
@@ -231,7 +236,13 @@ impl Overview {
 
     /// Render every tile into its own target, copy it into place, and start the
     /// read-back of masks whose state changed.
-    fn render_tiles(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target, encoder: &mut wgpu::CommandEncoder) {
+    fn render_tiles(
+        &mut self,
+        gpu: &Gpu,
+        frame: &Frame<'_>,
+        target: &Target,
+        encoder: &mut wgpu::CommandEncoder,
+    ) {
         let size = self.tile_size;
         for (k, tile) in self.tiles.iter_mut().enumerate() {
             if let Some(state) = tile.desc.tile_state(frame.state, gpu.max_texture_size()) {
@@ -243,7 +254,12 @@ impl Overview {
             tile.cpu_ms = start.elapsed().as_secs_f64() * 1e3;
             let origin = self.grid.origin(k as u32, size);
             for (from, to) in [(&tile.target.color, &target.color), (&tile.target.mask, &target.mask)] {
-                let to = wgpu::TexelCopyTextureInfo { texture: to, mip_level: 0, origin, aspect: wgpu::TextureAspect::All };
+                let to = wgpu::TexelCopyTextureInfo {
+                    texture: to,
+                    mip_level: 0,
+                    origin,
+                    aspect: wgpu::TextureAspect::All,
+                };
                 encoder.copy_texture_to_texture(from.as_image_copy(), to, from.size());
             }
             // A new state (once its slow work is done) gets its mask read back.
@@ -365,18 +381,26 @@ impl Lesson for Overview {
 
     fn labels(&self, lang: Lang) -> Vec<([f32; 2], String)> {
         let (cols, row) = (self.grid.cols as f32, self.row_fraction());
-        let at = |k: usize| [(k as u32 % self.grid.cols) as f32 / cols, (k as u32 / self.grid.cols) as f32 * row];
+        let at =
+            |k: usize| [(k as u32 % self.grid.cols) as f32 / cols, (k as u32 / self.grid.cols) as f32 * row];
         let mut labels: Vec<([f32; 2], String)> = self
             .tiles
             .iter()
             .enumerate()
             .map(|(k, tile)| {
                 let title = tile.desc.title.get(lang);
-                let figure = tile.stats.as_ref().map(|(s, _)| format!(" · {:.2}%", 100.0 * (1.0 - s.agreement()))).unwrap_or_default();
+                let figure = tile
+                    .stats
+                    .as_ref()
+                    .map(|(s, _)| format!(" · {:.2}%", 100.0 * (1.0 - s.agreement())))
+                    .unwrap_or_default();
                 (at(k), format!("{title}{figure}"))
             })
             .collect();
-        labels.push((at(self.tiles.len()), tr("Ray-traced reference", "Эталон: трассировка лучей").get(lang).to_string()));
+        labels.push((
+            at(self.tiles.len()),
+            tr("Ray-traced reference", "Эталон: трассировка лучей").get(lang).to_string(),
+        ));
         labels
     }
 }
@@ -399,6 +423,9 @@ mod tests {
     #[test]
     fn the_controls_come_from_the_registry_in_order() {
         let keys: Vec<&str> = specs().iter().map(|s| s.key).collect();
-        assert_eq!(keys, ["vs-cells", "ps-samples", "sv-segments", "lm-texels", "lm-rebake", "lm-baked-light", "heatmap"]);
+        assert_eq!(
+            keys,
+            ["vs-cells", "ps-samples", "sv-segments", "lm-texels", "lm-rebake", "lm-baked-light", "heatmap"]
+        );
     }
 }

@@ -12,7 +12,9 @@
 //! 2. for each light sample, project every occluder triangle onto the plane
 //!    (`crate::projection`), and draw it dark where the stencil test allows.
 
-use crate::gpu::{color_target, mask_target, scene_depth, scene_targets, Gpu, PipelineSpec, SceneVertex, Target};
+use crate::gpu::{
+    color_target, mask_target, scene_depth, scene_targets, Gpu, PipelineSpec, SceneVertex, Target,
+};
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Frame, Lesson, LessonDesc, OverviewEntry};
 use crate::lights::{light_samples, AREA_RADIUS};
@@ -37,7 +39,8 @@ crate::settings! {
     }
 }
 
-pub const SHADER: Shader = Shader { file: "projected-shadows.wgsl", source: include_str!("projected-shadows.wgsl") };
+pub const SHADER: Shader =
+    Shader { file: "projected-shadows.wgsl", source: include_str!("projected-shadows.wgsl") };
 
 pub static DESC: LessonDesc = LessonDesc {
     id: "projected-shadows",
@@ -112,11 +115,17 @@ pub fn shadow_geometry(scene: &Scene, formula: Formula, lights: &[Vec3]) -> Shad
         let start = g.vertices.len() as u32;
         for mesh in scene.occluders() {
             for tri in mesh.triangles() {
-                let poly = if formula == Formula::Slide { tri.to_vec() } else { clip_to_shadow_slab(tri, &plane, light, LIFT) };
+                let poly = if formula == Formula::Slide {
+                    tri.to_vec()
+                } else {
+                    clip_to_shadow_slab(tri, &plane, light, LIFT)
+                };
                 if poly.len() != 3 || poly != tri {
                     g.clipped += 1;
                 }
-                let Some(flat): Option<Vec<Vec3>> = poly.iter().map(|p| project(formula, *p, light, &plane)).collect() else {
+                let Some(flat): Option<Vec<Vec3>> =
+                    poly.iter().map(|p| project(formula, *p, light, &plane)).collect()
+                else {
                     continue;
                 };
                 for k in 1..flat.len().saturating_sub(1) {
@@ -135,7 +144,10 @@ pub fn shadow_geometry(scene: &Scene, formula: Formula, lights: &[Vec3]) -> Shad
 fn light_inside(scene: &Scene, light: Vec3) -> Option<&'static str> {
     scene.occluders().find_map(|mesh| {
         let dir = Vec3::new(1.0, 0.123, 0.457);
-        let hits = mesh.triangles().filter(|t| crate::raycast::intersect_triangle(light, dir, t, 0.0).is_some()).count();
+        let hits = mesh
+            .triangles()
+            .filter(|t| crate::raycast::intersect_triangle(light, dir, t, 0.0).is_some())
+            .count();
         (hits % 2 == 1).then_some(mesh.name)
     })
 }
@@ -160,7 +172,12 @@ pub struct ProjectedShadows {
 }
 
 fn stencil(compare: wgpu::CompareFunction, pass_op: wgpu::StencilOperation) -> wgpu::StencilState {
-    let face = wgpu::StencilFaceState { compare, fail_op: wgpu::StencilOperation::Keep, depth_fail_op: wgpu::StencilOperation::Keep, pass_op };
+    let face = wgpu::StencilFaceState {
+        compare,
+        fail_op: wgpu::StencilOperation::Keep,
+        depth_fail_op: wgpu::StencilOperation::Keep,
+        pass_op,
+    };
     wgpu::StencilState { front: face, back: face, read_mask: 0xff, write_mask: 0xff }
 }
 
@@ -180,13 +197,31 @@ fn shadow_stencil(clip: bool, once: bool) -> wgpu::StencilState {
 impl ProjectedShadows {
     pub fn new(gpu: &Gpu) -> Self {
         let module = gpu.shader(SHADER);
-        let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } = gpu.uniform_binding("projected-shadows", std::mem::size_of::<Uniforms>());
+        let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } =
+            gpu.uniform_binding("projected-shadows", std::mem::size_of::<Uniforms>());
 
-        let scene_pipeline_with = |label, depth: wgpu::DepthStencilState, targets: &[Option<wgpu::ColorTargetState>]| {
-            gpu.pipeline(PipelineSpec { label, layout: &pipeline_layout, module: &module, vertex: "vs_scene", buffers: &[Some(SceneVertex::LAYOUT)], fragment: Some(("fs_scene", targets)), depth, primitive: Default::default() })
-        };
+        let scene_pipeline_with =
+            |label, depth: wgpu::DepthStencilState, targets: &[Option<wgpu::ColorTargetState>]| {
+                gpu.pipeline(PipelineSpec {
+                    label,
+                    layout: &pipeline_layout,
+                    module: &module,
+                    vertex: "vs_scene",
+                    buffers: &[Some(SceneVertex::LAYOUT)],
+                    fragment: Some(("fs_scene", targets)),
+                    depth,
+                    primitive: Default::default(),
+                })
+            };
         let mark = stencil(wgpu::CompareFunction::Always, wgpu::StencilOperation::Replace);
-        let scene_pipeline = scene_pipeline_with("projected scene", wgpu::DepthStencilState { stencil: mark.clone(), ..scene_depth(true, wgpu::CompareFunction::Less) }, &scene_targets());
+        let scene_pipeline = scene_pipeline_with(
+            "projected scene",
+            wgpu::DepthStencilState {
+                stencil: mark.clone(),
+                ..scene_depth(true, wgpu::CompareFunction::Less)
+            },
+            &scene_targets(),
+        );
         // The same marks again over the finished depth buffer: visible fragments pass.
         let stencil_pipeline = scene_pipeline_with(
             "projected stencil marks",
@@ -197,11 +232,23 @@ impl ProjectedShadows {
         // Image: black over what is there, alpha kept. Mask: visibility minus 1/N, alpha 1.
         let color_blend = wgpu::BlendState {
             color: wgpu::BlendComponent::OVER,
-            alpha: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::Zero, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
+            alpha: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::Zero,
+                dst_factor: wgpu::BlendFactor::One,
+                operation: wgpu::BlendOperation::Add,
+            },
         };
         let mask_blend = wgpu::BlendState {
-            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::ReverseSubtract },
-            alpha: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Max },
+            color: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::One,
+                dst_factor: wgpu::BlendFactor::One,
+                operation: wgpu::BlendOperation::ReverseSubtract,
+            },
+            alpha: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::One,
+                dst_factor: wgpu::BlendFactor::One,
+                operation: wgpu::BlendOperation::Max,
+            },
         };
         let color_targets = color_target(Some(color_blend));
         let mask_targets = mask_target(Some(mask_blend), wgpu::ColorWrites::RED | wgpu::ColorWrites::ALPHA);
@@ -213,30 +260,54 @@ impl ProjectedShadows {
                 layout: &pipeline_layout,
                 module: &module,
                 vertex: "vs_shadow",
-                buffers: &[Some(wgpu::VertexBufferLayout { array_stride: 12, step_mode: wgpu::VertexStepMode::Vertex, attributes: &wgpu::vertex_attr_array![0 => Float32x3] })],
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: 12,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+                })],
                 fragment: Some((entry, targets)),
                 depth,
                 primitive: Default::default(),
             })
         };
-        let variants = |entry: &str, targets: &[Option<wgpu::ColorTargetState>]| [false, true].map(|clip| [false, true].map(|once| shadow(clip, once, entry, targets)));
+        let variants = |entry: &str, targets: &[Option<wgpu::ColorTargetState>]| {
+            [false, true].map(|clip| [false, true].map(|once| shadow(clip, once, entry, targets)))
+        };
         let shadow_color = variants("fs_shadow_color", &color_targets);
         let shadow_mask = variants("fs_shadow_mask", &mask_targets);
-        Self { uniforms, bind_group, scene_pipeline, stencil_pipeline, shadow_color, shadow_mask, geometry: ShadowGeometry::default(), buffer: None, key: None, formula: Formula::General, tilted: false }
+        Self {
+            uniforms,
+            bind_group,
+            scene_pipeline,
+            stencil_pipeline,
+            shadow_color,
+            shadow_mask,
+            geometry: ShadowGeometry::default(),
+            buffer: None,
+            key: None,
+            formula: Formula::General,
+            tilted: false,
+        }
     }
 
     fn update_geometry(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
         let (state, s) = (frame.state, frame.state.settings::<Settings>());
-        let key = (state.common.light, state.common.plane_normal, state.common.res, s.radius.to_bits(), s.formula);
+        let key =
+            (state.common.light, state.common.plane_normal, state.common.res, s.radius.to_bits(), s.formula);
         if self.key == Some(key) {
             return;
         }
         self.formula = s.formula;
         self.tilted = state.common.plane_normal.y < 1.0 - 1e-6;
-        let lights = light_samples(state.common.light, &frame.scene.receiver.plane, state.common.res, s.radius);
+        let lights =
+            light_samples(state.common.light, &frame.scene.receiver.plane, state.common.res, s.radius);
         self.geometry = shadow_geometry(frame.scene, self.formula, &lights);
         self.buffer = (!self.geometry.vertices.is_empty()).then(|| {
-            gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("projected shadows"), contents: bytemuck::cast_slice(&self.geometry.vertices), usage: wgpu::BufferUsages::VERTEX })
+            gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("projected shadows"),
+                contents: bytemuck::cast_slice(&self.geometry.vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            })
         });
         self.key = Some(key);
     }
@@ -260,7 +331,9 @@ impl Lesson for ProjectedShadows {
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         let (clip, once) = (s.clip, s.blend_once);
 
-        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("projected-shadows") });
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("projected-shadows") });
         // The receiver's visible pixels get the tag 255; occluders in front reset theirs to 0.
         let mark_scene = |pass: &mut wgpu::RenderPass<'_>| {
             frame.scene_gpu.bind(pass);
@@ -272,16 +345,17 @@ impl Lesson for ProjectedShadows {
             }
         };
         // Each light sample's flattened occluders, with its stencil reference.
-        let draw_shadows = |pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline, buffer: &wgpu::Buffer| {
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, &self.bind_group, &[]);
-            pass.set_vertex_buffer(0, buffer.slice(..));
-            for (k, range) in self.geometry.samples.iter().enumerate() {
-                let tag = RECEIVER_TAG - 1 - k as u32;
-                pass.set_stencil_reference(if clip && !once { RECEIVER_TAG } else { tag });
-                pass.draw(range.clone(), 0..1);
-            }
-        };
+        let draw_shadows =
+            |pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline, buffer: &wgpu::Buffer| {
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, &self.bind_group, &[]);
+                pass.set_vertex_buffer(0, buffer.slice(..));
+                for (k, range) in self.geometry.samples.iter().enumerate() {
+                    let tag = RECEIVER_TAG - 1 - k as u32;
+                    pass.set_stencil_reference(if clip && !once { RECEIVER_TAG } else { tag });
+                    pass.draw(range.clone(), 0..1);
+                }
+            };
         {
             // Step 1: the lit scene, marking the receiver in the stencil buffer.
             let mut pass = target.scene_pass(&mut encoder, "projected scene");
@@ -325,10 +399,19 @@ impl Lesson for ProjectedShadows {
             lines.push(if en { "Formula 1 assumes the receiver is the plane XZ; it is tilted, so the shadow lands on XZ instead.".into() } else { "Формула 1 считает приёмник плоскостью XZ; он наклонён, и тень ложится на XZ, а не на него.".into() });
         }
         if self.formula == Formula::Slide {
-            lines.push(if en { "The slide's formula 2 is wrong: its points are not even on the plane (see the errata).".into() } else { "Формула 2 со слайда ошибочна: её точки даже не лежат на плоскости (см. опечатки).".into() });
+            lines.push(if en {
+                "The slide's formula 2 is wrong: its points are not even on the plane (see the errata)."
+                    .into()
+            } else {
+                "Формула 2 со слайда ошибочна: её точки даже не лежат на плоскости (см. опечатки).".into()
+            });
         }
         if let Some(name) = self.geometry.light_inside {
-            lines.push(if en { format!("The light is inside the {name}: it lights nothing outside it.") } else { format!("Источник внутри объекта «{name}»: снаружи он ничего не освещает.") });
+            lines.push(if en {
+                format!("The light is inside the {name}: it lights nothing outside it.")
+            } else {
+                format!("Источник внутри объекта «{name}»: снаружи он ничего не освещает.")
+            });
         }
         lines
     }

@@ -26,7 +26,9 @@ impl LightFrustum {
     /// for depth precision. (A bounding sphere would be simpler but far looser: the
     /// light usually sits inside the receiver's sphere.)
     pub fn fit(light: Vec3, points: &[Vec3]) -> Self {
-        let (lo, hi) = points.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        let (lo, hi) = points
+            .iter()
+            .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
         let centre = if points.is_empty() { light - Vec3::Y } else { (lo + hi) * 0.5 };
         let dir = (centre - light).try_normalize().unwrap_or(-Vec3::Y);
         let up = if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
@@ -63,7 +65,19 @@ impl LightFrustum {
     pub fn corners(&self) -> [Vec3; 8] {
         let world_from_clip = self.light_clip_from_world.inverse();
         let mut out = [Vec3::ZERO; 8];
-        for (k, (x, y, z)) in [(-1., -1., 0.), (1., -1., 0.), (1., 1., 0.), (-1., 1., 0.), (-1., -1., 1.), (1., -1., 1.), (1., 1., 1.), (-1., 1., 1.)].into_iter().enumerate() {
+        for (k, (x, y, z)) in [
+            (-1., -1., 0.),
+            (1., -1., 0.),
+            (1., 1., 0.),
+            (-1., 1., 0.),
+            (-1., -1., 1.),
+            (1., -1., 1.),
+            (1., 1., 1.),
+            (-1., 1., 1.),
+        ]
+        .into_iter()
+        .enumerate()
+        {
             let p = world_from_clip * Vec4::new(x, y, z, 1.0);
             out[k] = p.truncate() / p.w;
         }
@@ -71,7 +85,8 @@ impl LightFrustum {
     }
 
     /// The 12 edges as index pairs into [`LightFrustum::corners`].
-    pub const EDGES: [(usize, usize); 12] = [(0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4), (0, 4), (1, 5), (2, 6), (3, 7)];
+    pub const EDGES: [(usize, usize); 12] =
+        [(0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4), (0, 4), (1, 5), (2, 6), (3, 7)];
 }
 
 #[cfg(test)]
@@ -91,7 +106,12 @@ mod tests {
     #[test]
     fn every_point_fits_inside_the_frustum() {
         let points = scene_points();
-        for light in [Vec3::new(2.5, 7.0, 3.0), Vec3::new(0.0, 12.0, 0.0), Vec3::new(-9.0, 3.0, 4.0), Vec3::new(0.1, 3.5, 0.2)] {
+        for light in [
+            Vec3::new(2.5, 7.0, 3.0),
+            Vec3::new(0.0, 12.0, 0.0),
+            Vec3::new(-9.0, 3.0, 4.0),
+            Vec3::new(0.1, 3.5, 0.2),
+        ] {
             let f = LightFrustum::fit(light, &points);
             assert!(!f.clipped, "{light}");
             for p in &points {

@@ -139,7 +139,10 @@ impl ShadowMaps {
         let uniforms = gpu.uniform_buffer("shadow-maps uniforms", std::mem::size_of::<Uniforms>());
 
         // The depth pass sees only the uniforms: the map it writes cannot be bound too.
-        let depth_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("shadow depth"), entries: &[uniform_entry(0)] });
+        let depth_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow depth"),
+            entries: &[uniform_entry(0)],
+        });
         let depth_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("shadow depth"),
             layout: &depth_layout,
@@ -152,7 +155,11 @@ impl ShadowMaps {
                 wgpu::BindGroupLayoutEntry {
                     binding: 1,
                     visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Depth, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false },
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
                     count: None,
                 },
                 sampler_entry(2),
@@ -160,14 +167,16 @@ impl ShadowMaps {
         });
         let inset_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("shadow-maps inset"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Float { filterable: false }, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false },
-                    count: None,
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
                 },
-            ],
+                count: None,
+            }],
         });
         let inset_module = gpu.shader(INSET);
         let compare_sampler = |label, filter| {
@@ -182,17 +191,77 @@ impl ShadowMaps {
         let nearest = compare_sampler("nearest compare", wgpu::FilterMode::Nearest);
         let linear = compare_sampler("linear compare", wgpu::FilterMode::Linear);
 
-        let pipeline_layout = |label, bgl: &wgpu::BindGroupLayout| device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some(label), bind_group_layouts: &[Some(bgl)], immediate_size: 0 });
+        let pipeline_layout = |label, bgl: &wgpu::BindGroupLayout| {
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(bgl)],
+                immediate_size: 0,
+            })
+        };
         let depth_layout = pipeline_layout("shadow depth", &depth_layout);
-        let light_depth = wgpu::DepthStencilState { format: SHADOW_FORMAT, ..scene_depth(true, wgpu::CompareFunction::LessEqual) };
-        let depth_pass = |label, vertex, fragment| gpu.pipeline(PipelineSpec { label, layout: &depth_layout, module: &module, vertex, buffers: &[Some(SceneVertex::LAYOUT)], fragment, depth: light_depth.clone(), primitive: Default::default() });
+        let light_depth = wgpu::DepthStencilState {
+            format: SHADOW_FORMAT,
+            ..scene_depth(true, wgpu::CompareFunction::LessEqual)
+        };
+        let depth_pass = |label, vertex, fragment| {
+            gpu.pipeline(PipelineSpec {
+                label,
+                layout: &depth_layout,
+                module: &module,
+                vertex,
+                buffers: &[Some(SceneVertex::LAYOUT)],
+                fragment,
+                depth: light_depth.clone(),
+                primitive: Default::default(),
+            })
+        };
         let depth_pipeline = depth_pass("shadow depth", "vs_depth", None);
-        let preview_target = [Some(wgpu::ColorTargetState { format: PREVIEW_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })];
-        let depth_preview_pipeline = depth_pass("shadow depth + preview", "vs_depth_preview", Some(("fs_depth_preview", &preview_target)));
+        let preview_target = [Some(wgpu::ColorTargetState {
+            format: PREVIEW_FORMAT,
+            blend: None,
+            write_mask: wgpu::ColorWrites::ALL,
+        })];
+        let depth_preview_pipeline = depth_pass(
+            "shadow depth + preview",
+            "vs_depth_preview",
+            Some(("fs_depth_preview", &preview_target)),
+        );
         let main_layout = pipeline_layout("shadow-maps", &layout);
-        let main_pipeline = gpu.pipeline(PipelineSpec { label: "shadow-maps camera", layout: &main_layout, module: &module, vertex: "vs_main", buffers: &[Some(SceneVertex::LAYOUT)], fragment: Some(("fs_main", &scene_targets())), depth: scene_depth(true, wgpu::CompareFunction::Less), primitive: Default::default() });
-        let inset_pipeline = gpu.pipeline(PipelineSpec { label: "shadow-maps inset", layout: &pipeline_layout("shadow-maps inset", &inset_layout), module: &inset_module, vertex: "vs_inset", buffers: &[], fragment: Some(("fs_inset", &color_target(None))), depth: scene_depth(false, wgpu::CompareFunction::Always), primitive: Default::default() });
-        Self { uniforms, layout, inset_layout, depth_bind_group, depth_preview_pipeline, nearest, linear, depth_pipeline, main_pipeline, inset_pipeline, lines: LineRenderer::new(gpu), map: None, frustum: None }
+        let main_pipeline = gpu.pipeline(PipelineSpec {
+            label: "shadow-maps camera",
+            layout: &main_layout,
+            module: &module,
+            vertex: "vs_main",
+            buffers: &[Some(SceneVertex::LAYOUT)],
+            fragment: Some(("fs_main", &scene_targets())),
+            depth: scene_depth(true, wgpu::CompareFunction::Less),
+            primitive: Default::default(),
+        });
+        let inset_pipeline = gpu.pipeline(PipelineSpec {
+            label: "shadow-maps inset",
+            layout: &pipeline_layout("shadow-maps inset", &inset_layout),
+            module: &inset_module,
+            vertex: "vs_inset",
+            buffers: &[],
+            fragment: Some(("fs_inset", &color_target(None))),
+            depth: scene_depth(false, wgpu::CompareFunction::Always),
+            primitive: Default::default(),
+        });
+        Self {
+            uniforms,
+            layout,
+            inset_layout,
+            depth_bind_group,
+            depth_preview_pipeline,
+            nearest,
+            linear,
+            depth_pipeline,
+            main_pipeline,
+            inset_pipeline,
+            lines: LineRenderer::new(gpu),
+            map: None,
+            frustum: None,
+        }
     }
 
     /// (Re)create the map when its size changes.
@@ -223,8 +292,14 @@ impl ShadowMaps {
                     layout: &self.layout,
                     entries: &[
                         wgpu::BindGroupEntry { binding: 0, resource: self.uniforms.as_entire_binding() },
-                        wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
-                        wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(sampler) },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: wgpu::BindingResource::TextureView(&view),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 2,
+                            resource: wgpu::BindingResource::Sampler(sampler),
+                        },
                     ],
                 })
             };
@@ -232,7 +307,10 @@ impl ShadowMaps {
             let inset_bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("shadow-maps inset"),
                 layout: &self.inset_layout,
-                entries: &[wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&preview_view) }],
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&preview_view),
+                }],
             });
             self.map = Some(ShadowMap { size, view, bind_groups, preview_view, inset_bind_group });
         }
@@ -240,14 +318,22 @@ impl ShadowMaps {
 }
 
 fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry { binding, visibility: wgpu::ShaderStages::FRAGMENT, ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison), count: None }
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+        count: None,
+    }
 }
 
 /// The frustum's edges as a yellow wireframe, plus a line from the light to its aim.
 fn frustum_lines(frustum: &LightFrustum, light: Vec3) -> Vec<LineVertex> {
     let corners = frustum.corners();
     let color = Vec3::new(1.0, 0.85, 0.2);
-    let mut lines: Vec<LineVertex> = LightFrustum::EDGES.iter().flat_map(|&(a, b)| [LineVertex::new(corners[a], color), LineVertex::new(corners[b], color)]).collect();
+    let mut lines: Vec<LineVertex> = LightFrustum::EDGES
+        .iter()
+        .flat_map(|&(a, b)| [LineVertex::new(corners[a], color), LineVertex::new(corners[b], color)])
+        .collect();
     for c in &corners[..4] {
         lines.push(LineVertex::new(light, color * 0.6));
         lines.push(LineVertex::new(*c, color * 0.6));
@@ -257,7 +343,13 @@ fn frustum_lines(frustum: &LightFrustum, light: Vec3) -> Vec<LineVertex> {
 
 impl ShadowMaps {
     /// Step 1: the scene from the light, depth only (and its picture for the inset).
-    fn depth_pass(&self, encoder: &mut wgpu::CommandEncoder, map: &ShadowMap, frame: &Frame<'_>, inset: bool) {
+    fn depth_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        map: &ShadowMap,
+        frame: &Frame<'_>,
+        inset: bool,
+    ) {
         let preview = [inset.then_some(wgpu::RenderPassColorAttachment {
             view: &map.preview_view,
             depth_slice: None,
@@ -272,7 +364,10 @@ impl ShadowMaps {
             color_attachments: if inset { &preview } else { &[] },
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &map.view,
-                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
                 stencil_ops: None,
             }),
             ..Default::default()
@@ -283,7 +378,13 @@ impl ShadowMaps {
     }
 
     /// Teaching overlays, on the image only: the light's frustum and the map inset.
-    fn overlay_pass(&self, encoder: &mut wgpu::CommandEncoder, map: &ShadowMap, target: &Target, s: &Settings) {
+    fn overlay_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        map: &ShadowMap,
+        target: &Target,
+        s: &Settings,
+    ) {
         let mut pass = target.overlay_pass(encoder, "overlays", false, false);
         if s.frustum {
             self.lines.draw(&mut pass);
@@ -357,8 +458,18 @@ impl Lesson for ShadowMaps {
         }
         if let Some(f) = &self.frustum {
             lines.push(match lang {
-                Lang::En => format!("Light frustum: {:.0}° wide, near {:.2}, far {:.2}", f.fov_y.to_degrees(), f.near, f.far),
-                Lang::Ru => format!("Пирамида света: {:.0}°, ближняя {:.2}, дальняя {:.2}", f.fov_y.to_degrees(), f.near, f.far),
+                Lang::En => format!(
+                    "Light frustum: {:.0}° wide, near {:.2}, far {:.2}",
+                    f.fov_y.to_degrees(),
+                    f.near,
+                    f.far
+                ),
+                Lang::Ru => format!(
+                    "Пирамида света: {:.0}°, ближняя {:.2}, дальняя {:.2}",
+                    f.fov_y.to_degrees(),
+                    f.near,
+                    f.far
+                ),
             });
             if f.clipped {
                 lines.push(match lang {
@@ -376,7 +487,6 @@ pub fn light_frustum(scene: &crate::scene::Scene, light: Vec3) -> LightFrustum {
     let points: Vec<Vec3> = scene.meshes.iter().flat_map(|m| m.positions.iter().copied()).collect();
     LightFrustum::fit(light, &points)
 }
-
 
 #[cfg(test)]
 mod tests {

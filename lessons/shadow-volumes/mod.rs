@@ -12,8 +12,8 @@
 //! 3. the lit scene where the stencil is zero.
 
 use crate::gpu::{
-    color_target, scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, SceneVertex, Target, COLOR_FORMAT,
-    MASK_FORMAT,
+    color_target, scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, SceneVertex, Target,
+    COLOR_FORMAT, MASK_FORMAT,
 };
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Frame, Lesson, LessonDesc, OverviewEntry, State};
@@ -51,7 +51,8 @@ crate::settings! {
     }
 }
 
-pub const SHADER: Shader = Shader { file: "shadow-volumes.wgsl", source: include_str!("shadow-volumes.wgsl") };
+pub const SHADER: Shader =
+    Shader { file: "shadow-volumes.wgsl", source: include_str!("shadow-volumes.wgsl") };
 
 pub static DESC: LessonDesc = LessonDesc {
     id: "shadow-volumes",
@@ -128,7 +129,13 @@ struct Uniforms {
 pub fn screen_coverage(clip_from_world: Mat4, tri: &[Vec4; 3]) -> f32 {
     let mut poly: Vec<Vec4> = tri.iter().map(|p| clip_from_world * *p).collect();
     // Keep w > ε (in front of the eye) and −w ≤ x, y ≤ w (on screen).
-    let planes = [Vec4::new(0.0, 0.0, 0.0, 1.0), Vec4::new(1.0, 0.0, 0.0, 1.0), Vec4::new(-1.0, 0.0, 0.0, 1.0), Vec4::new(0.0, 1.0, 0.0, 1.0), Vec4::new(0.0, -1.0, 0.0, 1.0)];
+    let planes = [
+        Vec4::new(0.0, 0.0, 0.0, 1.0),
+        Vec4::new(1.0, 0.0, 0.0, 1.0),
+        Vec4::new(-1.0, 0.0, 0.0, 1.0),
+        Vec4::new(0.0, 1.0, 0.0, 1.0),
+        Vec4::new(0.0, -1.0, 0.0, 1.0),
+    ];
     for (k, plane) in planes.iter().enumerate() {
         let epsilon = if k == 0 { 1e-5 } else { 0.0 };
         poly = crate::clip::clip_polygon(&poly, |p| plane.dot(p) - epsilon);
@@ -170,38 +177,117 @@ pub struct ShadowVolumes {
 impl ShadowVolumes {
     pub fn new(gpu: &Gpu) -> Self {
         let module = gpu.shader(SHADER);
-        let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } = gpu.uniform_binding("shadow-volumes", std::mem::size_of::<Uniforms>());
-        let volume_layout = wgpu::VertexBufferLayout { array_stride: 16, step_mode: wgpu::VertexStepMode::Vertex, attributes: &wgpu::vertex_attr_array![0 => Float32x4] };
-        let pipeline = |label: &str, vs: &str, fs: &str, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], depth: wgpu::DepthStencilState, targets: &[Option<wgpu::ColorTargetState>]| {
+        let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } =
+            gpu.uniform_binding("shadow-volumes", std::mem::size_of::<Uniforms>());
+        let volume_layout = wgpu::VertexBufferLayout {
+            array_stride: 16,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![0 => Float32x4],
+        };
+        let pipeline = |label: &str,
+                        vs: &str,
+                        fs: &str,
+                        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+                        depth: wgpu::DepthStencilState,
+                        targets: &[Option<wgpu::ColorTargetState>]| {
             // No culling: the stencil counts both faces of the volumes.
-            gpu.pipeline(crate::gpu::PipelineSpec { label, layout: &pipeline_layout, module: &module, vertex: vs, buffers, fragment: Some((fs, targets)), depth, primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() } })
+            gpu.pipeline(crate::gpu::PipelineSpec {
+                label,
+                layout: &pipeline_layout,
+                module: &module,
+                vertex: vs,
+                buffers,
+                fragment: Some((fs, targets)),
+                depth,
+                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+            })
         };
         use wgpu::{CompareFunction as C, StencilOperation as S};
-        let face = |compare, depth_fail_op, pass_op| wgpu::StencilFaceState { compare, fail_op: S::Keep, depth_fail_op, pass_op };
+        let face = |compare, depth_fail_op, pass_op| wgpu::StencilFaceState {
+            compare,
+            fail_op: S::Keep,
+            depth_fail_op,
+            pass_op,
+        };
         let stencil = |front, back| wgpu::StencilState { front, back, read_mask: 0xff, write_mask: 0xff };
         let scene_buffers = [Some(SceneVertex::LAYOUT)];
-        let ambient = pipeline("volumes: ambient", "vs_scene", "fs_ambient", &scene_buffers, scene_depth(true, C::Less), &scene_targets());
-        let lit_depth = wgpu::DepthStencilState { stencil: stencil(face(C::Equal, S::Keep, S::Keep), face(C::Equal, S::Keep, S::Keep)), ..scene_depth(false, C::Equal) };
+        let ambient = pipeline(
+            "volumes: ambient",
+            "vs_scene",
+            "fs_ambient",
+            &scene_buffers,
+            scene_depth(true, C::Less),
+            &scene_targets(),
+        );
+        let lit_depth = wgpu::DepthStencilState {
+            stencil: stencil(face(C::Equal, S::Keep, S::Keep), face(C::Equal, S::Keep, S::Keep)),
+            ..scene_depth(false, C::Equal)
+        };
         let lit = pipeline("volumes: lit", "vs_scene", "fs_lit", &scene_buffers, lit_depth, &scene_targets());
         // Count into the stencil; no colour.
         let no_color = [
-            Some(wgpu::ColorTargetState { format: COLOR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::empty() }),
-            Some(wgpu::ColorTargetState { format: MASK_FORMAT, blend: None, write_mask: wgpu::ColorWrites::empty() }),
+            Some(wgpu::ColorTargetState {
+                format: COLOR_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::empty(),
+            }),
+            Some(wgpu::ColorTargetState {
+                format: MASK_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::empty(),
+            }),
         ];
         let volume_buffers = [Some(volume_layout.clone())];
         // z-fail: count the volume faces *behind* the visible surface (depth fails):
         // back faces +1, front faces −1. Needs closed volumes (caps).
-        let zfail = stencil(face(C::Always, S::DecrementWrap, S::Keep), face(C::Always, S::IncrementWrap, S::Keep));
+        let zfail =
+            stencil(face(C::Always, S::DecrementWrap, S::Keep), face(C::Always, S::IncrementWrap, S::Keep));
         // z-pass: count the faces *in front* of it: front +1, back −1. Breaks when
         // the camera is inside a volume (its entry face is behind the near plane).
-        let zpass = stencil(face(C::Always, S::Keep, S::IncrementWrap), face(C::Always, S::Keep, S::DecrementWrap));
-        let count = |label, s| pipeline(label, "vs_volume", "fs_volume", &volume_buffers, wgpu::DepthStencilState { stencil: s, ..scene_depth(false, C::Less) }, &no_color);
+        let zpass =
+            stencil(face(C::Always, S::Keep, S::IncrementWrap), face(C::Always, S::Keep, S::DecrementWrap));
+        let count = |label, s| {
+            pipeline(
+                label,
+                "vs_volume",
+                "fs_volume",
+                &volume_buffers,
+                wgpu::DepthStencilState { stencil: s, ..scene_depth(false, C::Less) },
+                &no_color,
+            )
+        };
         let stencil_pipelines = [count("volumes: z-fail", zfail), count("volumes: z-pass", zpass)];
         let translucent = color_target(Some(wgpu::BlendState::ALPHA_BLENDING));
-        let volume_overlay = pipeline("volumes: overlay", "vs_volume", "fs_volume_overlay", &volume_buffers, scene_depth(false, C::Less), &translucent);
+        let volume_overlay = pipeline(
+            "volumes: overlay",
+            "vs_volume",
+            "fs_volume_overlay",
+            &volume_buffers,
+            scene_depth(false, C::Less),
+            &translucent,
+        );
         let equal = face(C::Equal, S::Keep, S::Keep);
-        let stencil_overlay = pipeline("volumes: stencil map", "vs_fullscreen", "fs_stencil_color", &[], wgpu::DepthStencilState { stencil: stencil(equal, equal), ..scene_depth(false, C::Always) }, &translucent);
-        Self { uniforms, bind_group, ambient, lit, stencil: stencil_pipelines, volume_overlay, stencil_overlay, lines: LineRenderer::new(gpu), adjacency: None, volumes: None, overdraw: 0.0 }
+        let stencil_overlay = pipeline(
+            "volumes: stencil map",
+            "vs_fullscreen",
+            "fs_stencil_color",
+            &[],
+            wgpu::DepthStencilState { stencil: stencil(equal, equal), ..scene_depth(false, C::Always) },
+            &translucent,
+        );
+        Self {
+            uniforms,
+            bind_group,
+            ambient,
+            lit,
+            stencil: stencil_pipelines,
+            volume_overlay,
+            stencil_overlay,
+            lines: LineRenderer::new(gpu),
+            adjacency: None,
+            volumes: None,
+            overdraw: 0.0,
+        }
     }
 
     fn update_volumes(&mut self, gpu: &Gpu, frame: &Frame<'_>, zfail: bool) {
@@ -211,7 +297,8 @@ impl ShadowVolumes {
             return;
         }
         if self.adjacency.as_ref().is_none_or(|(r, _)| *r != frame.scene.receiver) {
-            let meshes = frame.scene.occluders().map(|m| Adjacency::new(m).map_err(|e| e.to_string())).collect();
+            let meshes =
+                frame.scene.occluders().map(|m| Adjacency::new(m).map_err(|e| e.to_string())).collect();
             self.adjacency = Some((frame.scene.receiver, meshes));
         }
         let mut triangles = Vec::new();
@@ -241,7 +328,13 @@ impl ShadowVolumes {
             }
         }
         let flat: Vec<[f32; 4]> = triangles.iter().flat_map(|t| t.map(|p| p.to_array())).collect();
-        let buffer = (!flat.is_empty()).then(|| gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("shadow volumes"), contents: bytemuck::cast_slice(&flat), usage: wgpu::BufferUsages::VERTEX }));
+        let buffer = (!flat.is_empty()).then(|| {
+            gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("shadow volumes"),
+                contents: bytemuck::cast_slice(&flat),
+                usage: wgpu::BufferUsages::VERTEX,
+            })
+        });
         self.volumes = Some(Volumes { key, buffer, sides, caps, triangles, silhouette, skipped });
     }
 }
@@ -265,7 +358,9 @@ impl Lesson for ShadowVolumes {
         if show_volumes {
             self.lines.set(gpu, clip_from_world, &volumes.silhouette);
         }
-        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-volumes") });
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-volumes") });
         {
             let mut pass = target.scene_pass(&mut encoder, "shadow-volumes");
             pass.set_bind_group(0, &self.bind_group, &[]);
@@ -309,19 +404,32 @@ impl Lesson for ShadowVolumes {
         let Some(v) = &self.volumes else { return Vec::new() };
         let en = lang == Lang::En;
         let mut lines = vec![if en {
-            format!("Cost: {} volume triangles ({} sides, {} caps), covering the screen {:.1}× over (overdraw)", v.sides + v.caps, v.sides, v.caps, self.overdraw)
+            format!(
+                "Cost: {} volume triangles ({} sides, {} caps), covering the screen {:.1}× over (overdraw)",
+                v.sides + v.caps,
+                v.sides,
+                v.caps,
+                self.overdraw
+            )
         } else {
             format!("Цена: {} треугольников объёмов ({} боковых, {} крышек), экран покрыт {:.1} раза (перерисовка)", v.sides + v.caps, v.sides, v.caps, self.overdraw)
         }];
         for skipped in &v.skipped {
-            lines.push(if en { format!("Skipped (no volume): {skipped}") } else { format!("Пропущен (нет объёма): {skipped}") });
+            lines.push(if en {
+                format!("Skipped (no volume): {skipped}")
+            } else {
+                format!("Пропущен (нет объёма): {skipped}")
+            });
         }
         lines
     }
 
     fn timings(&self) -> Vec<(&'static str, f64)> {
         let v = self.volumes.as_ref();
-        vec![("volume_triangles", v.map_or(0.0, |v| (v.sides + v.caps) as f64)), ("overdraw", self.overdraw as f64)]
+        vec![
+            ("volume_triangles", v.map_or(0.0, |v| (v.sides + v.caps) as f64)),
+            ("overdraw", self.overdraw as f64),
+        ]
     }
 }
 
@@ -342,7 +450,8 @@ mod tests {
 
     #[test]
     fn coverage_of_a_full_screen_triangle() {
-        let tri = [Vec4::new(-1.0, -1.0, 0.5, 1.0), Vec4::new(3.0, -1.0, 0.5, 1.0), Vec4::new(-1.0, 3.0, 0.5, 1.0)];
+        let tri =
+            [Vec4::new(-1.0, -1.0, 0.5, 1.0), Vec4::new(3.0, -1.0, 0.5, 1.0), Vec4::new(-1.0, 3.0, 0.5, 1.0)];
         assert!((screen_coverage(Mat4::IDENTITY, &tri) - 1.0).abs() < 1e-5);
         let behind = tri.map(|p| Vec4::new(p.x, p.y, p.z, -1.0));
         assert_eq!(screen_coverage(Mat4::IDENTITY, &behind), 0.0);

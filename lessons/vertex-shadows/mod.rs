@@ -9,7 +9,9 @@
 //! sharpens. Two lights, each with its own switch: where one is blocked and the
 //! other not, the surface is half lit.
 
-use crate::gpu::{scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, PipelineSpec, SceneVertex, Target};
+use crate::gpu::{
+    scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, PipelineSpec, SceneVertex, Target,
+};
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::lights::{Light, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION};
@@ -32,7 +34,8 @@ crate::settings! {
     }
 }
 
-pub const SHADER: Shader = Shader { file: "vertex-shadows.wgsl", source: include_str!("vertex-shadows.wgsl") };
+pub const SHADER: Shader =
+    Shader { file: "vertex-shadows.wgsl", source: include_str!("vertex-shadows.wgsl") };
 
 pub static DESC: LessonDesc = LessonDesc {
     id: "vertex-shadows",
@@ -45,7 +48,12 @@ pub static DESC: LessonDesc = LessonDesc {
         texture_sized: false,
     },
     specs: || Settings::SPECS,
-    receiver: |state| ReceiverDesc { plane: state.common.plane(), size: 10.0, cells: state.common.res, ..ReceiverDesc::default() },
+    receiver: |state| ReceiverDesc {
+        plane: state.common.plane(),
+        size: 10.0,
+        cells: state.common.res,
+        ..ReceiverDesc::default()
+    },
     create: |gpu| Box::new(VertexShadows::new(gpu)),
     normalize: crate::lesson::no_normalize,
     actions: &[],
@@ -113,7 +121,8 @@ pub struct VertexShadows {
 impl VertexShadows {
     pub fn new(gpu: &Gpu) -> Self {
         let module = gpu.shader(SHADER);
-        let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } = gpu.uniform_binding("vertex-shadows", std::mem::size_of::<Uniforms>());
+        let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } =
+            gpu.uniform_binding("vertex-shadows", std::mem::size_of::<Uniforms>());
         let pipeline = gpu.pipeline(PipelineSpec {
             label: "vertex-shadows",
             layout: &pipeline_layout,
@@ -121,13 +130,29 @@ impl VertexShadows {
             vertex: "vs_main",
             buffers: &[
                 Some(SceneVertex::LAYOUT),
-                Some(wgpu::VertexBufferLayout { array_stride: 8, step_mode: wgpu::VertexStepMode::Vertex, attributes: &wgpu::vertex_attr_array![3 => Float32x2] }),
+                Some(wgpu::VertexBufferLayout {
+                    array_stride: 8,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![3 => Float32x2],
+                }),
             ],
             fragment: Some(("fs_main", &scene_targets())),
             depth: scene_depth(true, wgpu::CompareFunction::Less),
             primitive: Default::default(),
         });
-        Self { uniforms, bind_group, pipeline, lines: LineRenderer::new(gpu), visibility: None, key: None, occlusion: None, wire_key: None, last_ms: 0.0, vertices: 0, triangles: 0 }
+        Self {
+            uniforms,
+            bind_group,
+            pipeline,
+            lines: LineRenderer::new(gpu),
+            visibility: None,
+            key: None,
+            occlusion: None,
+            wire_key: None,
+            last_ms: 0.0,
+            vertices: 0,
+            triangles: 0,
+        }
     }
 
     /// Recompute the per-vertex visibility when a light or the geometry changed.
@@ -146,7 +171,11 @@ impl VertexShadows {
         self.last_ms = start.elapsed().as_secs_f64() * 1e3;
         self.vertices = visibility.len();
         self.triangles = occlusion.triangle_count();
-        self.visibility = Some(gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("vertex visibility"), contents: bytemuck::cast_slice(&visibility), usage: wgpu::BufferUsages::VERTEX }));
+        self.visibility = Some(gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("vertex visibility"),
+            contents: bytemuck::cast_slice(&visibility),
+            usage: wgpu::BufferUsages::VERTEX,
+        }));
         self.key = Some(key);
     }
 
@@ -163,7 +192,12 @@ impl VertexShadows {
         let at = |i: usize, j: usize| receiver.positions[j * (n + 1) + i] + lift;
         let mut lines = Vec::with_capacity((n + 1) * 4);
         for k in 0..=n {
-            lines.extend([LineVertex::new(at(k, 0), color), LineVertex::new(at(k, n), color), LineVertex::new(at(0, k), color), LineVertex::new(at(n, k), color)]);
+            lines.extend([
+                LineVertex::new(at(k, 0), color),
+                LineVertex::new(at(k, n), color),
+                LineVertex::new(at(0, k), color),
+                LineVertex::new(at(n, k), color),
+            ]);
         }
         self.lines.set(gpu, frame.clip_from_world, &lines);
         self.wire_key = Some(key);
@@ -185,7 +219,9 @@ impl Lesson for VertexShadows {
             eye_position: frame.state.common.camera.eye().extend(1.0).to_array(),
         };
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
-        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("vertex-shadows") });
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("vertex-shadows") });
         {
             let mut pass = target.scene_pass(&mut encoder, "vertex-shadows");
             pass.set_pipeline(&self.pipeline);

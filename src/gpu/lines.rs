@@ -29,7 +29,8 @@ impl LineRenderer {
     pub fn new(gpu: &Gpu) -> Self {
         let module = gpu.shader(crate::shaders::LINES);
         // The camera: one matrix.
-        let super::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } = gpu.uniform_binding("lines", 64);
+        let super::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } =
+            gpu.uniform_binding("lines", 64);
         let pipeline = gpu.pipeline(PipelineSpec {
             label: "lines",
             layout: &pipeline_layout,
@@ -42,7 +43,10 @@ impl LineRenderer {
             })],
             fragment: Some(("fs_main", &color_target(None))),
             depth: scene_depth(false, wgpu::CompareFunction::LessEqual),
-            primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::LineList,
+                ..Default::default()
+            },
         });
         Self { pipeline, uniforms, bind_group, vertices: None, count: 0 }
     }
@@ -53,7 +57,11 @@ impl LineRenderer {
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&clip_from_world.to_cols_array()));
         self.count = lines.len() as u32;
         self.vertices = (!lines.is_empty()).then(|| {
-            gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("lines"), contents: bytemuck::cast_slice(lines), usage: wgpu::BufferUsages::VERTEX })
+            gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("lines"),
+                contents: bytemuck::cast_slice(lines),
+                usage: wgpu::BufferUsages::VERTEX,
+            })
         });
     }
 

@@ -46,7 +46,12 @@ impl Gpu {
     pub async fn headless() -> Result<Self, GpuError> {
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         let adapter = instance
-            .request_adapter(&wgpu::RequestAdapterOptions { power_preference: wgpu::PowerPreference::HighPerformance, force_fallback_adapter: false, compatible_surface: None, ..Default::default() })
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                force_fallback_adapter: false,
+                compatible_surface: None,
+                ..Default::default()
+            })
             .await
             .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
         let (device, queue) = adapter
@@ -78,11 +83,21 @@ impl Gpu {
         self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(spec.label),
             layout: Some(spec.layout),
-            vertex: wgpu::VertexState { module: spec.module, entry_point: Some(spec.vertex), compilation_options: Default::default(), buffers: spec.buffers },
+            vertex: wgpu::VertexState {
+                module: spec.module,
+                entry_point: Some(spec.vertex),
+                compilation_options: Default::default(),
+                buffers: spec.buffers,
+            },
             primitive: spec.primitive,
             depth_stencil: Some(spec.depth),
             multisample: Default::default(),
-            fragment: spec.fragment.map(|(entry, targets)| wgpu::FragmentState { module: spec.module, entry_point: Some(entry), compilation_options: Default::default(), targets }),
+            fragment: spec.fragment.map(|(entry, targets)| wgpu::FragmentState {
+                module: spec.module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                targets,
+            }),
             multiview_mask: None,
             cache: None,
         })
@@ -92,9 +107,20 @@ impl Gpu {
     /// pipeline layout that has just that group (the lessons that need nothing else).
     pub fn uniform_binding(&self, label: &str, size: usize) -> UniformBinding {
         let buffer = self.uniform_buffer(label, size);
-        let layout = self.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries: &[uniform_entry(0)] });
-        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout: &layout, entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }] });
-        let pipeline_layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some(label), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        let layout = self.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some(label),
+            entries: &[uniform_entry(0)],
+        });
+        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(label),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
+        });
+        let pipeline_layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(label),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
         UniformBinding { buffer, bind_group, pipeline_layout }
     }
 
@@ -136,7 +162,11 @@ pub struct PipelineSpec<'a> {
 /// target ([`color_target`], [`mask_target`]).
 pub fn scene_targets() -> [Option<wgpu::ColorTargetState>; 2] {
     [
-        Some(wgpu::ColorTargetState { format: COLOR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL }),
+        Some(wgpu::ColorTargetState {
+            format: COLOR_FORMAT,
+            blend: None,
+            write_mask: wgpu::ColorWrites::ALL,
+        }),
         Some(wgpu::ColorTargetState { format: MASK_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL }),
     ]
 }
@@ -147,20 +177,33 @@ pub fn color_target(blend: Option<wgpu::BlendState>) -> [Option<wgpu::ColorTarge
 }
 
 /// The mask alone (for a pass with only the mask attachment).
-pub fn mask_target(blend: Option<wgpu::BlendState>, write_mask: wgpu::ColorWrites) -> [Option<wgpu::ColorTargetState>; 1] {
+pub fn mask_target(
+    blend: Option<wgpu::BlendState>,
+    write_mask: wgpu::ColorWrites,
+) -> [Option<wgpu::ColorTargetState>; 1] {
     [Some(wgpu::ColorTargetState { format: MASK_FORMAT, blend, write_mask })]
 }
 
 /// Depth-stencil state of a scene pipeline on the shared target (no stencil use).
 pub fn scene_depth(write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthStencilState {
-    wgpu::DepthStencilState { format: DEPTH_FORMAT, depth_write_enabled: Some(write), depth_compare: Some(compare), stencil: Default::default(), bias: Default::default() }
+    wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(write),
+        depth_compare: Some(compare),
+        stencil: Default::default(),
+        bias: Default::default(),
+    }
 }
 
 pub fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-        ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
         count: None,
     }
 }

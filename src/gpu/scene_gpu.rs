@@ -51,7 +51,13 @@ impl SceneGpu {
             indices.extend(mesh.indices.iter().map(|i| i + base));
             meshes.push(MeshRange { name: mesh.name, role: mesh.role, indices: start..indices.len() as u32 });
         }
-        let buffer = |label, contents: &[u8], usage| gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage });
+        let buffer = |label, contents: &[u8], usage| {
+            gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+        };
         Self {
             vertices: buffer("scene vertices", bytemuck::cast_slice(&vertices), wgpu::BufferUsages::VERTEX),
             indices: buffer("scene indices", bytemuck::cast_slice(&indices), wgpu::BufferUsages::INDEX),

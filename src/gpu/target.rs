@@ -54,8 +54,16 @@ impl Target {
         };
         use wgpu::TextureUsages as U;
         // COPY_DST: the overview composes its tiles into one target by copies.
-        let color = make("target colour", COLOR_FORMAT, U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC | U::COPY_DST);
-        let mask = make("target mask", MASK_FORMAT, U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC | U::COPY_DST);
+        let color = make(
+            "target colour",
+            COLOR_FORMAT,
+            U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC | U::COPY_DST,
+        );
+        let mask = make(
+            "target mask",
+            MASK_FORMAT,
+            U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC | U::COPY_DST,
+        );
         let depth = make("target depth", DEPTH_FORMAT, U::RENDER_ATTACHMENT);
         Ok(Self {
             width,
@@ -87,7 +95,11 @@ impl Target {
 
     /// The scene pass: colour and mask cleared (background, alpha 0), depth to far,
     /// stencil to 0. Every lesson's first camera pass.
-    pub fn scene_pass<'a>(&'a self, encoder: &'a mut wgpu::CommandEncoder, label: &str) -> wgpu::RenderPass<'a> {
+    pub fn scene_pass<'a>(
+        &'a self,
+        encoder: &'a mut wgpu::CommandEncoder,
+        label: &str,
+    ) -> wgpu::RenderPass<'a> {
         encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(label),
             color_attachments: &self.cleared_attachments(),
@@ -98,7 +110,13 @@ impl Target {
 
     /// A pass over one of the two images (`mask` or not), keeping what the scene pass
     /// drew, with its depth; the stencil is kept or cleared to 0.
-    pub fn overlay_pass<'a>(&'a self, encoder: &'a mut wgpu::CommandEncoder, label: &str, mask: bool, clear_stencil: bool) -> wgpu::RenderPass<'a> {
+    pub fn overlay_pass<'a>(
+        &'a self,
+        encoder: &'a mut wgpu::CommandEncoder,
+        label: &str,
+        mask: bool,
+        clear_stencil: bool,
+    ) -> wgpu::RenderPass<'a> {
         let view = if mask { &self.mask_view } else { &self.color_view };
         encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(label),
@@ -111,7 +129,10 @@ impl Target {
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &self.depth_view,
                 depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store }),
-                stencil_ops: Some(wgpu::Operations { load: if clear_stencil { wgpu::LoadOp::Clear(0) } else { wgpu::LoadOp::Load }, store: wgpu::StoreOp::Store }),
+                stencil_ops: Some(wgpu::Operations {
+                    load: if clear_stencil { wgpu::LoadOp::Clear(0) } else { wgpu::LoadOp::Load },
+                    store: wgpu::StoreOp::Store,
+                }),
             }),
             ..Default::default()
         })

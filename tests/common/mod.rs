@@ -10,7 +10,8 @@ use shadowlab::measure::{heatmap, Measurement};
 use std::path::PathBuf;
 
 pub fn gpu() -> Gpu {
-    pollster::block_on(Gpu::headless()).unwrap_or_else(|e| panic!("these tests render on a GPU adapter (lavapipe in CI): {e}"))
+    pollster::block_on(Gpu::headless())
+        .unwrap_or_else(|e| panic!("these tests render on a GPU adapter (lavapipe in CI): {e}"))
 }
 
 pub fn state(gpu: &Gpu, lesson: &str, pairs: &[(&str, &str)]) -> State {
@@ -32,5 +33,12 @@ pub fn save(name: &str, m: &Measurement) {
     image::save_buffer(dir.join(format!("{name}.png")), &m.color, w, h, image::ColorType::Rgba8).unwrap();
     let mask: Vec<u8> = m.mask.chunks_exact(4).flat_map(|p| [p[0], p[0], p[0], p[3].max(40)]).collect();
     image::save_buffer(dir.join(format!("{name}.mask.png")), &mask, w, h, image::ColorType::Rgba8).unwrap();
-    image::save_buffer(dir.join(format!("{name}.errors.png")), &heatmap(&m.verdicts, &m.mask), w, h, image::ColorType::Rgba8).unwrap();
+    image::save_buffer(
+        dir.join(format!("{name}.errors.png")),
+        &heatmap(&m.verdicts, &m.mask),
+        w,
+        h,
+        image::ColorType::Rgba8,
+    )
+    .unwrap();
 }

@@ -23,7 +23,10 @@ fn main() {
 }
 
 fn run(args: Vec<String>) -> Result<()> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().context("the repository root")?;
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .context("the repository root")?;
     let dist = root.join("dist");
     match args.first().map(String::as_str) {
         Some("build") => build(&root, &dist),
@@ -61,6 +64,11 @@ fn build(root: &Path, dist: &Path) -> Result<()> {
     wasm::bindgen(&wasm, &dist.join("pkg"))?;
     pages::write_all(root, dist)?;
     let (raw, gz) = pages::compress_assets(dist)?;
-    eprintln!("site: wrote {} (wasm {:.2} MB, {:.2} MB gzipped)", dist.display(), raw as f64 / 1e6, gz as f64 / 1e6);
+    eprintln!(
+        "site: wrote {} (wasm {:.2} MB, {:.2} MB gzipped)",
+        dist.display(),
+        raw as f64 / 1e6,
+        gz as f64 / 1e6
+    );
     Ok(())
 }

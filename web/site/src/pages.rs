@@ -41,7 +41,9 @@ fn mathml(tex: &str, display: bool) -> Result<String> {
 /// Lesson Markdown → HTML with MathML.
 pub fn markdown_to_html(text: &str) -> Result<String> {
     let mut events = Vec::new();
-    for event in Parser::new_ext(text, Options::ENABLE_MATH | Options::ENABLE_TABLES | Options::ENABLE_STRIKETHROUGH) {
+    for event in
+        Parser::new_ext(text, Options::ENABLE_MATH | Options::ENABLE_TABLES | Options::ENABLE_STRIKETHROUGH)
+    {
         events.push(match event {
             Event::InlineMath(t) => Event::InlineHtml(CowStr::from(mathml(&t, false)?)),
             Event::DisplayMath(t) => Event::Html(CowStr::from(mathml(t.trim(), true)?)),
@@ -86,7 +88,12 @@ fn nav(lang: Lang, current: Option<&str>, prefix: &str, switch_to: &str) -> Stri
     let mut links = String::new();
     for desc in LESSONS {
         let class = if Some(desc.id) == current { r#" aria-current="page""# } else { "" };
-        links.push_str(&format!(r#"<a href="{prefix}{}/{}.html"{class}>{}</a>"#, lang.code(), desc.id, escape(desc.title.get(lang))));
+        links.push_str(&format!(
+            r#"<a href="{prefix}{}/{}.html"{class}>{}</a>"#,
+            lang.code(),
+            desc.id,
+            escape(desc.title.get(lang))
+        ));
     }
     let o = other(lang);
     format!(
@@ -117,12 +124,18 @@ fn live_block(desc: &LessonDesc, lang: Lang, mode: &str) -> String {
 
 fn lesson_page(index: usize, lang: Lang) -> Result<String> {
     let desc = LESSONS[index];
-    let body = markdown_to_html(desc.text(lang)).with_context(|| format!("lessons/{}/{}.md", desc.id, lang.code()))?;
+    let body = markdown_to_html(desc.text(lang))
+        .with_context(|| format!("lessons/{}/{}.md", desc.id, lang.code()))?;
     // The canvas goes after the introduction: before the first second-level heading.
     let at = body.find("<h2").unwrap_or(body.len());
     let (intro, rest) = body.split_at(at);
     let pager = |i: Option<usize>, label: Tr, rel: &str| match i.and_then(|i| LESSONS.get(i)) {
-        Some(d) => format!(r#"<a rel="{rel}" href="{}.html">{}: {}</a>"#, d.id, label.get(lang), escape(d.title.get(lang))),
+        Some(d) => format!(
+            r#"<a rel="{rel}" href="{}.html">{}: {}</a>"#,
+            d.id,
+            label.get(lang),
+            escape(d.title.get(lang))
+        ),
         None => format!(r#"<a rel="{rel}" href="../index.html">{}</a>"#, INDEX.get(lang)),
     };
     Ok(format!(
@@ -160,7 +173,11 @@ fn index_page() -> String {
             Lang::En => "An interactive course on the shadow techniques of the lecture “Interactive computer graphics, part 4-1: shadows”. Each lesson runs live in the page (WebGPU, or WebGL2 where WebGPU is missing) and is checked against a ray tracer.",
             Lang::Ru => "Интерактивный курс по методам расчёта теней из лекции «Интерактивная компьютерная графика, часть 4-1: тени». Каждый урок работает прямо на странице (WebGPU, а где его нет — WebGL2) и проверен трассировкой лучей.",
         };
-        sections.push_str(&format!(r#"<section lang="{}"><h2>{}</h2><p>{intro}</p><ol>{items}</ol></section>"#, lang.code(), COURSE.get(lang)));
+        sections.push_str(&format!(
+            r#"<section lang="{}"><h2>{}</h2><p>{intro}</p><ol>{items}</ol></section>"#,
+            lang.code(),
+            COURSE.get(lang)
+        ));
     }
     format!(
         r#"{head}<body>

@@ -8,7 +8,8 @@ use std::net::{TcpListener, TcpStream};
 use std::path::{Component, Path, PathBuf};
 
 pub fn serve(dist: &Path, port: u16) -> Result<()> {
-    let listener = TcpListener::bind(("127.0.0.1", port)).with_context(|| format!("cannot listen on 127.0.0.1:{port} (in use? try --port N)"))?;
+    let listener = TcpListener::bind(("127.0.0.1", port))
+        .with_context(|| format!("cannot listen on 127.0.0.1:{port} (in use? try --port N)"))?;
     println!("shadowlab site: open http://127.0.0.1:{port}/index.html  (Ctrl-C stops)");
     for stream in listener.incoming() {
         let Ok(stream) = stream else { continue };
@@ -68,7 +69,8 @@ fn handle(mut stream: TcpStream, dist: &Path) -> std::io::Result<()> {
     let mut parts = request.split_whitespace();
     let (method, path) = (parts.next().unwrap_or(""), parts.next().unwrap_or("/"));
     if method != "GET" && method != "HEAD" {
-        return stream.write_all(b"HTTP/1.1 405 Method Not Allowed\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");
+        return stream
+            .write_all(b"HTTP/1.1 405 Method Not Allowed\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");
     }
     let Some(file) = resolve(dist, path) else {
         let body = b"404: not in dist/\n";
@@ -76,7 +78,11 @@ fn handle(mut stream: TcpStream, dist: &Path) -> std::io::Result<()> {
         return stream.write_all(body);
     };
     let gz = PathBuf::from(format!("{}.gz", file.display()));
-    let (body, encoding) = if gzip_ok && gz.is_file() { (std::fs::read(&gz)?, "Content-Encoding: gzip\r\n") } else { (std::fs::read(&file)?, "") };
+    let (body, encoding) = if gzip_ok && gz.is_file() {
+        (std::fs::read(&gz)?, "Content-Encoding: gzip\r\n")
+    } else {
+        (std::fs::read(&file)?, "")
+    };
     let cache = if file.starts_with(dist.join("pkg")) { "public, max-age=3600" } else { "no-cache" };
     let header = format!(
         "HTTP/1.1 200 OK\r\nContent-Type: {}\r\n{encoding}Content-Length: {}\r\nCache-Control: {cache}\r\nVary: Accept-Encoding\r\nConnection: close\r\n\r\n",

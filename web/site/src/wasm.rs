@@ -13,7 +13,11 @@ fn ensure_target() -> Result<()> {
         Ok(out) if String::from_utf8_lossy(&out.stdout).lines().any(|l| l.trim() == TARGET) => Ok(()),
         Ok(_) => {
             eprintln!("site: installing the {TARGET} target (rustup target add {TARGET})");
-            let ok = Command::new("rustup").args(["target", "add", TARGET]).status().context("running rustup")?.success();
+            let ok = Command::new("rustup")
+                .args(["target", "add", TARGET])
+                .status()
+                .context("running rustup")?
+                .success();
             if !ok {
                 bail!("`rustup target add {TARGET}` failed");
             }
@@ -37,7 +41,8 @@ pub fn compile(root: &Path) -> Result<PathBuf> {
     if !status.success() {
         bail!("the wasm build failed");
     }
-    let target_dir = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
+    let target_dir =
+        std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
     let wasm = target_dir.join(TARGET).join("web").join("shadowlab.wasm");
     if !wasm.exists() {
         bail!("the wasm build did not produce {}", wasm.display());
@@ -49,7 +54,12 @@ pub fn compile(root: &Path) -> Result<PathBuf> {
 pub fn bindgen(wasm: &Path, out: &Path) -> Result<()> {
     let mut b = wasm_bindgen_cli_support::Bindgen::new();
     // Names and producers are for debuggers; on the wire they are dead weight.
-    b.input_path(wasm).web(true)?.typescript(false).remove_name_section(true).remove_producers_section(true).out_name("shadowlab");
+    b.input_path(wasm)
+        .web(true)?
+        .typescript(false)
+        .remove_name_section(true)
+        .remove_producers_section(true)
+        .out_name("shadowlab");
     b.generate(out).map_err(|e| anyhow::anyhow!("wasm-bindgen: {e:#}"))?;
     Ok(())
 }
