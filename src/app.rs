@@ -330,7 +330,9 @@ impl App {
         }
         if res_change != 1.0 {
             let res = ((state.common.res as f32 * res_change).round() as u32).max(state.desc().res.min);
-            let _ = state.apply("res", &res.min(state.res_cap).to_string());
+            if let Err(e) = state.apply("res", &res.min(state.res_cap).to_string()) {
+                self.message = Message::Error(e.to_string());
+            }
         }
         if toggle {
             self.show_controls = !self.show_controls;
@@ -404,7 +406,9 @@ impl eframe::App for App {
             self.viewport_ui(ui)
         });
         // Keep pumping wgpu callbacks (the benchmark's completion signals).
-        let _ = self.gpu.device.poll(wgpu::PollType::Poll);
+        if let Err(e) = self.gpu.device.poll(wgpu::PollType::Poll) {
+            log::warn!("polling the GPU: {e}");
+        }
     }
 }
 

@@ -95,6 +95,19 @@ pub enum Value {
 }
 
 impl Spec {
+    /// A whole-number setting (for tables written by hand, such as the overview's knobs).
+    pub const fn int(key: &'static str, label: Tr, min: i32, max: i32, default: i32) -> Self {
+        Self { key, label, kind: Kind::Int { min, max }, default: Value::Int(default) }
+    }
+
+    pub const fn flag(key: &'static str, label: Tr, default: bool) -> Self {
+        Self { key, label, kind: Kind::Bool, default: Value::Bool(default) }
+    }
+
+    pub const fn point(key: &'static str, label: Tr, default: Vec3) -> Self {
+        Self { key, label, kind: Kind::Point, default: Value::Point(default) }
+    }
+
     /// Parse and clamp; a value out of range is clamped and reported in the note.
     pub fn parse(&self, text: &str) -> Result<(Value, Option<String>), InputError> {
         let bad =

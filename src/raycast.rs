@@ -1,5 +1,5 @@
 //! Ray casting over triangles with a bounding volume hierarchy: the ground truth the
-//! tests compare every technique against, and (later) the visibility queries of the
+//! tests compare every technique against, and the visibility queries of the
 //! vertex-shadow and light-map lessons. Plain Rust + glam, no GPU.
 
 use glam::Vec3;

@@ -25,19 +25,28 @@ pub trait SettingValue: Sized + Copy {
     fn to_value(self) -> Value;
 }
 
-impl SettingValue for f32 {
-    fn from_value(value: Value) -> Option<Self> {
-        if let Value::Float(v) = value {
-            Some(v)
-        } else {
-            None
+/// The field types that are one `Value` variant as they are.
+macro_rules! plain_setting_value {
+    ($($ty:ty => $variant:ident),*) => {$(
+        impl SettingValue for $ty {
+            fn from_value(value: Value) -> Option<Self> {
+                if let Value::$variant(v) = value {
+                    Some(v)
+                } else {
+                    None
+                }
+            }
+            fn to_value(self) -> Value {
+                Value::$variant(self)
+            }
         }
-    }
-    fn to_value(self) -> Value {
-        Value::Float(self)
-    }
+    )*};
 }
 
+// A `Vec3` setting is a light position, checked against the plane by `State::apply`.
+plain_setting_value!(f32 => Float, bool => Bool, Vec3 => Point);
+
+/// Counts and sizes: `Int` values, never negative (their ranges start at 0 or more).
 impl SettingValue for u32 {
     fn from_value(value: Value) -> Option<Self> {
         if let Value::Int(v) = value {
@@ -48,33 +57,6 @@ impl SettingValue for u32 {
     }
     fn to_value(self) -> Value {
         Value::Int(i32::try_from(self).unwrap_or(i32::MAX))
-    }
-}
-
-impl SettingValue for bool {
-    fn from_value(value: Value) -> Option<Self> {
-        if let Value::Bool(v) = value {
-            Some(v)
-        } else {
-            None
-        }
-    }
-    fn to_value(self) -> Value {
-        Value::Bool(self)
-    }
-}
-
-/// A light position (checked against the receiver plane by `State::apply`).
-impl SettingValue for Vec3 {
-    fn from_value(value: Value) -> Option<Self> {
-        if let Value::Point(v) = value {
-            Some(v)
-        } else {
-            None
-        }
-    }
-    fn to_value(self) -> Value {
-        Value::Point(self)
     }
 }
 

@@ -1,5 +1,5 @@
 //! The browser entry point: `new WebHandle().start(canvas, lesson, lang, mode, location.search)`
-//! from `web/shadowlab.js`. The page's URL carries the state (`?light=2,4,1&res=512`);
+//! from `web/static/shadowlab-page.js`. The page's URL carries the state (`?light=2,4,1&res=512`);
 //! the canvas element reports `data-backend`, `data-frame`, `data-state` and, after
 //! `?bench=N`, `data-bench-ms`.
 
@@ -43,6 +43,13 @@ struct PageHost {
     canvas_id: String,
 }
 
+/// The page and its tests read these attributes; a failure is worth a warning.
+fn set_attribute(element: &web_sys::Element, name: &str, value: &str) {
+    if let Err(e) = element.set_attribute(name, value) {
+        warn(&format!("shadowlab: cannot set {name}: {e:?}"));
+    }
+}
+
 impl PageHost {
     fn canvas(&self) -> Option<web_sys::Element> {
         web_sys::window()?.document()?.get_element_by_id(&self.canvas_id)
@@ -52,8 +59,8 @@ impl PageHost {
 impl Host for PageHost {
     fn rendered(&mut self, frame: u64, state: &State) {
         if let Some(canvas) = self.canvas() {
-            let _ = canvas.set_attribute("data-frame", &frame.to_string());
-            let _ = canvas.set_attribute("data-state", &state_query(state));
+            set_attribute(&canvas, "data-frame", &frame.to_string());
+            set_attribute(&canvas, "data-state", &state_query(state));
         }
     }
 
@@ -73,7 +80,7 @@ impl Host for PageHost {
 
     fn bench_done(&mut self, median_ms: f64) {
         if let Some(canvas) = self.canvas() {
-            let _ = canvas.set_attribute("data-bench-ms", &format!("{median_ms:.3}"));
+            set_attribute(&canvas, "data-bench-ms", &format!("{median_ms:.3}"));
         }
     }
 }
@@ -146,7 +153,7 @@ impl WebHandle {
                         "WebGL2" => "webgl2",
                         other => other,
                     };
-                    let _ = element.set_attribute("data-backend", backend);
+                    set_attribute(&element, "data-backend", backend);
                     if hide_controls {
                         app.set_show_controls(false);
                     }
@@ -161,7 +168,9 @@ impl WebHandle {
                                 js_sys::Reflect::get(&window, &JsValue::from_str("shadowlabRestart"))
                             {
                                 if let Some(f) = restart.dyn_ref::<js_sys::Function>() {
-                                    let _ = f.call0(&JsValue::NULL);
+                                    if let Err(e) = f.call0(&JsValue::NULL) {
+                                        warn(&format!("shadowlab: restarting failed: {e:?}"));
+                                    }
                                 }
                             }
                         }

@@ -14,7 +14,7 @@ use crate::gpu::{scene_depth, scene_targets, uniform_entry, Gpu, PipelineSpec, S
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Action, Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::lights::{light_samples, Light, AREA_RADIUS, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION};
-use crate::params::{Kind, ResKnob, Spec, Value, DEFAULT_LIGHT};
+use crate::params::{ResKnob, Spec, DEFAULT_LIGHT};
 use crate::scene::Role;
 use crate::settings::Settings as _;
 use crate::shaders::Shader;
@@ -69,32 +69,28 @@ pub static DESC: LessonDesc = LessonDesc {
     text_en: include_str!("en.md"),
     text_ru: include_str!("ru.md"),
     overview: Some(OverviewEntry {
-        knob: Some(Spec {
-            key: "lm-texels",
-            label: tr("Light maps: texels per side", "Карты освещения: текселей по стороне"),
-            kind: Kind::Int { min: 8, max: 1024 },
-            default: Value::Int(128),
-        }),
+        knob: Some(Spec::int(
+            "lm-texels",
+            tr("Light maps: texels per side", "Карты освещения: текселей по стороне"),
+            8,
+            1024,
+            128,
+        )),
         shared: &[
             (
-                Spec {
-                    key: "lm-rebake",
-                    label: tr(
-                        "Light maps: re-bake automatically",
-                        "Карты освещения: пересчитывать автоматически",
-                    ),
-                    kind: Kind::Bool,
-                    default: Value::Bool(false),
-                },
+                Spec::flag(
+                    "lm-rebake",
+                    tr("Light maps: re-bake automatically", "Карты освещения: пересчитывать автоматически"),
+                    false,
+                ),
                 "rebake",
             ),
             (
-                Spec {
-                    key: "lm-baked-light",
-                    label: tr("Light maps: light as baked", "Карты освещения: источник при расчёте"),
-                    kind: Kind::Point,
-                    default: Value::Point(DEFAULT_LIGHT),
-                },
+                Spec::point(
+                    "lm-baked-light",
+                    tr("Light maps: light as baked", "Карты освещения: источник при расчёте"),
+                    DEFAULT_LIGHT,
+                ),
                 "baked-light",
             ),
         ],
@@ -256,21 +252,7 @@ impl LightMaps {
             });
             let view = texture.create_view(&Default::default());
             let bind_groups = [0, 1].map(|k| {
-                gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("light-maps"),
-                    layout: &self.layout,
-                    entries: &[
-                        wgpu::BindGroupEntry { binding: 0, resource: self.uniforms.as_entire_binding() },
-                        wgpu::BindGroupEntry {
-                            binding: 1,
-                            resource: wgpu::BindingResource::TextureView(&view),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 2,
-                            resource: wgpu::BindingResource::Sampler(&self.samplers[k]),
-                        },
-                    ],
-                })
+                gpu.textured_bind_group("light-maps", &self.layout, &self.uniforms, &view, &self.samplers[k])
             });
             self.map = Some(MapTexture { size, texture, bind_groups });
         }

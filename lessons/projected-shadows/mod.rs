@@ -7,7 +7,7 @@
 //! fixes both. An area light (N jittered samples) softens the shadow, the lecture's
 //! "+", and makes the double blending worse without the fix.
 //!
-//! Steps, as in `lessons/<lang>/projected-shadows.md`:
+//! Steps, as in `en.md` / `ru.md` beside this file:
 //! 1. draw the scene lit, marking the receiver's pixels in the stencil buffer;
 //! 2. for each light sample, project every occluder triangle onto the plane
 //!    (`crate::projection`), and draw it dark where the stencil test allows.
@@ -18,7 +18,7 @@ use crate::gpu::{
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Frame, Lesson, LessonDesc, OverviewEntry};
 use crate::lights::{light_samples, AREA_RADIUS};
-use crate::params::{Kind, ResKnob, Spec, Value};
+use crate::params::{ResKnob, Spec};
 use crate::projection::{clip_to_shadow_slab, project, Formula};
 use crate::scene::{ReceiverDesc, Role, Scene};
 use crate::settings::Settings as _;
@@ -67,12 +67,13 @@ pub static DESC: LessonDesc = LessonDesc {
     text_en: include_str!("en.md"),
     text_ru: include_str!("ru.md"),
     overview: Some(OverviewEntry {
-        knob: Some(Spec {
-            key: "ps-samples",
-            label: tr("Projected shadows: light samples", "Проекционные тени: выборок света"),
-            kind: Kind::Int { min: 1, max: 64 },
-            default: Value::Int(1),
-        }),
+        knob: Some(Spec::int(
+            "ps-samples",
+            tr("Projected shadows: light samples", "Проекционные тени: выборок света"),
+            1,
+            64,
+            1,
+        )),
         shared: &[],
         tile: |_| {},
     }),

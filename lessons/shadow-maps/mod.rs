@@ -7,7 +7,7 @@
 //! PCF softens the stairs. The inset shows the depth map, the wireframe the
 //! light's frustum.
 //!
-//! The steps match the headings of `lessons/<lang>/shadow-maps.md`:
+//! The steps match the headings of `en.md` / `ru.md` beside this file:
 //! 1. render the scene from the light into a depth texture (the shadow map);
 //! 2. render from the camera, projecting the map onto the objects and comparing.
 
@@ -287,21 +287,7 @@ impl ShadowMaps {
             });
             let preview_view = preview.create_view(&Default::default());
             let bind_group = |sampler: &wgpu::Sampler| {
-                gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("shadow-maps"),
-                    layout: &self.layout,
-                    entries: &[
-                        wgpu::BindGroupEntry { binding: 0, resource: self.uniforms.as_entire_binding() },
-                        wgpu::BindGroupEntry {
-                            binding: 1,
-                            resource: wgpu::BindingResource::TextureView(&view),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 2,
-                            resource: wgpu::BindingResource::Sampler(sampler),
-                        },
-                    ],
-                })
+                gpu.textured_bind_group("shadow-maps", &self.layout, &self.uniforms, &view, sampler)
             };
             let bind_groups = [bind_group(&self.nearest), bind_group(&self.linear)];
             let inset_bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {

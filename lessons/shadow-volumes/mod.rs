@@ -6,7 +6,7 @@
 //! camera inside a volume and z-pass counting breaks (Everitt & Kilgard 2002);
 //! z-fail ("Carmack's reverse") with capped volumes stays right.
 //!
-//! Steps, as in `lessons/<lang>/shadow-volumes.md`:
+//! Steps, as in `en.md` / `ru.md` beside this file:
 //! 1. the scene with ambient light only, depth on;
 //! 2. the volumes into the stencil buffer, depth test on, depth writes off;
 //! 3. the lit scene where the stencil is zero.
@@ -17,7 +17,7 @@ use crate::gpu::{
 };
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Frame, Lesson, LessonDesc, OverviewEntry, State};
-use crate::params::{Kind, ResKnob, Spec, Value};
+use crate::params::{ResKnob, Spec};
 use crate::scene::{SPHERE_CENTRE, SPHERE_RADIUS};
 use crate::settings::Settings as _;
 use crate::shaders::Shader;
@@ -80,12 +80,13 @@ pub static DESC: LessonDesc = LessonDesc {
     text_en: include_str!("en.md"),
     text_ru: include_str!("ru.md"),
     overview: Some(OverviewEntry {
-        knob: Some(Spec {
-            key: "sv-segments",
-            label: tr("Shadow volumes: sphere segments", "Теневые объёмы: сегментов сферы"),
-            kind: Kind::Int { min: 8, max: 512 },
-            default: Value::Int(32),
-        }),
+        knob: Some(Spec::int(
+            "sv-segments",
+            tr("Shadow volumes: sphere segments", "Теневые объёмы: сегментов сферы"),
+            8,
+            512,
+            32,
+        )),
         shared: &[],
         tile: |_| {},
     }),

@@ -15,7 +15,7 @@ use crate::gpu::{
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::lights::{Light, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION};
-use crate::params::{Kind, ResKnob, Spec, Value};
+use crate::params::{ResKnob, Spec};
 use crate::scene::{ReceiverDesc, Role, Scene};
 use crate::settings::Settings as _;
 use crate::shaders::Shader;
@@ -62,12 +62,13 @@ pub static DESC: LessonDesc = LessonDesc {
     text_en: include_str!("en.md"),
     text_ru: include_str!("ru.md"),
     overview: Some(OverviewEntry {
-        knob: Some(Spec {
-            key: "vs-cells",
-            label: tr("Vertex shadows: receiver cells", "Вершинные тени: ячеек приёмника"),
-            kind: Kind::Int { min: 1, max: 256 },
-            default: Value::Int(16),
-        }),
+        knob: Some(Spec::int(
+            "vs-cells",
+            tr("Vertex shadows: receiver cells", "Вершинные тени: ячеек приёмника"),
+            1,
+            256,
+            16,
+        )),
         shared: &[],
         tile: |state| {
             let s = Settings { light2_on: false, wireframe: false, ..state.settings() };

@@ -124,6 +124,27 @@ impl Gpu {
         UniformBinding { buffer, bind_group, pipeline_layout }
     }
 
+    /// The bind group of a pass that reads one texture: the uniforms at binding 0,
+    /// the texture at 1, its sampler at 2.
+    pub fn textured_bind_group(
+        &self,
+        label: &str,
+        layout: &wgpu::BindGroupLayout,
+        uniforms: &wgpu::Buffer,
+        view: &wgpu::TextureView,
+        sampler: &wgpu::Sampler,
+    ) -> wgpu::BindGroup {
+        self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(label),
+            layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(view) },
+                wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(sampler) },
+            ],
+        })
+    }
+
     pub fn uniform_buffer(&self, label: &str, size: usize) -> wgpu::Buffer {
         self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some(label),

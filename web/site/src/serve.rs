@@ -15,7 +15,13 @@ pub fn serve(dist: &Path, port: u16) -> Result<()> {
         let Ok(stream) = stream else { continue };
         let dist = dist.to_path_buf();
         std::thread::spawn(move || {
-            let _ = handle(stream, &dist);
+            if let Err(e) = handle(stream, &dist) {
+                // A client that hangs up mid-response is no error of the server's.
+                use std::io::ErrorKind::{BrokenPipe, ConnectionAborted, ConnectionReset};
+                if !matches!(e.kind(), BrokenPipe | ConnectionReset | ConnectionAborted) {
+                    eprintln!("serve: {e}");
+                }
+            }
         });
     }
     Ok(())
