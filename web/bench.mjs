@@ -1,4 +1,4 @@
-// The site's benchmark: wasm size raw and gzipped, the bytes a first visit to a
+// The site's benchmark: wasm size raw, gzipped and brotli, the bytes a first visit to a
 // lesson page transfers, the median time from navigation to the first rendered
 // frame on WebGPU and on WebGL2, and the page's own ?bench=N median frame time.
 // Prints machine-readable lines. Needs a built dist/ (`cargo site build`).
@@ -14,7 +14,7 @@ const loads = Number(process.env.LOADS || 5);
 const median = (xs) => { const s = [...xs].sort((a, b) => a - b); const n = s.length; return n % 2 ? s[(n - 1) / 2] : (s[n / 2 - 1] + s[n / 2]) / 2; };
 
 const wasm = path.join(dist, 'pkg/shadowlab_bg.wasm');
-console.log(`site wasm_bytes=${fs.statSync(wasm).size} wasm_gzip_bytes=${fs.statSync(wasm + '.gz').size}`);
+console.log(`site wasm_bytes=${fs.statSync(wasm).size} wasm_gzip_bytes=${fs.statSync(wasm + '.gz').size} wasm_brotli_bytes=${fs.statSync(wasm + '.br').size}`);
 
 const { server, base } = await serve(dist);
 for (const backend of ['webgpu', 'webgl2']) {

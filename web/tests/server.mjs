@@ -1,6 +1,6 @@
 // A static server over dist/ for the browser tests and the benchmark, on a free
-// loopback port. Serves the pre-compressed .gz copies to clients that accept gzip,
-// as `cargo site serve` does, plus a few test-only pages.
+// loopback port. Serves the pre-compressed .br or .gz copies to clients that accept
+// them (brotli first), as `cargo site serve` does, plus a few test-only pages.
 import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -20,10 +20,13 @@ export function serve(dist, extra = {}) {
     if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
     if (!fs.existsSync(file)) { res.writeHead(404); res.end('404'); return; }
     const headers = { 'Content-Type': TYPES[path.extname(file)] || 'application/octet-stream', 'Cache-Control': 'no-cache', 'Vary': 'Accept-Encoding' };
-    const gz = file + '.gz';
-    if (/\bgzip\b/.test(req.headers['accept-encoding'] || '') && fs.existsSync(gz)) {
-      headers['Content-Encoding'] = 'gzip';
-      file = gz;
+    const accept = req.headers['accept-encoding'] || '';
+    for (const [ext, coding] of [['.br', 'br'], ['.gz', 'gzip']]) {
+      if (new RegExp(`\\b${coding}\\b(?!;q=0)`).test(accept) && fs.existsSync(file + ext)) {
+        headers['Content-Encoding'] = coding;
+        file += ext;
+        break;
+      }
     }
     res.writeHead(200, headers);
     fs.createReadStream(file).pipe(res);

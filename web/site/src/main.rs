@@ -63,12 +63,13 @@ fn build(root: &Path, dist: &Path) -> Result<()> {
     }
     wasm::bindgen(&wasm, &dist.join("pkg"))?;
     pages::write_all(root, dist)?;
-    let (raw, gz) = pages::compress_assets(dist)?;
+    let sizes = pages::compress_assets(dist)?;
     eprintln!(
-        "site: wrote {} (wasm {:.2} MB, {:.2} MB gzipped)",
+        "site: wrote {} (wasm {:.2} MB, {:.2} MB gzipped, {:.2} MB brotli)",
         dist.display(),
-        raw as f64 / 1e6,
-        gz as f64 / 1e6
+        sizes.raw as f64 / 1e6,
+        sizes.gzip as f64 / 1e6,
+        sizes.brotli as f64 / 1e6
     );
     Ok(())
 }

@@ -245,10 +245,17 @@ pub fn write_all(root: &Path, dist: &Path) -> Result<()> {
     Ok(())
 }
 
-/// gzip copies of the wasm and the scripts, for hosts (and our server) that serve
-/// them pre-compressed. Returns the wasm's raw and gzipped sizes.
-pub fn compress_assets(dist: &Path) -> Result<(u64, u64)> {
-    let mut sizes = (0, 0);
+/// The wasm's size, raw and in each pre-compressed copy.
+pub struct Sizes {
+    pub raw: u64,
+    pub gzip: u64,
+    pub brotli: u64,
+}
+
+/// Brotli copies (`.br`) and gzip copies (`.gz`) of the wasm and the scripts, for
+/// hosts (and our server) that serve them pre-compressed.
+pub fn compress_assets(dist: &Path) -> Result<Sizes> {
+    let mut sizes = Sizes { raw: 0, gzip: 0, brotli: 0 };
     for rel in ["pkg/shadowlab_bg.wasm", "pkg/shadowlab.js", "shadowlab-page.js", "style.css"] {
         let path = dist.join(rel);
         let data = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
@@ -256,11 +263,21 @@ pub fn compress_assets(dist: &Path) -> Result<(u64, u64)> {
         gz.write_all(&data)?;
         let gz = gz.finish()?;
         std::fs::write(format!("{}.gz", path.display()), &gz)?;
+        let br = brotli_11(&data)?;
+        std::fs::write(format!("{}.br", path.display()), &br)?;
         if rel.ends_with(".wasm") {
-            sizes = (data.len() as u64, gz.len() as u64);
+            sizes = Sizes { raw: data.len() as u64, gzip: gz.len() as u64, brotli: br.len() as u64 };
         }
     }
     Ok(sizes)
+}
+
+/// Brotli at its best quality (11) with a 4 MiB window (22 bits), as `brotli -q 11`.
+fn brotli_11(data: &[u8]) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    let params = brotli::enc::BrotliEncoderParams { quality: 11, lgwin: 22, ..Default::default() };
+    brotli::BrotliCompress(&mut &data[..], &mut out, &params).context("brotli")?;
+    Ok(out)
 }
 
 #[cfg(test)]

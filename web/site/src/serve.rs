@@ -1,6 +1,7 @@
 //! A small static file server for `dist/` on 127.0.0.1: correct MIME types (the
 //! browser compiles wasm while it downloads only as `application/wasm`) and the
-//! pre-compressed `.gz` copies when the browser accepts gzip.
+//! pre-compressed copies: `.br` when the browser accepts brotli, else `.gz` when it
+//! accepts gzip, else the file itself.
 
 use anyhow::{Context, Result};
 use std::io::{BufRead, BufReader, Write};
@@ -57,19 +58,37 @@ fn resolve(dist: &Path, url_path: &str) -> Option<PathBuf> {
     file.is_file().then_some(file)
 }
 
+/// Whether an `Accept-Encoding` value (lower case) accepts `coding`: listed, or
+/// `*`, and not with `q=0`.
+fn accepts(accept_encoding: &str, coding: &str) -> bool {
+    let q_of = |name: &str| {
+        accept_encoding.split(',').find_map(|item| {
+            let mut parts = item.split(';').map(str::trim);
+            (parts.next() == Some(name)).then(|| {
+                parts
+                    .find_map(|p| p.strip_prefix("q="))
+                    .and_then(|q| q.trim().parse::<f32>().ok())
+                    .unwrap_or(1.0)
+            })
+        })
+    };
+    q_of(coding).or_else(|| q_of("*")).is_some_and(|q| q > 0.0)
+}
+
 fn handle(mut stream: TcpStream, dist: &Path) -> std::io::Result<()> {
     let mut reader = BufReader::new(stream.try_clone()?);
     let mut request = String::new();
     reader.read_line(&mut request)?;
-    let mut gzip_ok = false;
+    let mut accept_encoding = String::new();
     loop {
         let mut line = String::new();
         if reader.read_line(&mut line)? == 0 || line == "\r\n" || line == "\n" {
             break;
         }
         let lower = line.to_ascii_lowercase();
-        if lower.starts_with("accept-encoding:") && lower.contains("gzip") {
-            gzip_ok = true;
+        if let Some(value) = lower.strip_prefix("accept-encoding:") {
+            accept_encoding.push_str(value.trim());
+            accept_encoding.push(',');
         }
     }
     let mut parts = request.split_whitespace();
@@ -83,11 +102,15 @@ fn handle(mut stream: TcpStream, dist: &Path) -> std::io::Result<()> {
         stream.write_all(format!("HTTP/1.1 404 Not Found\r\nContent-Type: text/plain\r\nContent-Length: {}\r\nConnection: close\r\n\r\n", body.len()).as_bytes())?;
         return stream.write_all(body);
     };
-    let gz = PathBuf::from(format!("{}.gz", file.display()));
-    let (body, encoding) = if gzip_ok && gz.is_file() {
-        (std::fs::read(&gz)?, "Content-Encoding: gzip\r\n")
-    } else {
-        (std::fs::read(&file)?, "")
+    // Brotli first, gzip next, the file itself last: the first copy that exists
+    // in an encoding the browser accepts.
+    let copy = [("br", "br"), ("gz", "gzip")].into_iter().find_map(|(ext, coding)| {
+        let path = PathBuf::from(format!("{}.{ext}", file.display()));
+        (accepts(&accept_encoding, coding) && path.is_file()).then_some((path, coding))
+    });
+    let (body, encoding) = match copy {
+        Some((path, coding)) => (std::fs::read(&path)?, format!("Content-Encoding: {coding}\r\n")),
+        None => (std::fs::read(&file)?, String::new()),
     };
     let cache = if file.starts_with(dist.join("pkg")) { "public, max-age=3600" } else { "no-cache" };
     let header = format!(
@@ -117,5 +140,16 @@ mod tests {
         assert_eq!(resolve(&dir, "/../etc/passwd"), None);
         assert_eq!(resolve(&dir, "/en/../../x"), None);
         assert_eq!(resolve(&dir, "/missing.html"), None);
+    }
+
+    #[test]
+    fn accept_encoding_is_read_with_its_weights() {
+        let chrome = "gzip, deflate, br, zstd";
+        assert!(accepts(chrome, "br") && accepts(chrome, "gzip"));
+        assert!(!accepts("gzip, deflate", "br"));
+        assert!(!accepts("br;q=0, gzip", "br") && accepts("br;q=0, gzip", "gzip"));
+        assert!(accepts("*", "br") && !accepts("*;q=0", "gzip"));
+        assert!(accepts("gzip;q=0.5", "gzip"));
+        assert!(!accepts("", "gzip"));
     }
 }
