@@ -150,7 +150,9 @@ impl Spec {
             (_, Value::Float(v)) => format_f32(v),
             (_, Value::Int(v)) => v.to_string(),
             (_, Value::Bool(v)) => (if v { "1" } else { "0" }).into(),
-            (Kind::Choice(options), Value::Choice(i)) => options[i].0.into(),
+            (Kind::Choice(options), Value::Choice(i)) => {
+                options.get(i).map_or_else(|| i.to_string(), |o| o.0.into())
+            }
             (_, Value::Choice(i)) => i.to_string(),
             (_, Value::Point(p)) => format_vec3(p),
         }
