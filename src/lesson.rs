@@ -139,8 +139,8 @@ impl LessonDesc {
         };
         s.common.res = res.clamp(self.res.min, s.res_cap);
         for (spec, key) in entry.shared {
-            if let (Some(v), Some(i)) = (overview.value(spec.key), s.index(key)) {
-                s.values[i] = v;
+            if let Some(v) = overview.value(spec.key) {
+                s.set_value(key, v);
             }
         }
         (entry.tile)(&mut s);

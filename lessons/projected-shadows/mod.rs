@@ -291,8 +291,8 @@ impl ProjectedShadows {
         }
     }
 
-    fn update_geometry(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
-        let (state, s) = (frame.state, frame.state.settings::<Settings>());
+    fn update_geometry(&mut self, gpu: &Gpu, frame: &Frame<'_>, s: &Settings) {
+        let state = frame.state;
         let key =
             (state.common.light, state.common.plane_normal, state.common.res, s.radius.to_bits(), s.formula);
         if self.key == Some(key) {
@@ -317,7 +317,7 @@ impl ProjectedShadows {
 impl Lesson for ProjectedShadows {
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
         let (state, s) = (frame.state, frame.state.settings::<Settings>());
-        self.update_geometry(gpu, frame);
+        self.update_geometry(gpu, frame, &s);
         let n = self.geometry.samples.len().max(1) as f32;
         let opacity = s.opacity.clamp(0.0, 1.0);
         let uniforms = Uniforms {
