@@ -2,7 +2,7 @@
 //! controls and the lesson's text. The lesson renders into an offscreen texture
 //! that egui shows as an image, the same render path as the CLI and the tests.
 
-use crate::gpu::{Gpu, Target};
+use crate::gpu::{Gpu, ImagePipeline, Target};
 use crate::i18n::{tr, Lang, Tr};
 use crate::lesson::State;
 use crate::lessons::LESSONS;
@@ -55,7 +55,29 @@ impl Host for DesktopHost {}
 
 struct Viewport {
     target: Target,
-    texture: egui::TextureId,
+    /// The target's colour, bound for [`ViewportPaint`].
+    image: wgpu::BindGroup,
+}
+
+/// Draws the lesson's image inside egui's pass, texel for texel, with
+/// `shaders/image.wgsl` (in egui's callback resources). Not an `egui::Image`: egui's
+/// shader samples, converts gamma twice, dithers and blends every pixel, which on a
+/// CPU rasteriser (SwiftShader, lavapipe) cost more than most lessons' own passes.
+struct ViewportPaint {
+    image: wgpu::BindGroup,
+}
+
+impl egui_wgpu::CallbackTrait for ViewportPaint {
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        resources: &egui_wgpu::CallbackResources,
+    ) {
+        if let Some(pipeline) = resources.get::<ImagePipeline>() {
+            pipeline.draw(pass, &self.image);
+        }
+    }
 }
 
 pub struct App {
@@ -72,6 +94,7 @@ pub struct App {
     frames: u64,
     show_controls: bool,
     bench: Option<crate::bench::FrameBench>,
+    ctx: egui::Context,
 }
 
 impl App {
@@ -90,6 +113,8 @@ impl App {
         // Dark everywhere: the viewport's background and the site are dark.
         cc.egui_ctx.set_theme(egui::Theme::Dark);
         let gpu = Gpu::new(&rs.adapter, rs.device.clone(), rs.queue.clone());
+        let viewport_pipeline = ImagePipeline::new(&gpu, rs.target_format, None);
+        rs.renderer.write().callback_resources.insert(viewport_pipeline);
         // A GPU validation error is a bug; in front of a user it is logged (on the web:
         // the console, where the browser tests look) instead of ending the app.
         gpu.device.on_uncaptured_error(std::sync::Arc::new(|e| log::error!("GPU error: {e}")));
@@ -109,6 +134,7 @@ impl App {
             frames: 0,
             show_controls: true,
             bench: None,
+            ctx: cc.egui_ctx.clone(),
         })
     }
 
@@ -191,24 +217,11 @@ impl App {
                 ui.label(TOO_SMALL.get(self.lang));
                 return;
             };
-            let mut renderer = self.renderer.write();
-            let texture = match &self.viewport {
-                Some(old) => {
-                    renderer.update_egui_texture_from_wgpu_texture(
-                        &self.gpu.device,
-                        &target.color_view,
-                        wgpu::FilterMode::Linear,
-                        old.texture,
-                    );
-                    old.texture
-                }
-                None => renderer.register_native_texture(
-                    &self.gpu.device,
-                    &target.color_view,
-                    wgpu::FilterMode::Linear,
-                ),
-            };
-            self.viewport = Some(Viewport { target, texture });
+            let renderer = self.renderer.read();
+            let Some(pipeline) = renderer.callback_resources.get::<ImagePipeline>() else { return };
+            let image = pipeline.bind_group(&self.gpu, &target.color_view);
+            drop(renderer);
+            self.viewport = Some(Viewport { target, image });
             self.shown = None;
         }
         let Some(viewport) = &self.viewport else { return };
@@ -231,11 +244,13 @@ impl App {
             self.frames += 1;
             self.host.rendered(self.frames, &self.stage.state);
         }
-        let image = egui::Image::new(egui::load::SizedTexture::new(viewport.texture, size))
-            .sense(egui::Sense::click_and_drag());
-        let response = ui.add(image).on_hover_text(DRAG_HINT.get(self.lang));
+        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        ui.painter().add(egui_wgpu::Callback::new_paint_callback(
+            rect,
+            ViewportPaint { image: viewport.image.clone() },
+        ));
+        let response = response.on_hover_text(DRAG_HINT.get(self.lang));
         // Captions the lesson asks for (the overview's tile names), over the image.
-        let rect = response.rect;
         for ([x, y], text) in self.stage.labels(self.lang) {
             let at = rect.min + egui::vec2(x * rect.width() + 6.0, y * rect.height() + 4.0);
             let font = egui::FontId::proportional(13.0);
@@ -290,56 +305,95 @@ impl App {
         });
     }
 
-    /// Keyboard shortcuts for slides: arrows and PgUp/PgDn move the light, [ and ]
-    /// halve and double the resolution, H hides the controls, R resets.
+    /// Keyboard shortcuts through egui's input (the desktop app; on a page the
+    /// keys usually arrive first through [`App::shortcut`], see `web.rs`).
     fn shortcuts(&mut self, ctx: &egui::Context) {
         if ctx.egui_wants_keyboard_input() {
             return;
         }
-        use egui::Key;
-        let step = 0.25;
-        let (moves, res_change, toggle, reset) = ctx.input(|i| {
-            let mut d = glam::Vec3::ZERO;
-            for (key, v) in [
-                (Key::ArrowLeft, -glam::Vec3::X),
-                (Key::ArrowRight, glam::Vec3::X),
-                (Key::ArrowUp, -glam::Vec3::Z),
-                (Key::ArrowDown, glam::Vec3::Z),
-                (Key::PageUp, glam::Vec3::Y),
-                (Key::PageDown, -glam::Vec3::Y),
-            ] {
-                if i.key_pressed(key) {
-                    d += v * step;
-                }
-            }
-            let res = if i.key_pressed(Key::CloseBracket) {
-                2.0
-            } else if i.key_pressed(Key::OpenBracket) {
-                0.5
-            } else {
-                1.0
-            };
-            (d, res, i.key_pressed(Key::H), i.key_pressed(Key::R))
+        let pressed: Vec<Shortcut> = ctx.input(|i| {
+            Shortcut::KEYS.iter().filter(|(key, _)| i.key_pressed(*key)).map(|&(_, s)| s).collect()
         });
+        for shortcut in pressed {
+            self.apply_shortcut(shortcut);
+        }
+    }
+
+    /// A shortcut from outside egui (the page's key listener). Returns whether it was
+    /// taken: not while egui edits text, where the key belongs to the text.
+    pub fn shortcut(&mut self, shortcut: Shortcut) -> bool {
+        if self.ctx.egui_wants_keyboard_input() {
+            return false;
+        }
+        self.apply_shortcut(shortcut);
+        // Not `request_repaint()`: egui answers that with two repaints ("to let things
+        // settle"); a delayed request gets one, and a key needs no more.
+        self.ctx.request_repaint_after(web_time::Duration::from_millis(1));
+        true
+    }
+
+    fn apply_shortcut(&mut self, shortcut: Shortcut) {
         let state = &mut self.stage.state;
-        if moves != glam::Vec3::ZERO {
-            let light = crate::params::format_vec3(state.common.light + moves);
-            if let Err(e) = state.apply("light", &light) {
-                self.message = Message::Error(e.to_string());
+        let result = match shortcut {
+            Shortcut::MoveLight(d) => {
+                state.apply("light", &crate::params::format_vec3(state.common.light + d * LIGHT_STEP))
             }
-        }
-        if res_change != 1.0 {
-            let res = ((state.common.res as f32 * res_change).round() as u32).max(state.desc().res.min);
-            if let Err(e) = state.apply("res", &res.min(state.res_cap).to_string()) {
-                self.message = Message::Error(e.to_string());
+            Shortcut::Resolution(factor) => {
+                let res = ((state.common.res as f32 * factor).round() as u32).max(state.desc().res.min);
+                state.apply("res", &res.min(state.res_cap).to_string())
             }
+            Shortcut::ToggleControls => {
+                self.show_controls = !self.show_controls;
+                Ok(None)
+            }
+            Shortcut::Reset => {
+                state.reset();
+                Ok(None)
+            }
+        };
+        if let Err(e) = result {
+            self.message = Message::Error(e.to_string());
         }
-        if toggle {
-            self.show_controls = !self.show_controls;
-        }
-        if reset {
-            state.reset();
-        }
+    }
+}
+
+/// How far one arrow key press moves the light (world units).
+const LIGHT_STEP: f32 = 0.25;
+
+/// The keys for slides: arrows and PgUp/PgDn move the light, [ and ] halve and
+/// double the resolution, H hides the controls, R resets.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shortcut {
+    /// Move the light by this many steps along each axis.
+    MoveLight(glam::Vec3),
+    /// Multiply the resolution by this factor.
+    Resolution(f32),
+    ToggleControls,
+    Reset,
+}
+
+impl Shortcut {
+    const KEYS: [(egui::Key, Shortcut); 10] = {
+        use egui::Key;
+        use glam::Vec3;
+        [
+            (Key::ArrowLeft, Shortcut::MoveLight(Vec3::NEG_X)),
+            (Key::ArrowRight, Shortcut::MoveLight(Vec3::X)),
+            (Key::ArrowUp, Shortcut::MoveLight(Vec3::NEG_Z)),
+            (Key::ArrowDown, Shortcut::MoveLight(Vec3::Z)),
+            (Key::PageUp, Shortcut::MoveLight(Vec3::Y)),
+            (Key::PageDown, Shortcut::MoveLight(Vec3::NEG_Y)),
+            (Key::CloseBracket, Shortcut::Resolution(2.0)),
+            (Key::OpenBracket, Shortcut::Resolution(0.5)),
+            (Key::H, Shortcut::ToggleControls),
+            (Key::R, Shortcut::Reset),
+        ]
+    };
+
+    /// The shortcut of a DOM `KeyboardEvent.key` ("ArrowLeft", "]", "h"...), if any.
+    pub fn from_dom_key(key: &str) -> Option<Self> {
+        let key = egui::Key::from_name(key).or_else(|| egui::Key::from_name(&key.to_uppercase()))?;
+        Self::KEYS.iter().find(|(k, _)| *k == key).map(|&(_, s)| s)
     }
 }
 
@@ -363,28 +417,51 @@ pub fn backend_name(gpu: &Gpu) -> &'static str {
     }
 }
 
+/// A side panel's frame without its fill: the panels' colour is the colour the frame
+/// is cleared to ([`App::clear_color`]), so their backgrounds cost nothing to draw.
+/// (egui draws every pixel of a fill through its sampling, gamma-converting shader; on
+/// a CPU rasteriser a filled 250-px panel costs about as much as a lesson's pass.)
+fn panel_frame(style: &egui::Style) -> egui::Frame {
+    egui::Frame::side_top_panel(style).fill(egui::Color32::TRANSPARENT)
+}
+
 impl eframe::App for App {
+    /// The page reaches the app through this (its key listener, `web.rs`).
+    #[cfg(target_arch = "wasm32")]
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(&mut *self)
+    }
+
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         match self.mode {
             Mode::Desktop => {
-                egui::Panel::top("top").show(ui, |ui| self.top_bar_ui(ui));
+                let panel = panel_frame(ui.style());
+                egui::Panel::top("top").frame(panel).show(ui, |ui| self.top_bar_ui(ui));
                 egui::Panel::left("controls")
+                    .frame(panel)
                     .default_size(310.0)
                     .resizable(true)
                     .show(ui, |ui| self.controls_panel_ui(ui));
-                egui::Panel::right("text").default_size(440.0).max_size(560.0).resizable(true).show(
-                    ui,
-                    |ui| {
+                egui::Panel::right("text")
+                    .frame(panel)
+                    .default_size(440.0)
+                    .max_size(560.0)
+                    .resizable(true)
+                    .show(ui, |ui| {
                         egui::ScrollArea::vertical()
                             .show(ui, |ui| markdown_ui(ui, self.stage.desc().text(self.lang)));
-                    },
-                );
+                    });
             }
             Mode::Page | Mode::Embed => {
                 self.shortcuts(ui.ctx());
                 if self.show_controls {
                     let width = if self.mode == Mode::Embed { 250.0 } else { 290.0 };
                     egui::Panel::left("controls")
+                        .frame(panel_frame(ui.style()))
                         .default_size(width)
                         .resizable(true)
                         .show(ui, |ui| self.controls_panel_ui(ui));

@@ -23,9 +23,13 @@ impl Shader {
 /// The line renderer's shader (wireframes, frusta, silhouettes).
 pub const LINES: Shader = Shader { file: "lines.wgsl", source: include_str!("../shaders/lines.wgsl") };
 
+/// An image drawn 1:1 (the app's viewport, the shadow-maps inset).
+pub const IMAGE: Shader = Shader { file: "image.wgsl", source: include_str!("../shaders/image.wgsl") };
+
 /// Every shader the program compiles: the shared ones and each lesson's.
 pub fn all() -> Vec<Shader> {
-    std::iter::once(LINES)
+    [LINES, IMAGE]
+        .into_iter()
         .chain(crate::lessons::LESSONS.iter().flat_map(|d| d.shaders.iter().copied()))
         .collect()
 }

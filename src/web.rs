@@ -3,7 +3,7 @@
 //! the canvas element reports `data-backend`, `data-frame`, `data-state` and, after
 //! `?bench=N`, `data-bench-ms`.
 
-use crate::app::{backend_name, App, Host, Mode};
+use crate::app::{backend_name, App, Host, Mode, Shortcut};
 use crate::i18n::{tr, Lang, Tr};
 use crate::lesson::State;
 use crate::lessons;
@@ -88,6 +88,75 @@ impl Host for PageHost {
 #[wasm_bindgen]
 pub struct WebHandle {
     runner: eframe::WebRunner,
+    keys: std::cell::RefCell<Option<KeyListener>>,
+}
+
+/// The lesson's shortcut keys, taken before egui sees them (a capturing listener on
+/// the window, while the canvas has focus). Through egui, a key press and its
+/// release are four events and cost three repaints of the whole canvas; taken here,
+/// a press changes the state and asks for one. Keys egui needs (text editing) and
+/// keys with modifiers pass through.
+struct KeyListener {
+    window: web_sys::Window,
+    closure: Closure<dyn FnMut(web_sys::KeyboardEvent)>,
+}
+
+impl KeyListener {
+    fn install(runner: eframe::WebRunner, canvas: web_sys::HtmlCanvasElement) -> Option<Self> {
+        let window = web_sys::window()?;
+        // Releases of the keys whose presses were taken are taken too.
+        let mut held: Vec<String> = Vec::new();
+        let closure =
+            Closure::<dyn FnMut(web_sys::KeyboardEvent)>::new(move |event: web_sys::KeyboardEvent| {
+                let focused = web_sys::window()
+                    .and_then(|w| w.document())
+                    .and_then(|d| d.active_element())
+                    .is_some_and(|e| e == **canvas);
+                if !focused || event.ctrl_key() || event.meta_key() || event.alt_key() {
+                    return;
+                }
+                let key = event.key();
+                let taken = if event.type_() == "keyup" {
+                    let was_held = held.contains(&key);
+                    held.retain(|k| k != &key);
+                    was_held
+                } else {
+                    let taken = Shortcut::from_dom_key(&key)
+                        .is_some_and(|s| runner.app_mut::<App>().is_some_and(|mut app| app.shortcut(s)));
+                    if taken && !held.contains(&key) {
+                        held.push(key);
+                    }
+                    taken
+                };
+                if taken {
+                    event.prevent_default();
+                    event.stop_propagation();
+                }
+            });
+        let options = web_sys::AddEventListenerOptions::new();
+        options.set_capture(true);
+        for kind in ["keydown", "keyup"] {
+            if let Err(e) = window.add_event_listener_with_callback_and_add_event_listener_options(
+                kind,
+                closure.as_ref().unchecked_ref(),
+                &options,
+            ) {
+                warn(&format!("shadowlab: cannot listen for keys: {e:?}"));
+            }
+        }
+        Some(Self { window, closure })
+    }
+
+    fn remove(&self) {
+        for kind in ["keydown", "keyup"] {
+            // Removing needs the same capture flag it was added with.
+            let _ = self.window.remove_event_listener_with_callback_and_bool(
+                kind,
+                self.closure.as_ref().unchecked_ref(),
+                true,
+            );
+        }
+    }
 }
 
 #[wasm_bindgen]
@@ -96,7 +165,7 @@ impl WebHandle {
     #[allow(clippy::new_without_default)]
     pub fn new() -> Self {
         eframe::WebLogger::init(log::LevelFilter::Warn).ok();
-        Self { runner: eframe::WebRunner::new() }
+        Self { runner: eframe::WebRunner::new(), keys: Default::default() }
     }
 
     /// Start `lesson` on `canvas`. `mode` is "page" or "embed"; `query` is the
@@ -135,6 +204,7 @@ impl WebHandle {
         };
         let canvas_id = canvas.id();
         let element = canvas.clone();
+        let key_canvas = canvas.clone();
         self.runner
             .start(
                 canvas,
@@ -178,7 +248,11 @@ impl WebHandle {
                     Ok(Box::new(app))
                 }),
             )
-            .await
+            .await?;
+        if let Some(old) = self.keys.replace(KeyListener::install(self.runner.clone(), key_canvas)) {
+            old.remove();
+        }
+        Ok(())
     }
 
     /// Whether the app panicked (the page then shows the message).
@@ -191,6 +265,9 @@ impl WebHandle {
     }
 
     pub fn destroy(&self) {
+        if let Some(keys) = self.keys.borrow_mut().take() {
+            keys.remove();
+        }
         self.runner.destroy();
     }
 }

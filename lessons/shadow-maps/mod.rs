@@ -16,8 +16,8 @@ mod frustum;
 pub use frustum::{LightFrustum, MAX_FOV_DEGREES};
 
 use crate::gpu::{
-    color_target, scene_depth, scene_targets, uniform_entry, Gpu, LineRenderer, LineVertex, PipelineSpec,
-    SceneVertex, Target,
+    scene_depth, scene_targets, uniform_entry, Gpu, ImagePipeline, LineRenderer, LineVertex, PipelineSpec,
+    SceneVertex, Target, COLOR_FORMAT,
 };
 use crate::i18n::{tr, Lang};
 use crate::lesson::{default_receiver, Frame, Lesson, LessonDesc, OverviewEntry};
@@ -50,8 +50,6 @@ crate::settings! {
 }
 
 pub const SHADER: Shader = Shader { file: "shadow-maps.wgsl", source: include_str!("shadow-maps.wgsl") };
-/// The depth-map inset: a full-screen triangle that shows the preview texture.
-pub const INSET: Shader = Shader { file: "inset.wgsl", source: include_str!("inset.wgsl") };
 
 pub static DESC: LessonDesc = LessonDesc {
     id: "shadow-maps",
@@ -69,7 +67,7 @@ pub static DESC: LessonDesc = LessonDesc {
     normalize: crate::lesson::no_normalize,
     actions: &[],
     bench_res: &[],
-    shaders: &[SHADER, INSET],
+    shaders: &[SHADER],
     text_en: include_str!("en.md"),
     text_ru: include_str!("ru.md"),
     overview: Some(OverviewEntry {
@@ -84,6 +82,10 @@ pub static DESC: LessonDesc = LessonDesc {
 
 const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 const PREVIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// The inset's picture of the map is at most this many texels a side: the inset is a
+/// third of the view's height, and a picture the size of a 2048² map would cost more
+/// than the map itself. Up to this size it has the map's own texels.
+const PREVIEW_MAX: u32 = 256;
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -111,22 +113,23 @@ struct ShadowMap {
     view: wgpu::TextureView,
     /// With the nearest and with the linear comparison sampler.
     bind_groups: [wgpu::BindGroup; 2],
-    /// The light's view as an image, written by the depth pass when the inset is on.
+    /// The light's view as an image (near bright, far dark) for the inset, drawn by
+    /// its own pass at `min(size, PREVIEW_MAX)` texels a side, with its own depth.
     preview_view: wgpu::TextureView,
+    preview_depth_view: wgpu::TextureView,
     inset_bind_group: wgpu::BindGroup,
 }
 
 pub struct ShadowMaps {
     uniforms: wgpu::Buffer,
     layout: wgpu::BindGroupLayout,
-    inset_layout: wgpu::BindGroupLayout,
     depth_bind_group: wgpu::BindGroup,
     nearest: wgpu::Sampler,
     linear: wgpu::Sampler,
     depth_pipeline: wgpu::RenderPipeline,
     depth_preview_pipeline: wgpu::RenderPipeline,
     main_pipeline: wgpu::RenderPipeline,
-    inset_pipeline: wgpu::RenderPipeline,
+    inset: ImagePipeline,
     lines: LineRenderer,
     map: Option<ShadowMap>,
     frustum: Option<LightFrustum>,
@@ -165,20 +168,6 @@ impl ShadowMaps {
                 sampler_entry(2),
             ],
         });
-        let inset_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadow-maps inset"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
-        });
-        let inset_module = gpu.shader(INSET);
         let compare_sampler = |label, filter| {
             device.create_sampler(&wgpu::SamplerDescriptor {
                 label: Some(label),
@@ -237,27 +226,19 @@ impl ShadowMaps {
             depth: scene_depth(true, wgpu::CompareFunction::Less),
             primitive: Default::default(),
         });
-        let inset_pipeline = gpu.pipeline(PipelineSpec {
-            label: "shadow-maps inset",
-            layout: &pipeline_layout("shadow-maps inset", &inset_layout),
-            module: &inset_module,
-            vertex: "vs_inset",
-            buffers: &[],
-            fragment: Some(("fs_inset", &color_target(None))),
-            depth: scene_depth(false, wgpu::CompareFunction::Always),
-            primitive: Default::default(),
-        });
+        // The inset is drawn in the overlay pass, which has the target's depth.
+        let inset =
+            ImagePipeline::new(gpu, COLOR_FORMAT, Some(scene_depth(false, wgpu::CompareFunction::Always)));
         Self {
             uniforms,
             layout,
-            inset_layout,
             depth_bind_group,
             depth_preview_pipeline,
             nearest,
             linear,
             depth_pipeline,
             main_pipeline,
-            inset_pipeline,
+            inset,
             lines: LineRenderer::new(gpu),
             map: None,
             frustum: None,
@@ -279,27 +260,45 @@ impl ShadowMaps {
             };
             let texture = gpu.device.create_texture(&texture_desc);
             let view = texture.create_view(&Default::default());
+            let preview_size = size.min(PREVIEW_MAX);
+            let preview_desc = wgpu::TextureDescriptor {
+                size: wgpu::Extent3d { width: preview_size, height: preview_size, depth_or_array_layers: 1 },
+                ..texture_desc
+            };
             let preview = gpu.device.create_texture(&wgpu::TextureDescriptor {
                 label: Some("shadow map preview"),
                 format: PREVIEW_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-                ..texture_desc
+                ..preview_desc
+            });
+            let preview_depth = gpu.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("shadow map preview depth"),
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                ..preview_desc
             });
             let preview_view = preview.create_view(&Default::default());
             let bind_group = |sampler: &wgpu::Sampler| {
                 gpu.textured_bind_group("shadow-maps", &self.layout, &self.uniforms, &view, sampler)
             };
             let bind_groups = [bind_group(&self.nearest), bind_group(&self.linear)];
-            let inset_bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("shadow-maps inset"),
-                layout: &self.inset_layout,
-                entries: &[wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&preview_view),
-                }],
+            let inset_bind_group = self.inset.bind_group(gpu, &preview_view);
+            self.map = Some(ShadowMap {
+                size,
+                view,
+                bind_groups,
+                preview_view,
+                preview_depth_view: preview_depth.create_view(&Default::default()),
+                inset_bind_group,
             });
-            self.map = Some(ShadowMap { size, view, bind_groups, preview_view, inset_bind_group });
         }
+    }
+}
+
+/// A depth attachment cleared to far and kept.
+fn cleared_depth(view: &wgpu::TextureView) -> wgpu::RenderPassDepthStencilAttachment<'_> {
+    wgpu::RenderPassDepthStencilAttachment {
+        view,
+        depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+        stencil_ops: None,
     }
 }
 
@@ -328,37 +327,36 @@ fn frustum_lines(frustum: &LightFrustum, light: Vec3) -> Vec<LineVertex> {
 }
 
 impl ShadowMaps {
-    /// Step 1: the scene from the light, depth only (and its picture for the inset).
-    fn depth_pass(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        map: &ShadowMap,
-        frame: &Frame<'_>,
-        inset: bool,
-    ) {
-        let preview = [inset.then_some(wgpu::RenderPassColorAttachment {
-            view: &map.preview_view,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color { r: 0.05, g: 0.05, b: 0.05, a: 1.0 }),
-                store: wgpu::StoreOp::Store,
-            },
-        })];
+    /// Step 1: the scene from the light, depth only.
+    fn depth_pass(&self, encoder: &mut wgpu::CommandEncoder, map: &ShadowMap, frame: &Frame<'_>) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("shadow map"),
-            color_attachments: if inset { &preview } else { &[] },
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &map.view,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(cleared_depth(&map.view)),
             ..Default::default()
         });
-        pass.set_pipeline(if inset { &self.depth_preview_pipeline } else { &self.depth_pipeline });
+        pass.set_pipeline(&self.depth_pipeline);
+        pass.set_bind_group(0, &self.depth_bind_group, &[]);
+        frame.scene_gpu.draw_all(&mut pass);
+    }
+
+    /// The inset's picture: the same view from the light, as an image.
+    fn preview_pass(&self, encoder: &mut wgpu::CommandEncoder, map: &ShadowMap, frame: &Frame<'_>) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("shadow map preview"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &map.preview_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color { r: 0.05, g: 0.05, b: 0.05, a: 1.0 }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(cleared_depth(&map.preview_depth_view)),
+            ..Default::default()
+        });
+        pass.set_pipeline(&self.depth_preview_pipeline);
         pass.set_bind_group(0, &self.depth_bind_group, &[]);
         frame.scene_gpu.draw_all(&mut pass);
     }
@@ -379,9 +377,7 @@ impl ShadowMaps {
             let side = (target.width.min(target.height) as f32 * 0.3).floor().max(1.0);
             let margin = (side * 0.04).floor();
             pass.set_viewport(target.width as f32 - side - margin, margin, side, side, 0.0, 1.0);
-            pass.set_pipeline(&self.inset_pipeline);
-            pass.set_bind_group(0, &map.inset_bind_group, &[]);
-            pass.draw(0..3, 0..1);
+            self.inset.draw(&mut pass, &map.inset_bind_group);
         }
     }
 }
@@ -417,7 +413,10 @@ impl Lesson for ShadowMaps {
 
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-maps") });
-        self.depth_pass(&mut encoder, map, frame, s.inset);
+        self.depth_pass(&mut encoder, map, frame);
+        if s.inset {
+            self.preview_pass(&mut encoder, map, frame);
+        }
         {
             // Step 2: the camera pass compares against the map.
             let mut pass = target.scene_pass(&mut encoder, "camera");

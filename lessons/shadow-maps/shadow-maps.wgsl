@@ -42,8 +42,9 @@ fn vs_depth(v: SceneVertex) -> @builtin(position) @invariant vec4<f32> {
     return u.light_clip_from_world * vec4<f32>(v.position, 1.0);
 }
 
-// The same pass when the inset is on: it also writes what the light sees as an
-// image (near bright, far dark), because WebGL2 cannot read a depth texture's texels.
+// The inset's picture of the map: the same view from the light, drawn as an image
+// (near bright, far dark) by a small pass of its own, because WebGL2 cannot read a
+// depth texture's texels.
 struct DepthPreview {
     @builtin(position) @invariant clip: vec4<f32>,
     @location(0) distance: f32,

@@ -1,11 +1,13 @@
 //! The GPU parts every lesson shares: the device, the offscreen target, the scene's
 //! buffers, a line renderer and read-back.
 
+mod image;
 mod lines;
 mod readback;
 mod scene_gpu;
 mod target;
 
+pub use image::ImagePipeline;
 pub use lines::{LineRenderer, LineVertex};
 #[cfg(not(target_arch = "wasm32"))]
 pub use readback::read_texture_rgba8;
