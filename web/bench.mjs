@@ -1,7 +1,15 @@
-// The site's benchmark: wasm size raw, gzipped and brotli, the bytes a first visit to a
-// lesson page transfers, the median time from navigation to the first rendered
-// frame on WebGPU and on WebGL2, and the page's own ?bench=N median frame time.
-// Prints machine-readable lines. Needs a built dist/ (`cargo site build`).
+// The site's benchmark, in headless Chromium on WebGPU and on WebGL2. Prints
+// machine-readable lines:
+//   site ...    wasm bytes raw, gzipped and brotli; the bytes a first visit to a lesson
+//               page transfers (brotli, as `cargo site serve` serves it); the median time
+//               from navigation to the first frame;
+//   peer ...    our shadow-maps embed page against the three.js page of the same scene
+//               (../shared/peers/three-shadows/, laid out by .ci/bench in $PEER_DIR), in
+//               the same browser, 1280×720, map 2048: (a) each page's own back-to-back
+//               frame median (`?bench=N`), (b) end-to-end frames driven by key presses,
+//               measured from outside the page;
+//   lesson ...  per lesson: its key-press frame against its own bench frame.
+// Needs a built dist/ (`cargo site build`).
 import fs from 'node:fs';
 import path from 'node:path';
 import { chromium } from 'playwright-core';
@@ -9,20 +17,79 @@ import { serve, BASE_FLAGS, BACKEND_FLAGS, CHROMIUM } from './tests/server.mjs';
 
 const root = path.resolve(import.meta.dirname, '..');
 const dist = path.join(root, 'dist');
-const lesson = process.argv[2] || 'shadow-maps';
 const loads = Number(process.env.LOADS || 5);
+const frames = Number(process.env.FRAMES || 30);
+const presses = Number(process.env.PRESSES || 15);
+const lessons = (process.env.LESSONS || 'vertex-shadows,projected-shadows,shadow-volumes,shadow-maps,light-maps,overview').split(',');
+const peerDir = process.env.PEER_DIR;
 const median = (xs) => { const s = [...xs].sort((a, b) => a - b); const n = s.length; return n % 2 ? s[(n - 1) / 2] : (s[n / 2 - 1] + s[n / 2]) / 2; };
+const fmt = (x) => x.toFixed(1);
+const VIEWPORT = { width: 1280, height: 720 };
 
 const wasm = path.join(dist, 'pkg/shadowlab_bg.wasm');
 console.log(`site wasm_bytes=${fs.statSync(wasm).size} wasm_gzip_bytes=${fs.statSync(wasm + '.gz').size} wasm_brotli_bytes=${fs.statSync(wasm + '.br').size}`);
 
-const { server, base } = await serve(dist);
+const ours = await serve(dist);
+const peer = peerDir && fs.existsSync(path.join(peerDir, 'three.webgpu.js')) ? await serve(peerDir) : null;
+if (!peer) console.log(`peer skipped: no three.js peer page in PEER_DIR=${peerDir || '(unset)'} (.ci/bench lays it out from ../shared/peers/three-shadows/)`);
+
+// The two pages, described the same way: where the frame counter is and how to open it.
+const OURS = {
+  name: 'ours',
+  counter: '#lesson-canvas',
+  bench: (lesson, q) => `${ours.base}/embed.html?lesson=${lesson}&${q}&bench=${frames}`,
+  live: (lesson, q) => `${ours.base}/embed.html?lesson=${lesson}&${q}`,
+};
+const THREE = {
+  name: 'three',
+  counter: 'body',
+  bench: (backend) => `${peer.base}/index.html?renderer=${backend === 'webgpu' ? 'webgpu' : 'webgl'}&res=2048&bench=${frames}`,
+  live: (backend) => `${peer.base}/index.html?renderer=${backend === 'webgpu' ? 'webgpu' : 'webgl'}&res=2048&interactive=1`,
+};
+
+async function pageBench(context, url, counter) {
+  const page = await context.newPage();
+  await page.goto(url);
+  await page.waitForFunction((sel) => document.querySelector(sel)?.dataset.benchMs, counter, { timeout: 300_000 });
+  const ms = Number(await page.evaluate((sel) => document.querySelector(sel).dataset.benchMs, counter));
+  await page.close();
+  return ms;
+}
+
+// Time from a key press until the frame it causes is on screen: the page's frame
+// counter has moved and the browser has started the animation frame after it (that
+// frame waits for the previous one to be composited, GPU work included). The light
+// moves right, then left, so the state stays in range.
+async function keyFrames(context, url, counter) {
+  const page = await context.newPage();
+  await page.goto(url);
+  await page.waitForFunction((sel) => Number(document.querySelector(sel)?.dataset.frame) > 0, counter, { timeout: 120_000 });
+  await page.waitForTimeout(1000);
+  await page.mouse.click(VIEWPORT.width * 0.75, VIEWPORT.height * 0.5); // focus, away from the controls
+  await page.waitForTimeout(1000);
+  const times = [];
+  for (let i = 0; i < presses; i++) {
+    const before = await page.evaluate((sel) => Number(document.querySelector(sel).dataset.frame), counter);
+    const start = performance.now();
+    await page.keyboard.press(i % 2 ? 'ArrowLeft' : 'ArrowRight');
+    await page.evaluate(([sel, before]) => new Promise((resolve) => {
+      const check = () => Number(document.querySelector(sel).dataset.frame) > before
+        ? requestAnimationFrame(() => resolve()) : requestAnimationFrame(check);
+      check();
+    }), [counter, before]);
+    times.push(performance.now() - start);
+  }
+  await page.close();
+  return median(times);
+}
+
 for (const backend of ['webgpu', 'webgl2']) {
   const browser = await chromium.launch({ executablePath: CHROMIUM, args: [...BASE_FLAGS, ...BACKEND_FLAGS[backend]] });
+
+  // First visits: a new context each time, an empty cache.
   const firstFrames = [];
   let transferred = 0;
   for (let i = 0; i < loads; i++) {
-    // A new context each time: an empty cache, as on a first visit.
     const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
     const page = await context.newPage();
     const cdp = await context.newCDPSession(page);
@@ -35,21 +102,29 @@ for (const backend of ['webgpu', 'webgl2']) {
         if (c && c.dataset.frame) { window.__firstFrame = performance.now(); obs.disconnect(); }
       }).observe(document, { subtree: true, attributes: true, attributeFilter: ['data-frame'] });
     });
-    await page.goto(`${base}/en/${lesson}.html`);
+    await page.goto(`${ours.base}/en/shadow-maps.html`);
     await page.waitForFunction(() => window.__firstFrame, null, { timeout: 120_000 });
     firstFrames.push(await page.evaluate(() => window.__firstFrame));
     if (i === 0) transferred = bytes;
     await context.close();
   }
-  const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
-  const page = await context.newPage();
-  await page.goto(`${base}/en/${lesson}.html?bench=60`);
-  await page.waitForFunction(() => document.getElementById('lesson-canvas')?.dataset.benchMs, null, { timeout: 300_000 });
-  const benchMs = await page.evaluate(() => document.getElementById('lesson-canvas').dataset.benchMs);
-  const size = await page.evaluate(() => { const c = document.getElementById('lesson-canvas'); return `${c.width}x${c.height}`; });
+  console.log(`site backend=${backend} lesson=shadow-maps first_visit_bytes=${transferred} first_frame_median_ms=${median(firstFrames).toFixed(0)} loads=${loads}`);
+
+  const context = await browser.newContext({ viewport: VIEWPORT });
+  if (peer) {
+    const q = 'res=2048';
+    const a = [await pageBench(context, OURS.bench('shadow-maps', q), OURS.counter), await pageBench(context, THREE.bench(backend), THREE.counter)];
+    console.log(`peer backend=${backend} measure=bench ours_ms=${fmt(a[0])} three_ms=${fmt(a[1])} ratio=${(a[0] / a[1]).toFixed(2)} frames=${frames} size=1280x720 map=2048`);
+    const b = [await keyFrames(context, OURS.live('shadow-maps', q), OURS.counter), await keyFrames(context, THREE.live(backend), THREE.counter)];
+    console.log(`peer backend=${backend} measure=keys ours_ms=${fmt(b[0])} three_ms=${fmt(b[1])} ratio=${(b[0] / b[1]).toFixed(2)} presses=${presses} size=1280x720 map=2048`);
+  }
+  for (const lesson of lessons) {
+    const bench = await pageBench(context, OURS.bench(lesson, ''), OURS.counter);
+    const keys = await keyFrames(context, OURS.live(lesson, ''), OURS.counter);
+    console.log(`lesson backend=${backend} lesson=${lesson} bench_ms=${fmt(bench)} key_ms=${fmt(keys)} key_to_bench=${(keys / bench).toFixed(2)} size=1280x720`);
+  }
   await context.close();
   await browser.close();
-  console.log(`site backend=${backend} lesson=${lesson} first_visit_bytes=${transferred} first_frame_median_ms=${median(firstFrames).toFixed(0)} loads=${loads}`);
-  console.log(`site backend=${backend} lesson=${lesson} bench_median_ms=${benchMs} frames=60 canvas=${size}`);
 }
-server.close();
+ours.server.close();
+peer?.server.close();

@@ -82,7 +82,23 @@ async function start() {
   }
 }
 
+// The wasm is built with WebAssembly SIMD (.cargo/config.toml): a module with one
+// SIMD instruction (i8x16.popcnt) tells whether this browser can run it.
+function hasWasmSimd() {
+  try {
+    return WebAssembly.validate(new Uint8Array([0, 97, 115, 109, 1, 0, 0, 0, 1, 5, 1, 96, 0, 1, 123, 3, 2, 1, 0, 10, 10, 1, 8, 0, 65, 0, 253, 15, 253, 98, 11]));
+  } catch {
+    return false;
+  }
+}
+
 async function main() {
+  if (!hasWasmSimd()) {
+    await fail(lang === 'ru'
+      ? 'Этот браузер не поддерживает WebAssembly SIMD (нужны Chrome 91+, Firefox 89+ или Safari 16.4+).'
+      : 'This browser lacks WebAssembly SIMD (Chrome 91+, Firefox 89+ or Safari 16.4+ have it).');
+    return;
+  }
   const adapter = await webgpuAdapter();
   if (!adapter && !hasWebGL2()) {
     await fail(lang === 'ru' ? 'Нет ни WebGPU, ни WebGL2.' : 'Neither WebGPU nor WebGL2 is available.');

@@ -167,7 +167,33 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.deepEqual(problems, []);
     assert.ok(ms > 0 && ms < 10_000, `bench ${ms}`);
   });
+
+  test(`${backend}: the shortcut keys move the light, one press one step`, async () => {
+    const { page, problems } = await open(backend, '/embed.html?lesson=shadow-maps&light=1,6,1&controls=0');
+    await firstFrame(page);
+    await page.mouse.click(640, 450); // focus the canvas
+    for (const [key, light] of [['ArrowRight', '1.25,6,1'], ['ArrowRight', '1.5,6,1'], ['PageDown', '1.5,5.75,1'], ['ArrowUp', '1.5,5.75,0.75']]) {
+      await page.keyboard.press(key);
+      await page.waitForFunction((l) => document.getElementById('lesson-canvas').dataset.state.includes(`light=${l}&`), light, { timeout: 20_000 });
+    }
+    await page.keyboard.press('r');
+    await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.state.includes('light=2.5,7,3&'), null, { timeout: 20_000 });
+    await page.close();
+    assert.deepEqual(problems, []);
+  });
 }
+
+test('a browser without WebAssembly SIMD gets the explanation', async () => {
+  const page = await browsers.webgl2.newPage();
+  const problems = [];
+  page.on('pageerror', (e) => problems.push(e.message));
+  await page.addInitScript(() => { WebAssembly.validate = () => false; });
+  await page.goto(`${base}/en/shadow-maps.html`);
+  await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.backend === 'none', null, { timeout: 60_000 });
+  assert.match(await page.textContent('#lesson-canvas-fallback'), /WebAssembly SIMD/);
+  await page.close();
+  assert.deepEqual(problems, []);
+});
 
 test('an unknown lesson on the embed page is explained, not a blank box', async () => {
   const { page, problems } = await open('webgl2', '/embed.html?lesson=nope');
