@@ -6,7 +6,6 @@ use crate::gpu::{Gpu, ImagePipeline, Target};
 use crate::i18n::{tr, Lang, Tr};
 use crate::lesson::State;
 use crate::lessons::LESSONS;
-use crate::markdown::markdown_ui;
 use crate::stage::Stage;
 use crate::ui::{controls_ui, Message};
 
@@ -48,6 +47,8 @@ pub trait Host {
     }
     /// A requested benchmark finished.
     fn bench_done(&mut self, _median_ms: f64) {}
+    /// New frame timings (after a frame, and when its GPU times arrive).
+    fn timings(&mut self, _times: &crate::stage::FrameTimes) {}
 }
 
 pub struct DesktopHost;
@@ -98,7 +99,9 @@ pub struct App {
 }
 
 impl App {
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn new(cc: &eframe::CreationContext<'_>, lesson: Option<&str>, lang: Lang) -> Result<Self, String> {
+        cc.egui_ctx.set_fonts(crate::fonts::embedded());
         Self::with(cc, lesson, lang, Mode::Desktop, Box::new(DesktopHost))
     }
 
@@ -243,6 +246,18 @@ impl App {
             };
             self.frames += 1;
             self.host.rendered(self.frames, &self.stage.state);
+            self.host.timings(&self.stage.frame_times(&viewport.target));
+        }
+        // GPU times arrive a frame or two after the frame: keep looking until they do.
+        if let Some(timer) = &viewport.target.timer {
+            if timer.poll() {
+                self.host.timings(&self.stage.frame_times(&viewport.target));
+                // The panel was drawn before this frame's times arrived.
+                ui.ctx().request_repaint_after(web_time::Duration::from_millis(1));
+            }
+            if timer.pending() || self.stage.gpu_times_pending() {
+                ui.ctx().request_repaint_after(web_time::Duration::from_millis(16));
+            }
         }
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(
@@ -292,6 +307,12 @@ impl App {
             }
             for line in self.stage.status(self.lang) {
                 ui.label(line);
+            }
+            if let Some(viewport) = &self.viewport {
+                ui.separator();
+                for line in self.stage.frame_times(&viewport.target).lines(self.lang) {
+                    ui.label(line);
+                }
             }
             ui.separator();
             if ui.button(self.host.share_label().get(self.lang)).clicked() {
@@ -446,14 +467,17 @@ impl eframe::App for App {
                     .default_size(310.0)
                     .resizable(true)
                     .show(ui, |ui| self.controls_panel_ui(ui));
+                // The lesson's text (on a page it is the page's HTML instead).
+                #[cfg(not(target_arch = "wasm32"))]
                 egui::Panel::right("text")
                     .frame(panel)
                     .default_size(440.0)
                     .max_size(560.0)
                     .resizable(true)
                     .show(ui, |ui| {
-                        egui::ScrollArea::vertical()
-                            .show(ui, |ui| markdown_ui(ui, self.stage.desc().text(self.lang)));
+                        egui::ScrollArea::vertical().show(ui, |ui| {
+                            crate::markdown::markdown_ui(ui, self.stage.desc().text(self.lang))
+                        });
                     });
             }
             Mode::Page | Mode::Embed => {
@@ -489,14 +513,28 @@ impl eframe::App for App {
     }
 }
 
+/// Ask eframe's device for timestamp queries where the adapter has them, so the
+/// panel can show GPU time per pass (WebGPU, Vulkan; WebGL2 has none).
+pub fn request_pass_timing(config: &mut egui_wgpu::WgpuConfiguration) {
+    if let egui_wgpu::WgpuSetup::CreateNew(setup) = &mut config.wgpu_setup {
+        let base = setup.device_descriptor.clone();
+        setup.device_descriptor = std::sync::Arc::new(move |adapter| {
+            let mut descriptor = base(adapter);
+            descriptor.required_features |= adapter.features() & crate::gpu::TIMESTAMP_FEATURE;
+            descriptor
+        });
+    }
+}
+
 /// Open the desktop window.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn run_native(lesson: Option<&str>, lang: Lang) -> anyhow::Result<()> {
-    let options = eframe::NativeOptions {
+    let mut options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default().with_inner_size([1440.0, 860.0]).with_title("shadowlab"),
         renderer: eframe::Renderer::Wgpu,
         ..Default::default()
     };
+    request_pass_timing(&mut options.wgpu_options);
     let lesson = lesson.map(str::to_owned);
     eframe::run_native(
         "shadowlab",

@@ -293,6 +293,11 @@ pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize,
             times.push(start.elapsed().as_secs_f64() * 1e3); // first three frames warm caches and pipelines
         }
     }
+    // The passes' GPU time of the last frame (the wait above has mapped its read-back).
+    if let Some(timer) = &target.timer {
+        let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+        timer.poll();
+    }
     // The light we started from was valid, so this only puts it back.
     let _ = stage.state.apply("light", &crate::params::format_vec3(light));
     crate::bench::median(&mut times)
@@ -316,7 +321,10 @@ pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow:
             stage.state.common.res = res;
             let median_ms = time_frames(&gpu, &mut stage, &target, frames, false);
             let moving_ms = time_frames(&gpu, &mut stage, &target, frames, true);
-            let extra: String = stage.timings().iter().map(|(k, v)| format!(" {k}={v:.2}")).collect();
+            let mut extra: String = stage.timings().iter().map(|(k, v)| format!(" {k}={v:.2}")).collect();
+            if let Some(gpu_ms) = stage.frame_times(&target).gpu_total() {
+                extra.push_str(&format!(" gpu_ms={gpu_ms:.2}"));
+            }
             println!("bench lesson={} res={res} size={w}x{h} median_ms={median_ms:.2} moving_light_ms={moving_ms:.2} frames={frames}{extra}", desc.id);
         }
     }

@@ -26,6 +26,17 @@ pub trait Lesson {
         Vec::new()
     }
 
+    /// Whether GPU timings of inner targets (the overview's tiles) are on their way,
+    /// so the app keeps repainting until they arrive.
+    fn gpu_times_pending(&self) -> bool {
+        false
+    }
+
+    /// GPU time (ms) of work done in inner targets, by name: the overview's tiles.
+    fn inner_gpu_times(&self) -> Vec<(Tr, f64)> {
+        Vec::new()
+    }
+
     /// Text to paint over the image at (x, y) fractions of its size (tile captions).
     fn labels(&self, _lang: Lang) -> Vec<([f32; 2], String)> {
         Vec::new()
@@ -52,6 +63,20 @@ pub struct Frame<'a> {
 pub struct Action {
     pub label: Tr,
     pub apply: fn(&mut State),
+}
+
+/// A lesson's text (`en.md`, `ru.md` beside its module), embedded for the desktop
+/// app, the CLI and the site builder; empty in the wasm, whose pages carry the text
+/// as HTML (a hundred kilobytes less to download).
+#[macro_export]
+macro_rules! lesson_text {
+    ($file:literal) => {
+        if cfg!(target_arch = "wasm32") {
+            ""
+        } else {
+            include_str!($file)
+        }
+    };
 }
 
 /// One row of the registry.

@@ -9,6 +9,7 @@
 pub mod bench;
 pub mod camera;
 pub mod clip;
+pub mod fonts;
 pub mod gpu;
 pub mod i18n;
 pub mod lesson;
@@ -31,6 +32,7 @@ pub mod app;
 pub mod cli;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod export;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod markdown;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod measure;

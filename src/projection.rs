@@ -18,7 +18,7 @@ crate::choice! {
         Origin = ("origin", tr("2: plane through the origin (corrected)", "2: плоскость через начало координат (исправленная)")),
         /// Formula 1: onto the plane XZ. V = A − L, W = V·(h1 + h2)/h2, B = L + W.
         Xz = ("xz", tr("1: the plane XZ", "1: плоскость XZ")),
-        /// The same projection as one homogeneous 4×4 matrix: M = (P·L)·I − L·Pᵀ.
+        /// The same projection as one homogeneous 4×4 matrix: M = (P·L)·I − L·P^T.
         Matrix = ("matrix", tr("Blinn's 4×4 matrix", "матрица 4×4 Блинна")),
         /// Formula 2 as the slide prints it: W = (A − L)·(N·A)/|N|. Wrong: its points
         /// are not on the plane, and flipping N (the same plane) moves them. Shown to
@@ -60,10 +60,10 @@ pub fn onto_plane(a: Vec3, l: Vec3, c: Vec3, n: Vec3) -> Option<Vec3> {
 
 /// Blinn's shadow matrix for the plane P = (a, b, c, d) (points X with P·(X, 1) = 0)
 /// and the homogeneous light L = (x, y, z, w) (w = 0: a directional light):
-/// M = (P·L)·I − L·Pᵀ. M·(A, 1) is B in homogeneous coordinates.
+/// M = (P·L)·I − L·P^T. M·(A, 1) is B in homogeneous coordinates.
 pub fn shadow_matrix(plane: Vec4, light: Vec4) -> Mat4 {
     let d = plane.dot(light);
-    // Column j of L·Pᵀ is L·P[j].
+    // Column j of L·P^T is L·P[j].
     let outer = Mat4::from_cols(light * plane.x, light * plane.y, light * plane.z, light * plane.w);
     Mat4::from_diagonal(Vec4::splat(d)) - outer
 }

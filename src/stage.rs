@@ -6,6 +6,53 @@ use crate::i18n::Lang;
 use crate::lesson::{Frame, Lesson, LessonDesc, State};
 use crate::scene::{ReceiverDesc, Scene};
 
+/// See [`Stage::frame_times`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameTimes {
+    /// GPU milliseconds per pass label; `None` without timestamp queries (WebGL2).
+    pub gpu: Option<Vec<(crate::i18n::Tr, f64)>>,
+    pub cpu_ms: f64,
+}
+
+impl FrameTimes {
+    /// The GPU total, when the device times passes and a frame has been read back.
+    pub fn gpu_total(&self) -> Option<f64> {
+        self.gpu.as_ref().filter(|p| !p.is_empty()).map(|p| p.iter().map(|(_, ms)| ms).sum())
+    }
+
+    /// The panel's lines.
+    pub fn lines(&self, lang: crate::i18n::Lang) -> Vec<String> {
+        let en = lang == crate::i18n::Lang::En;
+        match (&self.gpu, self.gpu_total()) {
+            (Some(passes), Some(total)) => {
+                let mut lines = vec![if en {
+                    format!("GPU time, last frame: {total:.2} ms")
+                } else {
+                    format!("Время GPU, последний кадр: {total:.2} мс")
+                }];
+                lines.extend(passes.iter().map(|(label, ms)| {
+                    format!("  {}: {ms:.2} {}", label.get(lang), if en { "ms" } else { "мс" })
+                }));
+                lines
+            }
+            (Some(_), None) => {
+                vec![if en { "GPU time: measuring…" } else { "Время GPU: измеряется…" }.into()]
+            }
+            (None, _) => vec![if en {
+                format!(
+                    "CPU time to record the frame: {:.2} ms (this backend reports no GPU time)",
+                    self.cpu_ms
+                )
+            } else {
+                format!(
+                    "Время CPU на запись кадра: {:.2} мс (этот бэкенд не сообщает время GPU)",
+                    self.cpu_ms
+                )
+            }],
+        }
+    }
+}
+
 pub struct Stage {
     pub state: State,
     /// CPU time per frame for slow work (see [`Frame::budget`]); `None` in the CLI and tests.
@@ -14,6 +61,8 @@ pub struct Stage {
     receiver: ReceiverDesc,
     scene: Scene,
     scene_gpu: SceneGpu,
+    /// CPU time the last [`Stage::render`] took (recording and submitting the frame).
+    cpu_ms: f64,
 }
 
 impl Stage {
@@ -32,6 +81,7 @@ impl Stage {
             receiver,
             scene,
             state,
+            cpu_ms: 0.0,
         }
     }
 
@@ -50,7 +100,13 @@ impl Stage {
         &self.scene
     }
 
+    /// Render a frame into `target`; where the device has timestamp queries its
+    /// passes are timed (see [`Stage::frame_times`]).
     pub fn render(&mut self, gpu: &Gpu, target: &Target) {
+        let start = web_time::Instant::now();
+        if let Some(timer) = &target.timer {
+            timer.begin();
+        }
         self.scene(gpu);
         let frame = Frame {
             state: &self.state,
@@ -60,6 +116,21 @@ impl Stage {
             budget: self.budget,
         };
         self.lesson.render(gpu, &frame, target);
+        if let Some(timer) = &target.timer {
+            timer.end(gpu);
+        }
+        self.cpu_ms = start.elapsed().as_secs_f64() * 1e3;
+    }
+
+    /// What the last frames cost: the GPU time of each pass where the device can
+    /// tell (a frame or two behind), and the CPU time of recording the last one.
+    pub fn frame_times(&self, target: &Target) -> FrameTimes {
+        let gpu = target.timer.as_ref().map(|t| {
+            let mut passes = t.last();
+            passes.extend(self.lesson.inner_gpu_times());
+            passes
+        });
+        FrameTimes { gpu, cpu_ms: self.cpu_ms }
     }
 
     pub fn status(&self, lang: Lang) -> Vec<String> {
@@ -72,6 +143,10 @@ impl Stage {
 
     pub fn progress(&self) -> Option<f32> {
         self.lesson.progress()
+    }
+
+    pub fn gpu_times_pending(&self) -> bool {
+        self.lesson.gpu_times_pending()
     }
 
     pub fn timings(&self) -> Vec<(&'static str, f64)> {

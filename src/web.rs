@@ -78,6 +78,19 @@ impl Host for PageHost {
         tr("Copy link to this view", "Копировать ссылку на этот вид")
     }
 
+    /// `data-gpu-ms="shadow map=0.41;camera, map lookup=1.20"` where passes are timed,
+    /// and `data-cpu-ms` always.
+    fn timings(&mut self, times: &crate::stage::FrameTimes) {
+        if let Some(canvas) = self.canvas() {
+            if let Some(passes) = times.gpu.as_ref().filter(|p| !p.is_empty()) {
+                let text: Vec<String> =
+                    passes.iter().map(|(label, ms)| format!("{}={ms:.3}", label.en)).collect();
+                set_attribute(&canvas, "data-gpu-ms", &text.join(";"));
+            }
+            set_attribute(&canvas, "data-cpu-ms", &format!("{:.3}", times.cpu_ms));
+        }
+    }
+
     fn bench_done(&mut self, median_ms: f64) {
         if let Some(canvas) = self.canvas() {
             set_attribute(&canvas, "data-bench-ms", &format!("{median_ms:.3}"));
@@ -169,8 +182,10 @@ impl WebHandle {
     }
 
     /// Start `lesson` on `canvas`. `mode` is "page" or "embed"; `query` is the
-    /// page's `location.search`. Fails (the page shows why) when the lesson is
-    /// unknown or neither WebGPU nor WebGL2 can start.
+    /// page's `location.search`; `text_font` and `mono_font` are the bytes of the
+    /// site's `fonts/text.ttf` and `fonts/mono.ttf`. Fails (the page shows why) when
+    /// the lesson is unknown or neither WebGPU nor WebGL2 can start.
+    #[allow(clippy::too_many_arguments)]
     pub async fn start(
         &self,
         canvas: web_sys::HtmlCanvasElement,
@@ -178,6 +193,8 @@ impl WebHandle {
         lang: String,
         mode: String,
         query: String,
+        text_font: Vec<u8>,
+        mono_font: Vec<u8>,
     ) -> Result<(), JsValue> {
         let desc = lessons::find(&lesson).ok_or_else(|| {
             JsValue::from_str(&format!("unknown lesson `{lesson}`; lessons: {}", lessons::ids()))
@@ -208,8 +225,13 @@ impl WebHandle {
         self.runner
             .start(
                 canvas,
-                eframe::WebOptions::default(),
+                {
+                    let mut options = eframe::WebOptions::default();
+                    crate::app::request_pass_timing(&mut options.wgpu_options);
+                    options
+                },
                 Box::new(move |cc| {
+                    cc.egui_ctx.set_fonts(crate::fonts::definitions(text_font, mono_font));
                     if let Some(scale) = scale {
                         cc.egui_ctx.set_zoom_factor(scale);
                     }

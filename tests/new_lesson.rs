@@ -103,7 +103,7 @@ impl Lesson for Unshadowed {
         gpu.queue.write_buffer(&self.binding.buffer, 0, bytemuck::cast_slice(&uniforms));
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         {
-            let mut pass = target.scene_pass(&mut encoder, "unshadowed");
+            let mut pass = target.scene_pass(&mut encoder, shadowlab::i18n::tr("scene", "сцена"));
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.binding.bind_group, &[]);
             frame.scene_gpu.draw_all(&mut pass);

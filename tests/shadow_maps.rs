@@ -133,3 +133,26 @@ fn awkward_states_render() {
         assert!(m.stats.agreement() > 0.9, "{name}: {:.4}", m.stats.agreement());
     }
 }
+
+/// The panel's GPU times: on a device with timestamp queries (lavapipe has them),
+/// each of the lesson's passes gets a non-zero time under its own label.
+#[test]
+fn each_pass_is_timed_on_the_gpu() {
+    let gpu = gpu();
+    if !gpu.device.features().contains(shadowlab::gpu::TIMESTAMP_FEATURE) {
+        eprintln!("skipped: {} has no timestamp queries", gpu.adapter_info.name);
+        return;
+    }
+    let target = shadowlab::gpu::Target::new(&gpu, 320, 200).unwrap();
+    let mut stage = shadowlab::Stage::with_state(&gpu, state(&gpu, "shadow-maps", &[("frustum", "on")]));
+    stage.render(&gpu, &target);
+    gpu.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+    let timer = target.timer.as_ref().expect("a timer where the device has timestamps");
+    assert!(timer.poll(), "the frame's timestamps were read back");
+    let times = stage.frame_times(&target);
+    let passes: Vec<(&str, f64)> = times.gpu.unwrap().iter().map(|(label, ms)| (label.en, *ms)).collect();
+    let labels: Vec<&str> = passes.iter().map(|(l, _)| *l).collect();
+    assert_eq!(labels, ["shadow map", "inset picture", "camera, map lookup", "overlays"]);
+    assert!(passes.iter().all(|&(_, ms)| ms > 0.0 && ms < 10_000.0), "{passes:?}");
+    assert!(times.cpu_ms > 0.0);
+}

@@ -66,8 +66,8 @@ pub static DESC: LessonDesc = LessonDesc {
     actions: &[Action { label: tr("Re-bake now", "Пересчитать сейчас"), apply: rebake }],
     bench_res: &[128, 256, 512, 1024],
     shaders: &[SHADER],
-    text_en: include_str!("en.md"),
-    text_ru: include_str!("ru.md"),
+    text_en: crate::lesson_text!("en.md"),
+    text_ru: crate::lesson_text!("ru.md"),
     overview: Some(OverviewEntry {
         knob: Some(Spec::int(
             "lm-texels",
@@ -325,7 +325,8 @@ impl Lesson for LightMaps {
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("light-maps") });
         {
-            let mut pass = target.scene_pass(&mut encoder, "light-maps");
+            let mut pass = target
+                .scene_pass(&mut encoder, tr("scene with the light map", "сцена с картой освещённости"));
             pass.set_bind_group(0, bind_group, &[]);
             frame.scene_gpu.bind(&mut pass);
             for mesh in &frame.scene_gpu.meshes {

@@ -49,8 +49,8 @@ pub static DESC: LessonDesc = LessonDesc {
     }],
     bench_res: &[],
     shaders: &[],
-    text_en: include_str!("en.md"),
-    text_ru: include_str!("ru.md"),
+    text_en: crate::lesson_text!("en.md"),
+    text_ru: crate::lesson_text!("ru.md"),
     overview: None,
 };
 
@@ -131,7 +131,6 @@ struct Tile {
     desc: &'static LessonDesc,
     stage: Stage,
     target: Target,
-    cpu_ms: f64,
     /// The state and size the mask below belongs to.
     measured: Option<(State, u32, u32)>,
     readback: Option<Readback>,
@@ -196,7 +195,6 @@ impl Overview {
                 desc,
                 stage,
                 target,
-                cpu_ms: 0.0,
                 measured: None,
                 readback: None,
                 mask: None,
@@ -249,9 +247,7 @@ impl Overview {
                 tile.stage.state = state;
             }
             tile.stage.budget = frame.budget;
-            let start = Instant::now();
             tile.stage.render(gpu, &tile.target);
-            tile.cpu_ms = start.elapsed().as_secs_f64() * 1e3;
             let origin = self.grid.origin(k as u32, size);
             for (from, to) in [(&tile.target.color, &target.color), (&tile.target.mask, &target.mask)] {
                 let to = wgpu::TexelCopyTextureInfo {
@@ -314,7 +310,7 @@ impl Lesson for Overview {
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("overview") });
         // Clear the whole view (tiles may not fill it to the last pixel).
-        drop(target.scene_pass(&mut encoder, "overview clear"));
+        drop(target.scene_pass(&mut encoder, tr("clear", "очистка")));
         self.render_tiles(gpu, frame, target, &mut encoder);
         gpu.queue.submit([encoder.finish()]);
         for readback in self.tiles.iter_mut().filter_map(|t| t.readback.as_mut()) {
@@ -354,13 +350,29 @@ impl Lesson for Overview {
 
     fn status(&self, lang: Lang) -> Vec<String> {
         let en = lang == Lang::En;
-        let mut lines = vec![if en {
-            "CPU time per tile (encode + submit; the GPU works on asynchronously), wrong pixels against the ray tracer:"
-        } else {
-            "Время CPU на плитку (кодирование и отправка; GPU работает асинхронно), неверные пиксели относительно трассировки:"
+        // GPU time where the device has timestamp queries, else the CPU time of
+        // recording the tile (labelled: the GPU works on asynchronously).
+        let times: Vec<(f64, bool)> = self
+            .tiles
+            .iter()
+            .map(|tile| {
+                if let Some(timer) = &tile.target.timer {
+                    timer.poll();
+                }
+                let t = tile.stage.frame_times(&tile.target);
+                t.gpu_total().map_or((t.cpu_ms, false), |ms| (ms, true))
+            })
+            .collect();
+        let gpu = times.iter().all(|&(_, gpu)| gpu);
+        let mut lines = vec![match (gpu, en) {
+            (true, true) => "GPU time per tile (last frame), wrong pixels against the ray tracer:",
+            (true, false) => "Время GPU на плитку (последний кадр), неверные пиксели относительно трассировки:",
+            (false, true) => "CPU time per tile (recording; this backend reports no GPU time), wrong pixels against the ray tracer:",
+            (false, false) => "Время CPU на плитку (запись; этот бэкенд не сообщает время GPU), неверные пиксели относительно трассировки:",
         }
         .to_string()];
-        for tile in &self.tiles {
+        let ms = if en { "ms" } else { "мс" };
+        for (tile, &(time, _)) in self.tiles.iter().zip(&times) {
             let title = tile.desc.title.get(lang);
             let res = tile.stage.state.common.res;
             lines.push(match &tile.stats {
@@ -368,15 +380,40 @@ impl Lesson for Overview {
                     let pct = |n: usize| 100.0 * n as f64 / st.covered.max(1) as f64;
                     let (wrong, false_shadow, missed) = (pct(st.covered - st.agree), pct(st.false_shadow), pct(st.missed_shadow));
                     if en {
-                        format!("{title} ({res}): {:.1} ms, {wrong:.2}% wrong ({false_shadow:.2}% false shadow, {missed:.2}% missed)", tile.cpu_ms)
+                        format!("{title} ({res}): {time:.2} ms, {wrong:.2}% wrong ({false_shadow:.2}% false shadow, {missed:.2}% missed)")
                     } else {
-                        format!("{title} ({res}): {:.1} мс, {wrong:.2}% неверно ({false_shadow:.2}% ложной тени, {missed:.2}% пропущенной)", tile.cpu_ms)
+                        format!("{title} ({res}): {time:.2} мс, {wrong:.2}% неверно ({false_shadow:.2}% ложной тени, {missed:.2}% пропущенной)")
                     }
                 }
-                None => format!("{title}: {:.1} ms, …", tile.cpu_ms),
+                None => format!("{title}: {time:.2} {ms}, …"),
             });
         }
+        if gpu {
+            let mut ranked: Vec<(&str, f64)> =
+                self.tiles.iter().zip(&times).map(|(tile, &(t, _))| (tile.desc.title.get(lang), t)).collect();
+            ranked.sort_by(|a, b| a.1.total_cmp(&b.1));
+            let order: Vec<String> = ranked.iter().map(|(title, t)| format!("{title} {t:.2} {ms}")).collect();
+            lines.push(format!(
+                "{} {}",
+                if en { "Fastest first:" } else { "От быстрого к медленному:" },
+                order.join(" < ")
+            ));
+        }
         lines
+    }
+
+    fn inner_gpu_times(&self) -> Vec<(crate::i18n::Tr, f64)> {
+        self.tiles
+            .iter()
+            .filter_map(|tile| {
+                tile.target.timer.as_ref()?.poll();
+                Some((tile.desc.title, tile.stage.frame_times(&tile.target).gpu_total()?))
+            })
+            .collect()
+    }
+
+    fn gpu_times_pending(&self) -> bool {
+        self.tiles.iter().any(|tile| tile.target.timer.as_ref().is_some_and(|t| t.pending()))
     }
 
     fn labels(&self, lang: Lang) -> Vec<([f32; 2], String)> {

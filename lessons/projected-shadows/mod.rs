@@ -64,8 +64,8 @@ pub static DESC: LessonDesc = LessonDesc {
     actions: &[],
     bench_res: &[],
     shaders: &[SHADER],
-    text_en: include_str!("en.md"),
-    text_ru: include_str!("ru.md"),
+    text_en: crate::lesson_text!("en.md"),
+    text_ru: crate::lesson_text!("ru.md"),
     overview: Some(OverviewEntry {
         knob: Some(Spec::int(
             "ps-samples",
@@ -359,7 +359,8 @@ impl Lesson for ProjectedShadows {
             };
         {
             // Step 1: the lit scene, marking the receiver in the stencil buffer.
-            let mut pass = target.scene_pass(&mut encoder, "projected scene");
+            let mut pass =
+                target.scene_pass(&mut encoder, tr("scene, receiver marked", "сцена, пометка приёмника"));
             pass.set_pipeline(&self.scene_pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
             mark_scene(&mut pass);
@@ -367,11 +368,17 @@ impl Lesson for ProjectedShadows {
         if let Some(buffer) = &self.buffer {
             // Step 2: the flattened occluders darken the image where the stencil allows.
             {
-                let mut pass = target.overlay_pass(&mut encoder, "projected shadows: image", false, false);
+                let mut pass = target.overlay_pass(
+                    &mut encoder,
+                    tr("shadows on the image", "тени на изображении"),
+                    false,
+                    false,
+                );
                 draw_shadows(&mut pass, &self.shadow_color[clip as usize][once as usize], buffer);
             }
             // The same again for the mask, from the same stencil marks.
-            let mut pass = target.overlay_pass(&mut encoder, "projected shadows: mask", true, true);
+            let mut pass =
+                target.overlay_pass(&mut encoder, tr("shadows on the mask", "тени в маске"), true, true);
             pass.set_pipeline(&self.stencil_pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
             mark_scene(&mut pass);
@@ -386,7 +393,7 @@ impl Lesson for ProjectedShadows {
             Formula::Origin => "B = L + (A − L)·t,  t = −(N·L) / (N·(A − L))",
             Formula::Slide => "W = (A − L)·(N·A)/|N|,  B = L + W",
             Formula::General => "B = L + (A − L)·(N·(C − L)) / (N·(A − L))",
-            Formula::Matrix => "B = M·A,  M = (P·L)·I − L·Pᵀ",
+            Formula::Matrix => "B = M·A,  M = (P·L)·I − L·P^T",
         };
         let en = lang == Lang::En;
         let mut lines = vec![format!("{} {formula}", if en { "In use:" } else { "Используется:" })];

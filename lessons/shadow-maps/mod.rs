@@ -68,8 +68,8 @@ pub static DESC: LessonDesc = LessonDesc {
     actions: &[],
     bench_res: &[],
     shaders: &[SHADER],
-    text_en: include_str!("en.md"),
-    text_ru: include_str!("ru.md"),
+    text_en: crate::lesson_text!("en.md"),
+    text_ru: crate::lesson_text!("ru.md"),
     overview: Some(OverviewEntry {
         knob: None,
         shared: &[],
@@ -328,11 +328,18 @@ fn frustum_lines(frustum: &LightFrustum, light: Vec3) -> Vec<LineVertex> {
 
 impl ShadowMaps {
     /// Step 1: the scene from the light, depth only.
-    fn depth_pass(&self, encoder: &mut wgpu::CommandEncoder, map: &ShadowMap, frame: &Frame<'_>) {
+    fn depth_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        map: &ShadowMap,
+        frame: &Frame<'_>,
+        target: &Target,
+    ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("shadow map"),
             color_attachments: &[],
             depth_stencil_attachment: Some(cleared_depth(&map.view)),
+            timestamp_writes: target.timestamps(tr("shadow map", "карта теней")),
             ..Default::default()
         });
         pass.set_pipeline(&self.depth_pipeline);
@@ -341,7 +348,13 @@ impl ShadowMaps {
     }
 
     /// The inset's picture: the same view from the light, as an image.
-    fn preview_pass(&self, encoder: &mut wgpu::CommandEncoder, map: &ShadowMap, frame: &Frame<'_>) {
+    fn preview_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        map: &ShadowMap,
+        frame: &Frame<'_>,
+        target: &Target,
+    ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("shadow map preview"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -354,6 +367,7 @@ impl ShadowMaps {
                 },
             })],
             depth_stencil_attachment: Some(cleared_depth(&map.preview_depth_view)),
+            timestamp_writes: target.timestamps(tr("inset picture", "картинка врезки")),
             ..Default::default()
         });
         pass.set_pipeline(&self.depth_preview_pipeline);
@@ -369,7 +383,7 @@ impl ShadowMaps {
         target: &Target,
         s: &Settings,
     ) {
-        let mut pass = target.overlay_pass(encoder, "overlays", false, false);
+        let mut pass = target.overlay_pass(encoder, tr("overlays", "наложения"), false, false);
         if s.frustum {
             self.lines.draw(&mut pass);
         }
@@ -413,13 +427,13 @@ impl Lesson for ShadowMaps {
 
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-maps") });
-        self.depth_pass(&mut encoder, map, frame);
+        self.depth_pass(&mut encoder, map, frame, target);
         if s.inset {
-            self.preview_pass(&mut encoder, map, frame);
+            self.preview_pass(&mut encoder, map, frame, target);
         }
         {
             // Step 2: the camera pass compares against the map.
-            let mut pass = target.scene_pass(&mut encoder, "camera");
+            let mut pass = target.scene_pass(&mut encoder, tr("camera, map lookup", "камера, чтение карты"));
             // The hardware 2×2 filter reads through the linear comparison sampler.
             let bind_group = &map.bind_groups[(s.filter == Filter::Hardware) as usize];
             pass.set_pipeline(&self.main_pipeline);

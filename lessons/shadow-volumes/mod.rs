@@ -77,8 +77,8 @@ pub static DESC: LessonDesc = LessonDesc {
     actions: &[],
     bench_res: &[32, 512],
     shaders: &[SHADER],
-    text_en: include_str!("en.md"),
-    text_ru: include_str!("ru.md"),
+    text_en: crate::lesson_text!("en.md"),
+    text_ru: crate::lesson_text!("ru.md"),
     overview: Some(OverviewEntry {
         knob: Some(Spec::int(
             "sv-segments",
@@ -363,7 +363,10 @@ impl Lesson for ShadowVolumes {
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-volumes") });
         {
-            let mut pass = target.scene_pass(&mut encoder, "shadow-volumes");
+            let mut pass = target.scene_pass(
+                &mut encoder,
+                tr("ambient, volumes → stencil, lit", "фон, объёмы → трафарет, свет"),
+            );
             pass.set_bind_group(0, &self.bind_group, &[]);
             // Step 1: ambient only, with depth.
             pass.set_pipeline(&self.ambient);
@@ -380,7 +383,7 @@ impl Lesson for ShadowVolumes {
             frame.scene_gpu.draw_all(&mut pass);
         }
         if show_volumes || show_stencil {
-            let mut pass = target.overlay_pass(&mut encoder, "shadow-volumes overlays", false, false);
+            let mut pass = target.overlay_pass(&mut encoder, tr("overlays", "наложения"), false, false);
             pass.set_bind_group(0, &self.bind_group, &[]);
             if show_stencil {
                 pass.set_pipeline(&self.stencil_overlay);

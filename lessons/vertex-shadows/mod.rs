@@ -59,8 +59,8 @@ pub static DESC: LessonDesc = LessonDesc {
     actions: &[],
     bench_res: &[],
     shaders: &[SHADER],
-    text_en: include_str!("en.md"),
-    text_ru: include_str!("ru.md"),
+    text_en: crate::lesson_text!("en.md"),
+    text_ru: crate::lesson_text!("ru.md"),
     overview: Some(OverviewEntry {
         knob: Some(Spec::int(
             "vs-cells",
@@ -224,7 +224,7 @@ impl Lesson for VertexShadows {
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("vertex-shadows") });
         {
-            let mut pass = target.scene_pass(&mut encoder, "vertex-shadows");
+            let mut pass = target.scene_pass(&mut encoder, tr("scene (Gouraud)", "сцена (Гуро)"));
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
             if let Some(visibility) = &self.visibility {
@@ -233,7 +233,7 @@ impl Lesson for VertexShadows {
             }
         }
         if wireframe {
-            let mut pass = target.overlay_pass(&mut encoder, "vertex-shadows wireframe", false, false);
+            let mut pass = target.overlay_pass(&mut encoder, tr("wireframe", "каркас"), false, false);
             self.lines.draw(&mut pass);
         }
         gpu.queue.submit([encoder.finish()]);

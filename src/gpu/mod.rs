@@ -6,6 +6,7 @@ mod lines;
 mod readback;
 mod scene_gpu;
 mod target;
+mod timer;
 
 pub use image::ImagePipeline;
 pub use lines::{LineRenderer, LineVertex};
@@ -14,6 +15,7 @@ pub use readback::read_texture_rgba8;
 pub use readback::Readback;
 pub use scene_gpu::{SceneGpu, SceneVertex};
 pub use target::{Target, TargetError, COLOR_FORMAT, DEPTH_FORMAT, MASK_FORMAT};
+pub use timer::{PassTimer, FEATURE as TIMESTAMP_FEATURE};
 
 /// The device a lesson renders with, whoever created it (eframe's window, the
 /// browser, or a headless test).
@@ -61,6 +63,8 @@ impl Gpu {
                 label: Some("shadowlab"),
                 // The adapter's own limits, so the map size can reach what the device allows.
                 required_limits: adapter.limits(),
+                // GPU time per pass where the adapter can tell it.
+                required_features: adapter.features() & timer::FEATURE,
                 ..Default::default()
             })
             .await

@@ -1,4 +1,5 @@
-use super::Gpu;
+use super::{Gpu, PassTimer};
+use crate::i18n::Tr;
 
 /// The image: what the viewport shows, sRGB-encoded bytes. Shaders light in linear
 /// space and encode at the end (`scene_out` in common.wgsl) rather than using an
@@ -29,6 +30,8 @@ pub struct Target {
     pub mask: wgpu::Texture,
     pub mask_view: wgpu::TextureView,
     pub depth_view: wgpu::TextureView,
+    /// GPU time per pass, where the device has timestamp queries.
+    pub timer: Option<PassTimer>,
 }
 
 impl Target {
@@ -73,7 +76,14 @@ impl Target {
             depth_view: depth.create_view(&Default::default()),
             color,
             mask,
+            timer: PassTimer::new(gpu),
         })
+    }
+
+    /// The timestamp writes of a pass labelled `label`, when passes are timed.
+    /// Every pass a lesson begins on this target passes them on.
+    pub fn timestamps(&self, label: Tr) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+        self.timer.as_ref()?.writes(label)
     }
 
     pub fn aspect(&self) -> f32 {
@@ -98,12 +108,13 @@ impl Target {
     pub fn scene_pass<'a>(
         &'a self,
         encoder: &'a mut wgpu::CommandEncoder,
-        label: &str,
+        label: Tr,
     ) -> wgpu::RenderPass<'a> {
         encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some(label),
+            label: Some(label.en),
             color_attachments: &self.cleared_attachments(),
             depth_stencil_attachment: Some(self.cleared_depth()),
+            timestamp_writes: self.timestamps(label),
             ..Default::default()
         })
     }
@@ -113,13 +124,13 @@ impl Target {
     pub fn overlay_pass<'a>(
         &'a self,
         encoder: &'a mut wgpu::CommandEncoder,
-        label: &str,
+        label: Tr,
         mask: bool,
         clear_stencil: bool,
     ) -> wgpu::RenderPass<'a> {
         let view = if mask { &self.mask_view } else { &self.color_view };
         encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some(label),
+            label: Some(label.en),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view,
                 depth_slice: None,
@@ -134,6 +145,7 @@ impl Target {
                     store: wgpu::StoreOp::Store,
                 }),
             }),
+            timestamp_writes: self.timestamps(label),
             ..Default::default()
         })
     }

@@ -69,12 +69,22 @@ function clampToTextureLimit(adapter) {
 }
 
 let handle = null;
+// The UI's fonts (subsets the site builder writes), fetched beside the wasm.
+let fonts = null;
+
+function fetchFonts() {
+  return Promise.all(['text', 'mono'].map(async (name) => {
+    const response = await fetch(new URL(`./fonts/${name}.ttf`, import.meta.url));
+    if (!response.ok) throw new Error(`fonts/${name}.ttf: HTTP ${response.status}`);
+    return new Uint8Array(await response.arrayBuffer());
+  }));
+}
 
 async function start() {
   if (handle) handle.destroy();
   handle = new WebHandle();
   try {
-    await handle.start(canvas, lesson, lang, mode, location.search);
+    await handle.start(canvas, lesson, lang, mode, location.search, fonts[0], fonts[1]);
     const backend = canvas.dataset.backend;
     if (status) status.textContent = (RUNNING[lang] || RUNNING.en)[backend] || backend;
   } catch (e) {
@@ -105,7 +115,7 @@ async function main() {
     return;
   }
   try {
-    await init({ module_or_path: new URL('./pkg/shadowlab_bg.wasm', import.meta.url) });
+    [fonts] = await Promise.all([fetchFonts(), init({ module_or_path: new URL('./pkg/shadowlab_bg.wasm', import.meta.url) })]);
   } catch (e) {
     await fail(String(e));
     return;

@@ -168,6 +168,25 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.ok(ms > 0 && ms < 10_000, `bench ${ms}`);
   });
 
+  // The panel's timings, mirrored in the DOM: GPU time per pass where the browser has
+  // timestamp queries (WebGPU here), a labelled CPU time where it has not (WebGL2).
+  test(`${backend}: the timings panel has non-zero figures`, async () => {
+    const { page, problems } = await open(backend, '/en/shadow-maps.html?frustum=1');
+    await firstFrame(page);
+    if (backend === 'webgpu') {
+      await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.gpuMs, null, { timeout: 30_000 });
+      const passes = Object.fromEntries((await attr(page, 'data-gpu-ms')).split(';').map((p) => p.split('=')).map(([k, v]) => [k, Number(v)]));
+      assert.deepEqual(Object.keys(passes), ['shadow map', 'inset picture', 'camera, map lookup', 'overlays']);
+      for (const [pass, ms] of Object.entries(passes)) assert.ok(ms > 0 && ms < 10_000, `${pass}: ${ms} ms`);
+    } else {
+      assert.equal(await attr(page, 'data-gpu-ms'), null, 'WebGL2 has no timestamp queries');
+    }
+    const cpu = Number(await attr(page, 'data-cpu-ms'));
+    assert.ok(cpu > 0 && cpu < 10_000, `cpu ${cpu} ms`);
+    await page.close();
+    assert.deepEqual(problems, []);
+  });
+
   test(`${backend}: the shortcut keys move the light, one press one step`, async () => {
     const { page, problems } = await open(backend, '/embed.html?lesson=shadow-maps&light=1,6,1&controls=0');
     await firstFrame(page);

@@ -4,6 +4,7 @@
 //! Everything comes from the package registries at build time; the pages load
 //! nothing from anywhere else.
 
+mod fonts;
 mod pages;
 mod serve;
 mod wasm;
@@ -32,6 +33,7 @@ fn run(args: Vec<String>) -> Result<()> {
         Some("build") => build(&root, &dist),
         Some("pages") => {
             pages::write_all(&root, &dist)?;
+            fonts::write(&dist)?;
             pages::compress_assets(&dist).map(|_| ())
         }
         Some("serve") => {
@@ -63,6 +65,7 @@ fn build(root: &Path, dist: &Path) -> Result<()> {
     }
     wasm::bindgen(&wasm, &dist.join("pkg"))?;
     pages::write_all(root, dist)?;
+    fonts::write(dist)?;
     let sizes = pages::compress_assets(dist)?;
     eprintln!(
         "site: wrote {} (wasm {:.2} MB, {:.2} MB gzipped, {:.2} MB brotli)",

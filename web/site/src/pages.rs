@@ -256,7 +256,14 @@ pub struct Sizes {
 /// hosts (and our server) that serve them pre-compressed.
 pub fn compress_assets(dist: &Path) -> Result<Sizes> {
     let mut sizes = Sizes { raw: 0, gzip: 0, brotli: 0 };
-    for rel in ["pkg/shadowlab_bg.wasm", "pkg/shadowlab.js", "shadowlab-page.js", "style.css"] {
+    for rel in [
+        "pkg/shadowlab_bg.wasm",
+        "pkg/shadowlab.js",
+        "shadowlab-page.js",
+        "style.css",
+        "fonts/text.ttf",
+        "fonts/mono.ttf",
+    ] {
         let path = dist.join(rel);
         let data = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
         let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
