@@ -1,8 +1,10 @@
-//! The UI's two fonts: Ubuntu Light (text) and Hack (monospace), each the other's
-//! fallback. The desktop app embeds them whole (from `epaint_default_fonts`, the
-//! files egui ships); the site serves subsets of them (`cargo site build` writes
-//! `dist/fonts/`, keeping [`UI_RANGES`]) that the page fetches and hands to the wasm,
-//! so a first visit downloads tens of kilobytes of fonts instead of 270.
+//! The UI's fonts: Ubuntu Light (text) and Hack (monospace), each the other's
+//! fallback. The desktop app embeds both whole (from `epaint_default_fonts`, the
+//! files egui ships). The site serves Ubuntu Light cut down to [`UI_RANGES`]
+//! (`cargo site build` writes `dist/fonts/text.ttf`), which the page fetches and hands
+//! to the wasm: 27 KB instead of the 270 KB of both whole fonts. The web UI writes no
+//! monospace text and no character Ubuntu lacks (the site's tests check), so Hack
+//! stays off the page.
 
 use std::sync::Arc;
 
@@ -27,56 +29,66 @@ pub fn in_ui_ranges(c: char) -> bool {
     UI_RANGES.iter().any(|&(a, b)| (a..=b).contains(&c))
 }
 
-/// egui's fonts from the two files' bytes.
-pub fn definitions(text: Vec<u8>, mono: Vec<u8>) -> egui::FontDefinitions {
+/// egui's fonts from the files' bytes: the text font, and the monospace one if any
+/// (without it, monospace text is set in the text font).
+pub fn definitions(text: Vec<u8>, mono: Option<Vec<u8>>) -> egui::FontDefinitions {
     let mut fonts = egui::FontDefinitions::empty();
     fonts.font_data.insert("text".into(), Arc::new(egui::FontData::from_owned(text)));
-    fonts.font_data.insert("mono".into(), Arc::new(egui::FontData::from_owned(mono)));
-    fonts.families.insert(egui::FontFamily::Proportional, vec!["text".into(), "mono".into()]);
-    fonts.families.insert(egui::FontFamily::Monospace, vec!["mono".into(), "text".into()]);
+    let mut families = (vec!["text".to_owned()], vec!["text".to_owned()]);
+    if let Some(mono) = mono {
+        fonts.font_data.insert("mono".into(), Arc::new(egui::FontData::from_owned(mono)));
+        families.0.push("mono".into());
+        families.1.insert(0, "mono".into());
+    }
+    fonts.families.insert(egui::FontFamily::Proportional, families.0);
+    fonts.families.insert(egui::FontFamily::Monospace, families.1);
     fonts
 }
 
 /// The whole fonts, for the desktop app.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn embedded() -> egui::FontDefinitions {
-    definitions(epaint_default_fonts::UBUNTU_LIGHT.to_vec(), epaint_default_fonts::HACK_REGULAR.to_vec())
+    definitions(
+        epaint_default_fonts::UBUNTU_LIGHT.to_vec(),
+        Some(epaint_default_fonts::HACK_REGULAR.to_vec()),
+    )
+}
+
+/// Every non-ASCII character in the Rust sources the wasm is built from (every UI
+/// text is written there), with the first file it is in. The desktop-only modules
+/// (markdown, CLI) are left out: the desktop has the whole fonts.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn web_source_chars(root: &std::path::Path) -> std::io::Result<std::collections::BTreeMap<char, String>> {
+    const DESKTOP_ONLY: [&str; 5] = ["markdown.rs", "cli.rs", "export.rs", "measure.rs", "main.rs"];
+    let mut chars = std::collections::BTreeMap::new();
+    let mut stack = vec![root.join("src"), root.join("lessons")];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir)? {
+            let path = entry?.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs")
+                && !DESKTOP_ONLY.iter().any(|f| path.ends_with(f))
+            {
+                for c in std::fs::read_to_string(&path)?.chars().filter(|c| !c.is_ascii()) {
+                    chars.entry(c).or_insert_with(|| path.display().to_string());
+                }
+            }
+        }
+    }
+    Ok(chars)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// Every character in the Rust sources the wasm is built from (every UI text is
-    /// written there) is kept by the site's font subsets. The desktop-only modules
-    /// (markdown, CLI) are left out: the desktop has the whole fonts.
-    const DESKTOP_ONLY: [&str; 5] = ["markdown.rs", "cli.rs", "export.rs", "measure.rs", "main.rs"];
-
+    /// Every character the web UI writes is kept by the site's font subset.
     #[test]
     fn the_subset_ranges_cover_every_character_the_sources_use() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let mut missing = std::collections::BTreeMap::new();
-        let mut files = 0;
-        for dir in ["src", "lessons"] {
-            let mut stack = vec![root.join(dir)];
-            while let Some(d) = stack.pop() {
-                for entry in std::fs::read_dir(&d).unwrap() {
-                    let path = entry.unwrap().path();
-                    if path.is_dir() {
-                        stack.push(path);
-                    } else if path.extension().is_some_and(|e| e == "rs")
-                        && !DESKTOP_ONLY.iter().any(|f| path.ends_with(f))
-                    {
-                        files += 1;
-                        let text = std::fs::read_to_string(&path).unwrap();
-                        for c in text.chars().filter(|c| !c.is_ascii() && !in_ui_ranges(*c)) {
-                            missing.entry(c).or_insert_with(|| path.display().to_string());
-                        }
-                    }
-                }
-            }
-        }
-        assert!(files > 20, "found only {files} source files");
+        let chars = web_source_chars(std::path::Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap();
+        assert!(chars.contains_key(&'°') && chars.contains_key(&'я'), "the scan finds the UI's texts");
+        let missing: Vec<_> = chars.iter().filter(|(c, _)| !in_ui_ranges(**c)).collect();
         assert!(missing.is_empty(), "add these to UI_RANGES (first seen in): {missing:?}");
     }
 }

@@ -199,7 +199,7 @@ pub fn box_mesh(h: Vec3) -> Mesh {
                 positions.push((n + t1 * a + t2 * b) * h);
                 normals.push(n);
             }
-            // t1 × t2 = n, so (−,−) → (+,−) → (+,+) is counter-clockwise seen from n.
+            // t1 × t2 = n, so (−,−), (+,−), (+,+) run counter-clockwise seen from n.
             indices.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
         }
     }

@@ -49,7 +49,7 @@ impl Adjacency {
             .chunks_exact(3)
             .map(|t| [remap[t[0] as usize], remap[t[1] as usize], remap[t[2] as usize]])
             .collect();
-        // Directed edge → (triangle, edge index).
+        // Directed edge -> (triangle, edge index).
         let mut directed: HashMap<(u32, u32), Vec<(u32, usize)>> = HashMap::new();
         for (t, tri) in triangles.iter().enumerate() {
             for k in 0..3 {
@@ -125,7 +125,7 @@ pub fn shadow_volume(mesh: &Adjacency, light: Vec3, inset: f32) -> Volume {
     let push = |p: Vec3| p + (p - light).normalize_or_zero() * inset;
     for (a, b) in mesh.silhouette(light) {
         let (pa, pb) = (push(mesh.positions[a as usize]), push(mesh.positions[b as usize]));
-        // The lit triangle runs a → b; the side keeps that edge and closes it away
+        // The lit triangle runs a -> b; the side keeps that edge and closes it away
         // from the light, so its front faces outward.
         let (ia, ib) = (at_infinity(pa, light), at_infinity(pb, light));
         v.sides.push([pb.extend(1.0), pa.extend(1.0), ia]);

@@ -16,7 +16,7 @@ fn warn(text: &str) {
     web_sys::console::warn_1(&JsValue::from_str(text));
 }
 
-/// `?a=1&b=2,3` → pairs, percent-decoded.
+/// `?a=1&b=2,3` to pairs, percent-decoded.
 pub fn parse_query(query: &str) -> Vec<(String, String)> {
     let decode = |s: &str| {
         js_sys::decode_uri_component(&s.replace('+', " "))
@@ -182,10 +182,9 @@ impl WebHandle {
     }
 
     /// Start `lesson` on `canvas`. `mode` is "page" or "embed"; `query` is the
-    /// page's `location.search`; `text_font` and `mono_font` are the bytes of the
-    /// site's `fonts/text.ttf` and `fonts/mono.ttf`. Fails (the page shows why) when
+    /// page's `location.search`; `text_font` is the bytes of the site's
+    /// `fonts/text.ttf`. Fails (the page shows why) when
     /// the lesson is unknown or neither WebGPU nor WebGL2 can start.
-    #[allow(clippy::too_many_arguments)]
     pub async fn start(
         &self,
         canvas: web_sys::HtmlCanvasElement,
@@ -194,7 +193,6 @@ impl WebHandle {
         mode: String,
         query: String,
         text_font: Vec<u8>,
-        mono_font: Vec<u8>,
     ) -> Result<(), JsValue> {
         let desc = lessons::find(&lesson).ok_or_else(|| {
             JsValue::from_str(&format!("unknown lesson `{lesson}`; lessons: {}", lessons::ids()))
@@ -231,7 +229,7 @@ impl WebHandle {
                     options
                 },
                 Box::new(move |cc| {
-                    cc.egui_ctx.set_fonts(crate::fonts::definitions(text_font, mono_font));
+                    cc.egui_ctx.set_fonts(crate::fonts::definitions(text_font, None));
                     if let Some(scale) = scale {
                         cc.egui_ctx.set_zoom_factor(scale);
                     }

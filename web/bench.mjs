@@ -26,8 +26,10 @@ const median = (xs) => { const s = [...xs].sort((a, b) => a - b); const n = s.le
 const fmt = (x) => x.toFixed(1);
 const VIEWPORT = { width: 1280, height: 720 };
 
-const wasm = path.join(dist, 'pkg/shadowlab_bg.wasm');
-console.log(`site wasm_bytes=${fs.statSync(wasm).size} wasm_gzip_bytes=${fs.statSync(wasm + '.gz').size} wasm_brotli_bytes=${fs.statSync(wasm + '.br').size}`);
+for (const [build, dir] of [['webgpu', 'pkg'], ['webgl2', 'pkg-webgl2']]) {
+  const wasm = path.join(dist, dir, 'shadowlab_bg.wasm');
+  console.log(`site build=${build} wasm_bytes=${fs.statSync(wasm).size} wasm_gzip_bytes=${fs.statSync(wasm + '.gz').size} wasm_brotli_bytes=${fs.statSync(wasm + '.br').size}`);
+}
 
 const ours = await serve(dist);
 const peer = peerDir && fs.existsSync(path.join(peerDir, 'three.webgpu.js')) ? await serve(peerDir) : null;

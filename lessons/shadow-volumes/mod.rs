@@ -365,7 +365,7 @@ impl Lesson for ShadowVolumes {
         {
             let mut pass = target.scene_pass(
                 &mut encoder,
-                tr("ambient, volumes → stencil, lit", "фон, объёмы → трафарет, свет"),
+                tr("ambient, volumes into the stencil, lit", "фон, объёмы в трафарет, свет"),
             );
             pass.set_bind_group(0, &self.bind_group, &[]);
             // Step 1: ambient only, with depth.

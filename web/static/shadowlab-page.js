@@ -1,7 +1,7 @@
 // Starts the live lesson on the page's <canvas id="lesson-canvas">: WebGPU when the
-// browser has it, otherwise WebGL2 (same wasm, wgpu picks), otherwise a readable
-// explanation in place of the canvas and data-backend="none". Never an uncaught error.
-import init, { WebHandle } from './pkg/shadowlab.js';
+// browser has it (the WebGPU build of the wasm, pkg/), otherwise WebGL2 (the WebGL2
+// build, pkg-webgl2/), otherwise a readable explanation in place
+// of the canvas and data-backend="none". Never an uncaught error.
 
 const canvas = document.getElementById('lesson-canvas');
 const fallback = document.getElementById('lesson-canvas-fallback');
@@ -69,27 +69,41 @@ function clampToTextureLimit(adapter) {
 }
 
 let handle = null;
-// The UI's fonts (subsets the site builder writes), fetched beside the wasm.
-let fonts = null;
+let WebHandle = null;
+// The UI's font (a subset the site builder writes), fetched beside the wasm.
+let font = null;
 
-function fetchFonts() {
-  return Promise.all(['text', 'mono'].map(async (name) => {
-    const response = await fetch(new URL(`./fonts/${name}.ttf`, import.meta.url));
-    if (!response.ok) throw new Error(`fonts/${name}.ttf: HTTP ${response.status}`);
-    return new Uint8Array(await response.arrayBuffer());
-  }));
+async function fetchFont() {
+  const response = await fetch(new URL('./fonts/text.ttf', import.meta.url));
+  if (!response.ok) throw new Error(`fonts/text.ttf: HTTP ${response.status}`);
+  return new Uint8Array(await response.arrayBuffer());
 }
 
-async function start() {
+// Load one build of the wasm: its JS glue, then the module.
+async function load(dir) {
+  const glue = await import(new URL(`./${dir}/shadowlab.js`, import.meta.url));
+  await glue.default({ module_or_path: new URL(`./${dir}/shadowlab_bg.wasm`, import.meta.url) });
+  WebHandle = glue.WebHandle;
+}
+
+// Start the lesson; false (with the error kept for the caller) when it cannot.
+let lastError = null;
+async function tryStart() {
   if (handle) handle.destroy();
   handle = new WebHandle();
   try {
-    await handle.start(canvas, lesson, lang, mode, location.search, fonts[0], fonts[1]);
+    await handle.start(canvas, lesson, lang, mode, location.search, font);
     const backend = canvas.dataset.backend;
     if (status) status.textContent = (RUNNING[lang] || RUNNING.en)[backend] || backend;
+    return true;
   } catch (e) {
-    await fail(String(e && e.message ? e.message : e));
+    lastError = String(e && e.message ? e.message : e);
+    return false;
   }
+}
+
+async function start() {
+  if (!(await tryStart())) await fail(lastError);
 }
 
 // The wasm is built with WebAssembly SIMD (.cargo/config.toml): a module with one
@@ -115,7 +129,7 @@ async function main() {
     return;
   }
   try {
-    [fonts] = await Promise.all([fetchFonts(), init({ module_or_path: new URL('./pkg/shadowlab_bg.wasm', import.meta.url) })]);
+    [font] = await Promise.all([fetchFont(), load(adapter ? 'pkg' : 'pkg-webgl2')]);
   } catch (e) {
     await fail(String(e));
     return;
@@ -123,7 +137,19 @@ async function main() {
   clampToTextureLimit(adapter);
   // The wasm calls this when the GPU device is lost: start over with a new one.
   window.shadowlabRestart = () => setTimeout(start, 0);
-  await start();
+  if (await tryStart()) return;
+  // An adapter that then refuses a device (or a lesson that cannot start on it) is
+  // given a second chance on WebGL2, as wgpu alone would do.
+  // (Not for an unknown lesson: that is the same in any build.)
+  if (adapter && hasWebGL2() && !/unknown lesson/.test(lastError)) {
+    try {
+      await load('pkg-webgl2');
+      if (await tryStart()) return;
+    } catch (e) {
+      lastError = String(e);
+    }
+  }
+  await fail(lastError);
 }
 
 main().catch((e) => fail(String(e)));

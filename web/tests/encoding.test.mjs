@@ -53,7 +53,7 @@ before(async () => {
 after(() => server?.kill());
 
 test('brotli, gzip and identity responses decode to the same bytes', async () => {
-  for (const rel of ['pkg/shadowlab_bg.wasm', 'pkg/shadowlab.js', 'shadowlab-page.js', 'style.css']) {
+  for (const rel of ['pkg/shadowlab_bg.wasm', 'pkg/shadowlab.js', 'pkg-webgl2/shadowlab_bg.wasm', 'pkg-webgl2/shadowlab.js', 'shadowlab-page.js', 'style.css', 'fonts/text.ttf']) {
     const raw = fs.readFileSync(path.join(dist, rel));
     const br = await get(`${base}/${rel}`, 'gzip, deflate, br');
     assert.equal(br.headers['content-encoding'], 'br', rel);
@@ -79,7 +79,10 @@ test('Chromium gets the brotli wasm and draws', async () => {
     page.on('response', async (r) => { encodings[new URL(r.url()).pathname] = (await r.allHeaders())['content-encoding']; });
     await page.goto(`${base}/en/shadow-maps.html`);
     await page.waitForSelector('canvas[data-frame]', { timeout: 60000 });
-    assert.equal(encodings['/pkg/shadowlab_bg.wasm'], 'br');
+    // No WebGPU in this browser: the WebGL2 build, and no byte of the WebGPU one.
+    assert.equal(encodings['/pkg-webgl2/shadowlab_bg.wasm'], 'br');
+    assert.equal(encodings['/fonts/text.ttf'], 'br');
+    assert.ok(!('/pkg/shadowlab_bg.wasm' in encodings), 'the WebGPU build is not fetched');
   } finally {
     await browser.close();
   }

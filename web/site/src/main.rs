@@ -1,5 +1,5 @@
-//! The site builder: `cargo site build` writes `dist/` (one wasm module for the
-//! whole site, one HTML page per lesson and language, the embed page, an index);
+//! The site builder: `cargo site build` writes `dist/` (the wasm for the whole
+//! site, in a WebGPU build and a WebGL2 build, one HTML page per lesson and language, the embed page, an index);
 //! `cargo site serve [--port N]` builds it and serves it on 127.0.0.1.
 //! Everything comes from the package registries at build time; the pages load
 //! nothing from anywhere else.
@@ -59,20 +59,24 @@ fn run(args: Vec<String>) -> Result<()> {
 }
 
 fn build(root: &Path, dist: &Path) -> Result<()> {
-    let wasm = wasm::compile(root)?;
     if dist.exists() {
         std::fs::remove_dir_all(dist).with_context(|| format!("clearing {}", dist.display()))?;
     }
-    wasm::bindgen(&wasm, &dist.join("pkg"))?;
+    for build in wasm::Build::ALL {
+        let wasm = wasm::compile(root, build)?;
+        wasm::bindgen(&wasm, &dist.join(build.dir()))?;
+    }
     pages::write_all(root, dist)?;
     fonts::write(dist)?;
-    let sizes = pages::compress_assets(dist)?;
-    eprintln!(
-        "site: wrote {} (wasm {:.2} MB, {:.2} MB gzipped, {:.2} MB brotli)",
-        dist.display(),
-        sizes.raw as f64 / 1e6,
-        sizes.gzip as f64 / 1e6,
-        sizes.brotli as f64 / 1e6
-    );
+    for (build, sizes) in wasm::Build::ALL.iter().zip(pages::compress_assets(dist)?) {
+        eprintln!(
+            "site: {}/ {build:?}: wasm {:.2} MB, {:.2} MB gzipped, {:.2} MB brotli",
+            build.dir(),
+            sizes.raw as f64 / 1e6,
+            sizes.gzip as f64 / 1e6,
+            sizes.brotli as f64 / 1e6
+        );
+    }
+    eprintln!("site: wrote {}", dist.display());
     Ok(())
 }

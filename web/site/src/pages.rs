@@ -76,7 +76,6 @@ fn head(lang: Lang, title: &str, prefix: &str) -> String {
 <title>{title}</title>
 <link rel="icon" href="data:,">
 <link rel="stylesheet" href="{prefix}style.css">
-<link rel="modulepreload" href="{prefix}pkg/shadowlab.js">
 </head>
 "#,
         code = lang.code(),
@@ -245,26 +244,34 @@ pub fn write_all(root: &Path, dist: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The wasm's size, raw and in each pre-compressed copy.
+/// A wasm's size, raw and in each pre-compressed copy.
 pub struct Sizes {
     pub raw: u64,
     pub gzip: u64,
     pub brotli: u64,
 }
 
-/// Brotli copies (`.br`) and gzip copies (`.gz`) of the wasm and the scripts, for
-/// hosts (and our server) that serve them pre-compressed.
-pub fn compress_assets(dist: &Path) -> Result<Sizes> {
-    let mut sizes = Sizes { raw: 0, gzip: 0, brotli: 0 };
-    for rel in [
-        "pkg/shadowlab_bg.wasm",
-        "pkg/shadowlab.js",
-        "shadowlab-page.js",
-        "style.css",
-        "fonts/text.ttf",
-        "fonts/mono.ttf",
-    ] {
-        let path = dist.join(rel);
+/// Brotli copies (`.br`) and gzip copies (`.gz`) of the wasm, the scripts, the
+/// font, the pages and the figures, for hosts (and our server) that serve them pre-compressed. Returns the
+/// sizes of each build's wasm, in [`crate::wasm::Build::ALL`]'s order.
+pub fn compress_assets(dist: &Path) -> Result<Vec<Sizes>> {
+    let mut sizes = Vec::new();
+    let builds = crate::wasm::Build::ALL
+        .iter()
+        .flat_map(|b| [format!("{}/shadowlab_bg.wasm", b.dir()), format!("{}/shadowlab.js", b.dir())]);
+    let mut others: Vec<String> =
+        ["shadowlab-page.js", "style.css", "fonts/text.ttf", "messages.json"].map(String::from).into();
+    // The pages and figures too: on a first visit the HTML is the first thing waited for.
+    for dir in ["", "en", "ru", "figures"] {
+        for entry in std::fs::read_dir(dist.join(dir)).with_context(|| format!("reading dist/{dir}"))? {
+            let name = entry?.file_name().to_string_lossy().into_owned();
+            if name.ends_with(".html") || name.ends_with(".svg") {
+                others.push(if dir.is_empty() { name } else { format!("{dir}/{name}") });
+            }
+        }
+    }
+    for rel in builds.chain(others) {
+        let path = dist.join(&rel);
         let data = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
         let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
         gz.write_all(&data)?;
@@ -273,7 +280,7 @@ pub fn compress_assets(dist: &Path) -> Result<Sizes> {
         let br = brotli_11(&data)?;
         std::fs::write(format!("{}.br", path.display()), &br)?;
         if rel.ends_with(".wasm") {
-            sizes = Sizes { raw: data.len() as u64, gzip: gz.len() as u64, brotli: br.len() as u64 };
+            sizes.push(Sizes { raw: data.len() as u64, gzip: gz.len() as u64, brotli: br.len() as u64 });
         }
     }
     Ok(sizes)

@@ -113,7 +113,11 @@ fn handle(mut stream: TcpStream, dist: &Path) -> std::io::Result<()> {
         Some((path, coding)) => (std::fs::read(&path)?, format!("Content-Encoding: {coding}\r\n")),
         None => (std::fs::read(&file)?, String::new()),
     };
-    let cache = if file.starts_with(dist.join("pkg")) { "public, max-age=3600" } else { "no-cache" };
+    let cache = if crate::wasm::Build::ALL.iter().any(|b| file.starts_with(dist.join(b.dir()))) {
+        "public, max-age=3600"
+    } else {
+        "no-cache"
+    };
     let header = format!(
         "HTTP/1.1 200 OK\r\nContent-Type: {}\r\n{encoding}Content-Length: {}\r\nCache-Control: {cache}\r\nVary: Accept-Encoding\r\nConnection: close\r\n\r\n",
         content_type(&file),

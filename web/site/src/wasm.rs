@@ -28,14 +28,46 @@ fn ensure_target() -> Result<()> {
     }
 }
 
-/// `cargo build --lib --target wasm32-unknown-unknown --profile web`; returns the .wasm.
-pub fn compile(root: &Path) -> Result<PathBuf> {
+/// The site's two builds of the wasm: WebGPU, for the browsers that have it (the
+/// page asks for an adapter first), and WebGL2 for the others: the WebGL2 backend
+/// brings wgpu-core and naga (WGSL to GLSL), 40% of its module.
+#[derive(Clone, Copy, Debug)]
+pub enum Build {
+    WebGpu,
+    WebGl2,
+}
+
+impl Build {
+    pub const ALL: [Build; 2] = [Build::WebGpu, Build::WebGl2];
+
+    /// Its folder under `dist/` (the page loads `<dir>/shadowlab.js`).
+    pub fn dir(self) -> &'static str {
+        match self {
+            Build::WebGpu => "pkg",
+            Build::WebGl2 => "pkg-webgl2",
+        }
+    }
+
+    fn features(self) -> &'static [&'static str] {
+        match self {
+            Build::WebGpu => &["--no-default-features", "--features", "webgpu"],
+            Build::WebGl2 => &["--no-default-features", "--features", "webgl"],
+        }
+    }
+}
+
+/// `cargo build --lib --target wasm32-unknown-unknown --profile web` with the
+/// build's features; returns the .wasm (the next build overwrites it: bind it first).
+pub fn compile(root: &Path, build: Build) -> Result<PathBuf> {
     ensure_target()?;
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    eprintln!("site: compiling the lessons to wasm (profile `web`; the first build takes minutes)");
+    eprintln!(
+        "site: compiling the lessons to wasm, {build:?} (profile `web`; the first build takes minutes)"
+    );
     let status = Command::new(cargo)
         .current_dir(root)
         .args(["build", "--lib", "--locked", "-p", "shadowlab", "--target", TARGET, "--profile", "web"])
+        .args(build.features())
         .status()
         .context("running cargo")?;
     if !status.success() {
