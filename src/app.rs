@@ -9,6 +9,11 @@ use crate::lessons::LESSONS;
 use crate::stage::Stage;
 use crate::ui::{controls_ui, Message};
 
+/// How soon the panel shows newly arrived GPU times. Not at once: on a CPU
+/// rasteriser a repaint costs as much as a lesson's frame, and a key press or drag
+/// within this time shows them anyway.
+const TIMINGS_REFRESH: web_time::Duration = web_time::Duration::from_millis(250);
+
 /// CPU time a frame may give slow lesson work (bakes), so dragging stays smooth.
 const FRAME_BUDGET: web_time::Duration = web_time::Duration::from_millis(12);
 
@@ -220,6 +225,12 @@ impl App {
                 ui.label(TOO_SMALL.get(self.lang));
                 return;
             };
+            if let Some(timer) = &target.timer {
+                // New GPU times: one repaint to show them, a little later, so that it
+                // merges with the next frame when the user is still moving things.
+                let ctx = ui.ctx().clone();
+                timer.on_ready(move || ctx.request_repaint_after(TIMINGS_REFRESH));
+            }
             let renderer = self.renderer.read();
             let Some(pipeline) = renderer.callback_resources.get::<ImagePipeline>() else { return };
             let image = pipeline.bind_group(&self.gpu, &target.color_view);
@@ -248,15 +259,17 @@ impl App {
             self.host.rendered(self.frames, &self.stage.state);
             self.host.timings(&self.stage.frame_times(&viewport.target));
         }
-        // GPU times arrive a frame or two after the frame: keep looking until they do.
+        // GPU times arrive a frame or two after their frame (see `on_ready` above).
         if let Some(timer) = &viewport.target.timer {
             if timer.poll() {
                 self.host.timings(&self.stage.frame_times(&viewport.target));
                 // The panel was drawn before this frame's times arrived.
-                ui.ctx().request_repaint_after(web_time::Duration::from_millis(1));
+                ui.ctx().request_repaint_after(TIMINGS_REFRESH);
             }
-            if timer.pending() || self.stage.gpu_times_pending() {
-                ui.ctx().request_repaint_after(web_time::Duration::from_millis(16));
+            // The overview's tiles have timers of their own, which nothing else wakes;
+            // natively, wgpu calls back only inside a poll, which a frame does.
+            if self.stage.gpu_times_pending() || (cfg!(not(target_arch = "wasm32")) && timer.pending()) {
+                ui.ctx().request_repaint_after(TIMINGS_REFRESH);
             }
         }
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());

@@ -20,6 +20,7 @@ const dist = path.join(root, 'dist');
 const loads = Number(process.env.LOADS || 5);
 const frames = Number(process.env.FRAMES || 30);
 const presses = Number(process.env.PRESSES || 15);
+const rounds = Number(process.env.ROUNDS || 3);
 const lessons = (process.env.LESSONS || 'vertex-shadows,projected-shadows,shadow-volumes,shadow-maps,light-maps,overview').split(',');
 const peerDir = process.env.PEER_DIR;
 const median = (xs) => { const s = [...xs].sort((a, b) => a - b); const n = s.length; return n % 2 ? s[(n - 1) / 2] : (s[n / 2 - 1] + s[n / 2]) / 2; };
@@ -114,11 +115,19 @@ for (const backend of ['webgpu', 'webgl2']) {
 
   const context = await browser.newContext({ viewport: VIEWPORT });
   if (peer) {
+    // Ours and theirs taken in turns, `rounds` times, so that the machine's load
+    // drifts over both alike; the medians of the rounds are compared.
     const q = 'res=2048';
-    const a = [await pageBench(context, OURS.bench('shadow-maps', q), OURS.counter), await pageBench(context, THREE.bench(backend), THREE.counter)];
-    console.log(`peer backend=${backend} measure=bench ours_ms=${fmt(a[0])} three_ms=${fmt(a[1])} ratio=${(a[0] / a[1]).toFixed(2)} frames=${frames} size=1280x720 map=2048`);
-    const b = [await keyFrames(context, OURS.live('shadow-maps', q), OURS.counter), await keyFrames(context, THREE.live(backend), THREE.counter)];
-    console.log(`peer backend=${backend} measure=keys ours_ms=${fmt(b[0])} three_ms=${fmt(b[1])} ratio=${(b[0] / b[1]).toFixed(2)} presses=${presses} size=1280x720 map=2048`);
+    const a = [[], []], b = [[], []];
+    for (let r = 0; r < rounds; r++) {
+      a[0].push(await pageBench(context, OURS.bench('shadow-maps', q), OURS.counter));
+      a[1].push(await pageBench(context, THREE.bench(backend), THREE.counter));
+      b[0].push(await keyFrames(context, OURS.live('shadow-maps', q), OURS.counter));
+      b[1].push(await keyFrames(context, THREE.live(backend), THREE.counter));
+    }
+    for (const [measure, [ours, three], n] of [['bench', a.map(median), `frames=${frames}`], ['keys', b.map(median), `presses=${presses}`]]) {
+      console.log(`peer backend=${backend} measure=${measure} ours_ms=${fmt(ours)} three_ms=${fmt(three)} ratio=${(ours / three).toFixed(2)} ${n} rounds=${rounds} size=1280x720 map=2048`);
+    }
   }
   for (const lesson of lessons) {
     const bench = await pageBench(context, OURS.bench(lesson, ''), OURS.counter);

@@ -25,7 +25,11 @@ pub struct PassTimer {
     /// Nanoseconds per timestamp tick.
     period: f64,
     state: Mutex<State>,
+    /// Called when a frame's timings have been read back (the app repaints then).
+    on_ready: Mutex<Option<Ready>>,
 }
+
+type Ready = Arc<dyn Fn() + Send + Sync>;
 
 #[derive(Default)]
 struct State {
@@ -60,13 +64,19 @@ impl PassTimer {
             mapped_at_creation: false,
         });
         let period = f64::from(gpu.queue.get_timestamp_period());
-        Some(Self { queries, resolve, period, state: Mutex::default() })
+        Some(Self { queries, resolve, period, state: Mutex::default(), on_ready: Mutex::default() })
     }
 
     const BYTES: u64 = 2 * MAX_PASSES as u64 * 8;
 
     fn state(&self) -> MutexGuard<'_, State> {
         self.state.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// Call `f` whenever a frame's timings arrive (from wgpu's callback: on the web,
+    /// when the browser resolves the mapping; natively, inside a device poll).
+    pub fn on_ready(&self, f: impl Fn() + Send + Sync + 'static) {
+        *self.on_ready.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = Some(Arc::new(f));
     }
 
     /// A new frame: no pass timed yet.
@@ -94,8 +104,9 @@ impl PassTimer {
     /// reading them back.
     pub fn end(&self, gpu: &Gpu) {
         let mut state = self.state();
-        // A GPU far behind (or a map that never completes) does not pile up buffers.
-        if state.labels.is_empty() || state.in_flight.len() >= 3 {
+        // One read-back at a time: frames rendered meanwhile (a benchmark, a drag) are
+        // timed on the GPU but not read; the next frame after it arrives is.
+        if state.labels.is_empty() || !state.in_flight.is_empty() {
             return;
         }
         let n = state.labels.len() as u32;
@@ -115,8 +126,12 @@ impl PassTimer {
         gpu.queue.submit([encoder.finish()]);
         let status = Arc::new(AtomicU8::new(PENDING));
         let signal = status.clone();
+        let ready = self.on_ready.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).clone();
         buffer.slice(..u64::from(2 * n) * 8).map_async(wgpu::MapMode::Read, move |result| {
             signal.store(if result.is_ok() { MAPPED } else { FAILED }, Ordering::Release);
+            if let Some(ready) = ready {
+                ready();
+            }
         });
         let labels = std::mem::take(&mut state.labels);
         state.in_flight.push(InFlight { buffer, labels, status });
