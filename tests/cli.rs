@@ -115,6 +115,17 @@ fn scene_json_is_enough_for_the_truth() {
     assert!(stats.agreement() > 0.99, "{stats:?}");
 }
 
+/// The smallest image is still an image: every lesson renders it without a GPU error.
+#[test]
+fn bench_at_one_pixel_runs_every_lesson() {
+    let o = shadowlab(&["bench", "--size", "1x1", "--frames", "1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    for id in shadowlab::lessons::LESSONS.iter().map(|d| d.id) {
+        assert!(out.contains(&format!("bench lesson={id} ")), "{id} missing from:\n{out}");
+    }
+}
+
 #[test]
 fn bad_input_is_one_line_and_exit_2() {
     for args in [

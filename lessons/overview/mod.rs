@@ -163,12 +163,22 @@ pub struct Overview {
     view_height: u32,
     tracer: Option<(TruthKey, Tracer)>,
     truth: Option<(TruthKey, Truth)>,
+    /// The last view had fewer pixels than the grid has tiles.
+    too_small: bool,
 }
 
 impl Overview {
     pub fn new(_gpu: &Gpu) -> Self {
         let grid = Grid::for_tiles(techniques().count() as u32 + 1);
-        Self { tiles: Vec::new(), tile_size: (0, 0), grid, view_height: 0, tracer: None, truth: None }
+        Self {
+            tiles: Vec::new(),
+            tile_size: (0, 0),
+            grid,
+            view_height: 0,
+            tracer: None,
+            truth: None,
+            too_small: false,
+        }
     }
 
     /// A tile row's height as a fraction of the view's.
@@ -301,16 +311,22 @@ fn reference_image(truth: &Truth) -> Vec<u8> {
 
 impl Lesson for Overview {
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+        let mut encoder =
+            gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("overview") });
+        // Clear the whole view (tiles may not fill it to the last pixel).
+        drop(target.scene_pass(&mut encoder, tr("clear", "очистка")));
+        // A view with fewer pixels than tiles (`bench --size 1x1`) shows only that.
+        self.too_small = target.width < self.grid.cols || target.height < self.grid.rows;
+        if self.too_small {
+            gpu.queue.submit([encoder.finish()]);
+            return;
+        }
         // Tiles in the grid, none taller than 4:3 (a narrow view would stretch them).
         let tile_w = (target.width / self.grid.cols).max(1);
         let size = (tile_w, (target.height / self.grid.rows).min(tile_w * 3 / 4).max(1));
         self.ensure_tiles(gpu, size, frame.state);
         self.view_height = target.height;
         self.advance_truth(frame);
-        let mut encoder =
-            gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("overview") });
-        // Clear the whole view (tiles may not fill it to the last pixel).
-        drop(target.scene_pass(&mut encoder, tr("clear", "очистка")));
         self.render_tiles(gpu, frame, target, &mut encoder);
         gpu.queue.submit([encoder.finish()]);
         for readback in self.tiles.iter_mut().filter_map(|t| t.readback.as_mut()) {
@@ -350,6 +366,14 @@ impl Lesson for Overview {
 
     fn status(&self, lang: Lang) -> Vec<String> {
         let en = lang == Lang::En;
+        if self.too_small {
+            let (cols, rows) = (self.grid.cols, self.grid.rows);
+            return vec![if en {
+                format!("The view is too small for the {cols}×{rows} tiles.")
+            } else {
+                format!("Вид слишком мал для {cols}×{rows} плиток.")
+            }];
+        }
         // GPU time where the device has timestamp queries, else the CPU time of
         // recording the tile (labelled: the GPU works on asynchronously).
         let times: Vec<(f64, bool)> = self
