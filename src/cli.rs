@@ -284,6 +284,13 @@ pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize,
                 log::warn!("bench: cannot move the light: {e}");
             }
         }
+        if i == frames + 2 {
+            // The timer reads one frame back at a time (the first one's is waiting):
+            // take it, so the last frame's is read. Only the last frame pays for that.
+            if let Some(timer) = &target.timer {
+                timer.poll();
+            }
+        }
         let start = Instant::now();
         stage.render(gpu, target);
         if let Err(e) = gpu.device.poll(wgpu::PollType::wait_indefinitely()) {
@@ -293,9 +300,8 @@ pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize,
             times.push(start.elapsed().as_secs_f64() * 1e3); // first three frames warm caches and pipelines
         }
     }
-    // The passes' GPU time of the last frame (the wait above has mapped its read-back).
+    // The last frame's pass times: its own wait above has mapped them.
     if let Some(timer) = &target.timer {
-        let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
         timer.poll();
     }
     // The light we started from was valid, so this only puts it back.

@@ -181,6 +181,22 @@ impl Overview {
         }
     }
 
+    /// Each tile's last frame time (ms) and whether it is GPU time: where the device
+    /// has timestamp queries and a frame has been read back; else the CPU time of
+    /// recording it (the GPU works on asynchronously).
+    fn tile_times(&self) -> Vec<(f64, bool)> {
+        self.tiles
+            .iter()
+            .map(|tile| {
+                if let Some(timer) = &tile.target.timer {
+                    timer.poll();
+                }
+                let t = tile.stage.frame_times(&tile.target);
+                t.gpu_total().map_or((t.cpu_ms, false), |ms| (ms, true))
+            })
+            .collect()
+    }
+
     /// A tile row's height as a fraction of the view's.
     fn row_fraction(&self) -> f32 {
         self.tile_size.1 as f32 / self.view_height.max(1) as f32
@@ -374,19 +390,7 @@ impl Lesson for Overview {
                 format!("Вид слишком мал для {cols}×{rows} плиток.")
             }];
         }
-        // GPU time where the device has timestamp queries, else the CPU time of
-        // recording the tile (labelled: the GPU works on asynchronously).
-        let times: Vec<(f64, bool)> = self
-            .tiles
-            .iter()
-            .map(|tile| {
-                if let Some(timer) = &tile.target.timer {
-                    timer.poll();
-                }
-                let t = tile.stage.frame_times(&tile.target);
-                t.gpu_total().map_or((t.cpu_ms, false), |ms| (ms, true))
-            })
-            .collect();
+        let times = self.tile_times();
         let gpu = times.iter().all(|&(_, gpu)| gpu);
         let mut lines = vec![match (gpu, en) {
             (true, true) => "GPU time per tile (last frame), wrong pixels against the ray tracer:",
@@ -427,12 +431,12 @@ impl Lesson for Overview {
     }
 
     fn inner_gpu_times(&self) -> Vec<(crate::i18n::Tr, f64)> {
+        let times = self.tile_times();
         self.tiles
             .iter()
-            .filter_map(|tile| {
-                tile.target.timer.as_ref()?.poll();
-                Some((tile.desc.title, tile.stage.frame_times(&tile.target).gpu_total()?))
-            })
+            .zip(times)
+            .filter(|(_, (_, gpu))| *gpu)
+            .map(|(t, (ms, _))| (t.desc.title, ms))
             .collect()
     }
 

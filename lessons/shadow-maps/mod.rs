@@ -293,15 +293,6 @@ impl ShadowMaps {
     }
 }
 
-/// A depth attachment cleared to far and kept.
-fn cleared_depth(view: &wgpu::TextureView) -> wgpu::RenderPassDepthStencilAttachment<'_> {
-    wgpu::RenderPassDepthStencilAttachment {
-        view,
-        depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
-        stencil_ops: None,
-    }
-}
-
 fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
@@ -327,50 +318,46 @@ fn frustum_lines(frustum: &LightFrustum, light: Vec3) -> Vec<LineVertex> {
 }
 
 impl ShadowMaps {
-    /// Step 1: the scene from the light, depth only.
-    fn depth_pass(
+    /// The scene from the light: step 1, depth only into the map (`picture: false`),
+    /// or the inset's picture of it, an image with its own small depth buffer.
+    fn light_pass(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         map: &ShadowMap,
         frame: &Frame<'_>,
         target: &Target,
+        picture: bool,
     ) {
+        let preview = [Some(wgpu::RenderPassColorAttachment {
+            view: &map.preview_view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color { r: 0.05, g: 0.05, b: 0.05, a: 1.0 }),
+                store: wgpu::StoreOp::Store,
+            },
+        })];
+        let (label, colors, depth, pipeline) = if picture {
+            let label = tr("inset picture", "картинка врезки");
+            (label, &preview[..], &map.preview_depth_view, &self.depth_preview_pipeline)
+        } else {
+            (tr("shadow map", "карта теней"), &[][..], &map.view, &self.depth_pipeline)
+        };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("shadow map"),
-            color_attachments: &[],
-            depth_stencil_attachment: Some(cleared_depth(&map.view)),
-            timestamp_writes: target.timestamps(tr("shadow map", "карта теней")),
-            ..Default::default()
-        });
-        pass.set_pipeline(&self.depth_pipeline);
-        pass.set_bind_group(0, &self.depth_bind_group, &[]);
-        frame.scene_gpu.draw_all(&mut pass);
-    }
-
-    /// The inset's picture: the same view from the light, as an image.
-    fn preview_pass(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        map: &ShadowMap,
-        frame: &Frame<'_>,
-        target: &Target,
-    ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("shadow map preview"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &map.preview_view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color { r: 0.05, g: 0.05, b: 0.05, a: 1.0 }),
+            label: Some(label.en),
+            color_attachments: colors,
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
                     store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(cleared_depth(&map.preview_depth_view)),
-            timestamp_writes: target.timestamps(tr("inset picture", "картинка врезки")),
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: target.timestamps(label),
             ..Default::default()
         });
-        pass.set_pipeline(&self.depth_preview_pipeline);
+        pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.depth_bind_group, &[]);
         frame.scene_gpu.draw_all(&mut pass);
     }
@@ -427,9 +414,9 @@ impl Lesson for ShadowMaps {
 
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-maps") });
-        self.depth_pass(&mut encoder, map, frame, target);
+        self.light_pass(&mut encoder, map, frame, target, false);
         if s.inset {
-            self.preview_pass(&mut encoder, map, frame, target);
+            self.light_pass(&mut encoder, map, frame, target, true);
         }
         {
             // Step 2: the camera pass compares against the map.
