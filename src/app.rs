@@ -17,9 +17,35 @@ const TIMINGS_REFRESH: web_time::Duration = web_time::Duration::from_millis(250)
 /// CPU time a frame may give slow lesson work (bakes), so dragging stays smooth.
 const FRAME_BUDGET: web_time::Duration = web_time::Duration::from_millis(12);
 
+/// The most device pixels per CSS pixel the lesson's view is rendered at; the
+/// image is filtered up to the screen beyond it. 2 because a shaded scene at 2×
+/// and at 2.6× (a Pixel 7) look the same at arm's length, while 2.6× costs 1.7×
+/// the pixels of every pass: a phone's GPU is the slowest the course runs on. egui's
+/// text and controls are drawn at the screen's full ratio either way.
+pub const RENDER_MAX_PPP: f32 = 2.0;
+
+/// Below this canvas width (CSS px) the page's controls fold into a drawer under
+/// the view (phones held upright); wider canvases (tablets, desktops) keep them
+/// beside it.
+pub const NARROW_WIDTH: f32 = 600.0;
+
+/// The share of the canvas's height an open drawer takes.
+const DRAWER_SHARE: f32 = 0.5;
+
+/// How near (CSS px) a press must land to the light's dot to drag the light.
+const LIGHT_GRAB_RADIUS: f32 = 28.0;
+
 const LESSON: Tr = tr("Lesson", "Урок");
 const CONTROLS: Tr = tr("Controls", "Управление");
-const DRAG_HINT: Tr = tr("Drag to orbit, scroll to zoom.", "Тяните мышью — вращение, колесо — масштаб.");
+const DRAG_HINT: Tr = tr(
+    "Drag to orbit, scroll or pinch to zoom; drag the yellow dot to move the light.",
+    "Тяните — вращение, колесо или щипок — масштаб; жёлтую точку — перенос источника света.",
+);
+const OPEN_DRAWER: Tr = tr("Controls", "Управление");
+const HIDE_DRAWER: Tr = tr("Hide", "Скрыть");
+const HIDE_PANEL: Tr = tr("« Hide", "« Скрыть");
+const RENDERED_AT: Tr = tr("View rendered at", "Вид отрисован в");
+const CAPPED: Tr = tr("px per CSS px; the screen has", "пикс. на CSS-пиксель; у экрана");
 const TOO_SMALL: Tr =
     tr("The viewport is too small to draw into.", "Область просмотра слишком мала для рисования.");
 
@@ -54,6 +80,46 @@ pub trait Host {
     fn bench_done(&mut self, _median_ms: f64) {}
     /// New frame timings (after a frame, and when its GPU times arrive).
     fn timings(&mut self, _times: &crate::stage::FrameTimes) {}
+    /// Where things are on the canvas, when that changes (the page's tests and
+    /// automation find the controls by it).
+    fn layout(&mut self, _layout: &Layout) {}
+    /// The state in words, for screen readers, when it changes.
+    fn describe(&mut self, _text: &str) {}
+}
+
+/// Where the app put things, in CSS px (egui points) from the canvas's top left.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    /// The lesson's view.
+    pub view: egui::Rect,
+    /// The whole canvas.
+    pub canvas: egui::Rect,
+    pub controls_open: bool,
+    /// The drawer under the view (narrow canvases) rather than a panel beside it.
+    pub drawer: bool,
+    /// The button that opens or hides the controls.
+    pub toggle: Option<egui::Rect>,
+    /// The first slider of the controls (the light's x), while they are open.
+    pub first_slider: Option<egui::Rect>,
+    /// The view's render target, in pixels.
+    pub render_size: [u32; 2],
+    /// The light's dot, where it is in view.
+    pub light: Option<egui::Pos2>,
+}
+
+impl Default for Layout {
+    fn default() -> Self {
+        Self {
+            view: egui::Rect::NOTHING,
+            canvas: egui::Rect::NOTHING,
+            controls_open: false,
+            drawer: false,
+            toggle: None,
+            first_slider: None,
+            render_size: [0, 0],
+            light: None,
+        }
+    }
 }
 
 pub struct DesktopHost;
@@ -71,6 +137,8 @@ struct Viewport {
 /// CPU rasteriser (SwiftShader, lavapipe) cost more than most lessons' own passes.
 struct ViewportPaint {
     image: wgpu::BindGroup,
+    /// Filter bilinearly: the image has fewer pixels than the rectangle.
+    smooth: bool,
 }
 
 impl egui_wgpu::CallbackTrait for ViewportPaint {
@@ -81,7 +149,11 @@ impl egui_wgpu::CallbackTrait for ViewportPaint {
         resources: &egui_wgpu::CallbackResources,
     ) {
         if let Some(pipeline) = resources.get::<ImagePipeline>() {
-            pipeline.draw(pass, &self.image);
+            if self.smooth {
+                pipeline.draw_smooth(pass, &self.image);
+            } else {
+                pipeline.draw(pass, &self.image);
+            }
         }
     }
 }
@@ -99,6 +171,16 @@ pub struct App {
     host: Box<dyn Host>,
     frames: u64,
     show_controls: bool,
+    /// Whether `show_controls` was chosen (by the URL or the user); if not, the
+    /// first frame folds the controls away on a narrow canvas.
+    controls_chosen: bool,
+    /// A drag that began on the light's dot moves the light, not the camera.
+    dragging_light: bool,
+    /// What the host was last told, so it hears only changes.
+    reported: (Layout, String),
+    /// Where the toggle button and the light's dot were drawn this frame.
+    toggle: Option<egui::Rect>,
+    light_dot: Option<egui::Pos2>,
     bench: Option<crate::bench::FrameBench>,
     ctx: egui::Context,
 }
@@ -121,7 +203,7 @@ impl App {
         // Dark everywhere: the viewport's background and the site are dark.
         cc.egui_ctx.set_theme(egui::Theme::Dark);
         let gpu = Gpu::new(&rs.adapter, rs.device.clone(), rs.queue.clone());
-        let viewport_pipeline = ImagePipeline::new(&gpu, rs.target_format, None);
+        let viewport_pipeline = ImagePipeline::new(&gpu, rs.target_format, None, true);
         rs.renderer.write().callback_resources.insert(viewport_pipeline);
         // A GPU validation error is a bug; in front of a user it is logged (on the web:
         // the console, where the browser tests look) instead of ending the app.
@@ -141,6 +223,11 @@ impl App {
             host,
             frames: 0,
             show_controls: true,
+            controls_chosen: false,
+            dragging_light: false,
+            reported: Default::default(),
+            toggle: None,
+            light_dot: None,
             bench: None,
             ctx: cc.egui_ctx.clone(),
         })
@@ -169,6 +256,32 @@ impl App {
 
     pub fn set_show_controls(&mut self, show: bool) {
         self.show_controls = show;
+        self.controls_chosen = true;
+    }
+
+    /// The state in words (the canvas's description for screen readers): the
+    /// lesson, the light, the receiver, the resolution and the lesson's figures.
+    pub fn description(&self) -> String {
+        let state = &self.stage.state;
+        let common = &state.common;
+        let lang = self.lang;
+        let v = crate::params::format_vec3;
+        let mut text = format!(
+            "{}. {}: {}. {}: {}. {}: {}.",
+            self.stage.desc().title.get(lang),
+            crate::ui::LIGHT.get(lang),
+            v(common.light),
+            crate::ui::NORMAL.get(lang),
+            v(common.plane_normal),
+            state.desc().res.label.get(lang),
+            common.res,
+        );
+        for line in self.stage.status(lang) {
+            text.push(' ');
+            text.push_str(line.trim_end_matches('.'));
+            text.push('.');
+        }
+        text
     }
 
     /// Render `frames` frames back to back and report their median to the host.
@@ -212,7 +325,7 @@ impl App {
 
     fn viewport_ui(&mut self, ui: &mut egui::Ui) {
         let size = ui.available_size();
-        let ppp = ui.ctx().pixels_per_point();
+        let ppp = ui.ctx().pixels_per_point().min(RENDER_MAX_PPP);
         let max = self.gpu.max_texture_size() as f32;
         let (w, h) =
             ((size.x * ppp).round().clamp(0.0, max) as u32, (size.y * ppp).round().clamp(0.0, max) as u32);
@@ -273,15 +386,17 @@ impl App {
             }
         }
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        // Filtered where the view has fewer pixels than the screen (RENDER_MAX_PPP).
+        let smooth = (w as f32) < (size.x * ui.ctx().pixels_per_point()).round() - 0.5;
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(
             rect,
-            ViewportPaint { image: viewport.image.clone() },
+            ViewportPaint { image: viewport.image.clone(), smooth },
         ));
         let response = response.on_hover_text(DRAG_HINT.get(self.lang));
         // Captions the lesson asks for (the overview's tile names), over the image.
         for ([x, y], text) in self.stage.labels(self.lang) {
             let at = rect.min + egui::vec2(x * rect.width() + 6.0, y * rect.height() + 4.0);
-            let font = egui::FontId::proportional(13.0);
+            let font = egui::FontId::proportional(14.0);
             ui.painter().text(
                 at + egui::vec2(1.0, 1.0),
                 egui::Align2::LEFT_TOP,
@@ -291,14 +406,65 @@ impl App {
             );
             ui.painter().text(at, egui::Align2::LEFT_TOP, &text, font, egui::Color32::WHITE);
         }
-        let camera = &mut self.stage.state.common.camera;
-        if response.dragged() {
-            let d = response.drag_delta();
-            camera.orbit(d.x * 0.01, d.y * 0.01);
+        self.view_input_ui(ui, rect, &response);
+    }
+
+    /// The light's dot over the view, and what the pointer does there: a drag
+    /// that starts on the dot moves the light at its height; any other drag (one
+    /// finger) orbits; the wheel or a pinch zooms.
+    fn view_input_ui(&mut self, ui: &egui::Ui, rect: egui::Rect, response: &egui::Response) {
+        let aspect = rect.width() / rect.height().max(1.0);
+        let state = &self.stage.state;
+        let camera = state.common.camera;
+        let dot = (self.stage.one_view())
+            .then(|| camera.project(state.common.light, aspect))
+            .flatten()
+            .map(|at| rect.min + egui::vec2(at.x * rect.width(), at.y * rect.height()))
+            .filter(|p| rect.contains(*p));
+        self.light_dot = dot;
+        if let Some(p) = dot {
+            let painter = ui.painter_at(rect);
+            painter.circle(
+                p,
+                8.0,
+                egui::Color32::from_rgb(255, 214, 90),
+                egui::Stroke::new(2.0, egui::Color32::BLACK),
+            );
         }
-        if response.hovered() {
+        if response.drag_started() {
+            let origin = ui.input(|i| i.pointer.press_origin());
+            self.dragging_light =
+                matches!((dot, origin), (Some(d), Some(o)) if d.distance(o) <= LIGHT_GRAB_RADIUS);
+        }
+        let pinch = ui.input(|i| i.multi_touch());
+        if response.dragged() && pinch.is_none() {
+            if self.dragging_light {
+                let pointer = response.interact_pointer_pos().unwrap_or(rect.center());
+                let at = (pointer - rect.min) / rect.size();
+                let light = self.stage.state.common.light;
+                let range = crate::params::LIGHT_RANGE;
+                if let Some(p) = camera.point_at_height(glam::Vec2::new(at.x, at.y), aspect, light.y, range) {
+                    if let Err(e) = self.stage.state.apply("light", &crate::params::format_vec3(p)) {
+                        self.message = Message::Error(e.to_string());
+                    }
+                }
+            } else {
+                let d = response.drag_delta();
+                self.stage.state.common.camera.orbit(d.x * 0.01, d.y * 0.01);
+            }
+        }
+        if response.drag_stopped() {
+            self.dragging_light = false;
+        }
+        let camera = &mut self.stage.state.common.camera;
+        if response.contains_pointer() || pinch.is_some() {
+            // A pinch (or ctrl + wheel) spreads the fingers to come closer.
+            let zoom = ui.input(|i| i.zoom_delta());
+            if zoom != 1.0 {
+                camera.zoom(1.0 / zoom);
+            }
             let scroll = ui.input(|i| i.smooth_scroll_delta().y);
-            if scroll != 0.0 {
+            if scroll != 0.0 && pinch.is_none() {
                 camera.zoom((-scroll * 0.002).exp());
             }
         }
@@ -306,10 +472,28 @@ impl App {
 }
 
 impl App {
-    fn controls_panel_ui(&mut self, ui: &mut egui::Ui) {
+    fn controls_panel_ui(&mut self, ui: &mut egui::Ui, drawer: bool) {
+        // Sliders as wide as the panel allows beside their value and label (about
+        // 190 px for "Slope-scale bias" and its number).
+        let room = ui.available_width() - 190.0;
+        ui.spacing_mut().slider_width = room.clamp(80.0, ui.spacing().slider_width.max(80.0));
         egui::ScrollArea::vertical().show(ui, |ui| {
             if self.mode != Mode::Desktop {
-                ui.heading(self.stage.desc().title.get(self.lang));
+                ui.horizontal(|ui| {
+                    let hide = if drawer { HIDE_DRAWER } else { HIDE_PANEL };
+                    let button = ui.button(hide.get(self.lang));
+                    self.toggle = Some(button.rect);
+                    if button.clicked() {
+                        self.show_controls = false;
+                        self.controls_chosen = true;
+                    }
+                    ui.add(
+                        egui::Label::new(
+                            egui::RichText::new(self.stage.desc().title.get(self.lang)).heading(),
+                        )
+                        .wrap(),
+                    );
+                });
             } else {
                 ui.heading(CONTROLS.get(self.lang));
             }
@@ -326,6 +510,17 @@ impl App {
                 for line in self.stage.frame_times(&viewport.target).lines(self.lang) {
                     ui.label(line);
                 }
+                let (w, h) = (viewport.target.width, viewport.target.height);
+                let screen = ui.ctx().pixels_per_point();
+                ui.weak(if screen > RENDER_MAX_PPP + 0.01 {
+                    format!(
+                        "{} {w}×{h} ({RENDER_MAX_PPP:.1} {} {screen:.2})",
+                        RENDERED_AT.get(self.lang),
+                        CAPPED.get(self.lang)
+                    )
+                } else {
+                    format!("{} {w}×{h}", RENDERED_AT.get(self.lang))
+                });
             }
             ui.separator();
             if ui.button(self.host.share_label().get(self.lang)).clicked() {
@@ -342,7 +537,7 @@ impl App {
     /// Keyboard shortcuts through egui's input (the desktop app; on a page the
     /// keys usually arrive first through [`App::shortcut`], see `web.rs`).
     fn shortcuts(&mut self, ctx: &egui::Context) {
-        if ctx.egui_wants_keyboard_input() {
+        if ctx.egui_wants_keyboard_input() || ctx.memory(|m| m.focused().is_some()) {
             return;
         }
         let pressed: Vec<Shortcut> = ctx.input(|i| {
@@ -356,7 +551,8 @@ impl App {
     /// A shortcut from outside egui (the page's key listener). Returns whether it was
     /// taken: not while egui edits text, where the key belongs to the text.
     pub fn shortcut(&mut self, shortcut: Shortcut) -> bool {
-        if self.ctx.egui_wants_keyboard_input() {
+        // A focused control (reached with Tab) takes the arrows and Enter itself.
+        if self.ctx.egui_wants_keyboard_input() || self.ctx.memory(|m| m.focused().is_some()) {
             return false;
         }
         self.apply_shortcut(shortcut);
@@ -378,6 +574,7 @@ impl App {
             }
             Shortcut::ToggleControls => {
                 self.show_controls = !self.show_controls;
+                self.controls_chosen = true;
                 Ok(None)
             }
             Shortcut::Reset => {
@@ -438,6 +635,61 @@ const SHORTCUTS: Tr = tr(
 );
 const SHOW_CONTROLS: Tr = tr("Show controls (H)", "Показать панель (H)");
 
+impl App {
+    /// Tell the host where things are and what the state is, when either changed.
+    fn report(&mut self, canvas: egui::Rect, view: egui::Rect, drawer: bool) {
+        let first_slider = if self.show_controls {
+            self.ctx.data(|d| d.get_temp::<egui::Rect>(egui::Id::unique(crate::ui::FIRST_SLIDER)))
+        } else {
+            None
+        };
+        let layout = Layout {
+            view,
+            canvas,
+            controls_open: self.show_controls,
+            drawer,
+            toggle: self.toggle,
+            first_slider,
+            render_size: self.viewport.as_ref().map_or([0, 0], |v| [v.target.width, v.target.height]),
+            light: self.light_dot,
+        };
+        if layout != self.reported.0 {
+            self.host.layout(&layout);
+            self.reported.0 = layout;
+        }
+        let text = self.description();
+        if text != self.reported.1 {
+            self.host.describe(&text);
+            self.reported.1 = text;
+        }
+    }
+}
+
+/// The style of the web pages' controls: text no smaller than 14 CSS px (egui's
+/// body text is 12.5, small print 9); on a touch screen, rows and buttons a thumb
+/// can hit (44 CSS px, the size WCAG and Apple's guidelines ask for) and wider
+/// sliders; with `prefers-reduced-motion`, no animation.
+pub fn page_style(style: &mut egui::Style, touch: bool, reduced_motion: bool) {
+    for (text_style, font) in style.text_styles.iter_mut() {
+        let least = if *text_style == egui::TextStyle::Heading { 20.0 } else { 14.0 };
+        font.size = font.size.max(least);
+    }
+    if touch {
+        let spacing = &mut style.spacing;
+        spacing.interact_size.y = spacing.interact_size.y.max(44.0);
+        spacing.slider_width = spacing.slider_width.max(170.0);
+        spacing.slider_rail_height = spacing.slider_rail_height.max(10.0);
+        spacing.item_spacing.y = spacing.item_spacing.y.max(6.0);
+        spacing.icon_width = spacing.icon_width.max(24.0);
+        spacing.icon_width_inner = spacing.icon_width_inner.max(14.0);
+        spacing.button_padding = spacing.button_padding.max(egui::vec2(12.0, 8.0));
+    }
+    if reduced_motion {
+        style.animation_time = 0.0;
+        style.scroll_animation = egui::style::ScrollAnimation::none();
+    }
+}
+
 /// "WebGPU", "WebGL2", "Vulkan"...
 pub fn backend_name(gpu: &Gpu) -> &'static str {
     match gpu.adapter_info.backend {
@@ -471,6 +723,10 @@ impl eframe::App for App {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let canvas = ui.max_rect();
+        let drawer = canvas.width() < NARROW_WIDTH;
+        self.toggle = None;
+        self.light_dot = None;
         match self.mode {
             Mode::Desktop => {
                 let panel = panel_frame(ui.style());
@@ -479,7 +735,7 @@ impl eframe::App for App {
                     .frame(panel)
                     .default_size(310.0)
                     .resizable(true)
-                    .show(ui, |ui| self.controls_panel_ui(ui));
+                    .show(ui, |ui| self.controls_panel_ui(ui, false));
                 // The lesson's text (on a page it is the page's HTML instead).
                 #[cfg(not(target_arch = "wasm32"))]
                 egui::Panel::right("text")
@@ -495,30 +751,59 @@ impl eframe::App for App {
             }
             Mode::Page | Mode::Embed => {
                 self.shortcuts(ui.ctx());
-                if self.show_controls {
+                if !self.controls_chosen {
+                    // A phone held upright: the scene first, the controls folded away.
+                    self.show_controls = !drawer;
+                    self.controls_chosen = true;
+                }
+                if self.show_controls && drawer {
+                    egui::Panel::bottom("drawer")
+                        .frame(panel_frame(ui.style()))
+                        .exact_size((canvas.height() * DRAWER_SHARE).round())
+                        .show(ui, |ui| self.controls_panel_ui(ui, true));
+                } else if self.show_controls {
                     let width = if self.mode == Mode::Embed { 250.0 } else { 290.0 };
+                    // The scene keeps most of a tablet's canvas.
+                    let widest = (canvas.width() * 0.42).max(width);
                     egui::Panel::left("controls")
                         .frame(panel_frame(ui.style()))
                         .default_size(width)
+                        .max_size(widest)
                         .resizable(true)
-                        .show(ui, |ui| self.controls_panel_ui(ui));
+                        .show(ui, |ui| self.controls_panel_ui(ui, false));
                 }
             }
         }
+        let mut view = egui::Rect::NOTHING;
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
+            view = ui.max_rect();
             if self.mode != Mode::Desktop && !self.show_controls {
-                // A small button to bring the controls back, over the viewport.
+                // A button to bring the controls back, over the view: top left beside
+                // a wide view, bottom left (under the thumb) on a phone.
+                let (label, at) = if drawer {
+                    (OPEN_DRAWER.get(self.lang).to_string(), view.left_bottom() + egui::vec2(8.0, -8.0))
+                } else {
+                    (SHOW_CONTROLS.get(self.lang).to_string(), view.min + egui::vec2(8.0, 8.0))
+                };
+                let anchor = if drawer { egui::Align2::LEFT_BOTTOM } else { egui::Align2::LEFT_TOP };
                 egui::Area::new(egui::Id::unique("show-controls"))
-                    .fixed_pos(ui.max_rect().min + egui::vec2(8.0, 8.0))
+                    .pivot(anchor)
+                    .fixed_pos(at)
                     .order(egui::Order::Foreground)
                     .show(ui.ctx(), |ui| {
-                        if ui.button(SHOW_CONTROLS.get(self.lang)).clicked() {
+                        let button = ui.button(label);
+                        self.toggle = Some(button.rect);
+                        if button.clicked() {
                             self.show_controls = true;
+                            self.controls_chosen = true;
                         }
                     });
             }
             self.viewport_ui(ui)
         });
+        if self.mode != Mode::Desktop {
+            self.report(canvas, view, drawer);
+        }
         // Keep pumping wgpu callbacks (the benchmark's completion signals).
         if let Err(e) = self.gpu.device.poll(wgpu::PollType::Poll) {
             log::warn!("polling the GPU: {e}");

@@ -37,6 +37,12 @@ pub trait Lesson {
         Vec::new()
     }
 
+    /// Whether the image is one view through the state's camera (not the
+    /// overview's tiles): the app then draws the light's dot over it.
+    fn one_view(&self) -> bool {
+        true
+    }
+
     /// Text to paint over the image at (x, y) fractions of its size (tile captions).
     fn labels(&self, _lang: Lang) -> Vec<([f32; 2], String)> {
         Vec::new()

@@ -137,6 +137,10 @@ impl Stage {
         self.lesson.status(lang)
     }
 
+    pub fn one_view(&self) -> bool {
+        self.lesson.one_view()
+    }
+
     pub fn labels(&self, lang: Lang) -> Vec<([f32; 2], String)> {
         self.lesson.labels(lang)
     }

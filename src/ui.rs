@@ -60,20 +60,31 @@ pub fn controls_ui(ui: &mut egui::Ui, state: &mut State, lang: Lang, message: &m
     *state != before
 }
 
-/// Three sliders for a point in the light's range; `Some` when one moved.
-fn point_ui(ui: &mut egui::Ui, mut p: Vec3) -> Option<Vec3> {
+/// Where the page's host finds the first slider (the light's x) in egui's temporary
+/// data: its `egui::Rect`, written each frame the controls are shown.
+pub const FIRST_SLIDER: &str = "shadowlab-first-slider";
+
+/// Three sliders for a point in the light's range; `Some` when one moved. The
+/// rectangles of the sliders go to `rects`.
+fn point_ui(ui: &mut egui::Ui, mut p: Vec3, rects: &mut Vec<egui::Rect>) -> Option<Vec3> {
     let mut moved = false;
     for (axis, name) in ["x", "y", "z"].iter().enumerate() {
         let slider = egui::Slider::new(&mut p[axis], -LIGHT_RANGE..=LIGHT_RANGE).text(*name).max_decimals(2);
-        moved |= ui.add(slider).changed();
+        let response = ui.add(slider);
+        rects.push(response.rect);
+        moved |= response.changed();
     }
     moved.then_some(p)
 }
 
 fn light_ui(ui: &mut egui::Ui, state: &State, lang: Lang, changes: &mut Vec<(&'static str, String)>) {
     ui.strong(LIGHT.get(lang));
-    if let Some(light) = point_ui(ui, state.common.light) {
+    let mut rects = Vec::new();
+    if let Some(light) = point_ui(ui, state.common.light, &mut rects) {
         changes.push(("light", format_vec3(light)));
+    }
+    if let Some(&first) = rects.first() {
+        ui.ctx().data_mut(|d| d.insert_temp(egui::Id::unique(FIRST_SLIDER), first));
     }
 }
 
@@ -121,7 +132,7 @@ fn spec_ui(ui: &mut egui::Ui, spec: &Spec, value: Value, lang: Lang) -> Option<V
         (Kind::Bool, Value::Bool(mut v)) => ui.checkbox(&mut v, label).changed().then_some(Value::Bool(v)),
         (Kind::Point, Value::Point(p)) => {
             ui.label(label);
-            point_ui(ui, p).map(Value::Point)
+            point_ui(ui, p, &mut Vec::new()).map(Value::Point)
         }
         (Kind::Choice(options), Value::Choice(mut c)) => {
             let mut changed = false;

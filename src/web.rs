@@ -1,9 +1,11 @@
 //! The browser entry point: `new WebHandle().start(canvas, lesson, lang, mode, location.search)`
 //! from `web/static/shadowlab-page.js`. The page's URL carries the state (`?light=2,4,1&res=512`);
-//! the canvas element reports `data-backend`, `data-frame`, `data-state` and, after
-//! `?bench=N`, `data-bench-ms`.
+//! the canvas element reports `data-backend`, `data-frame`, `data-state`, where things
+//! are (`data-view`, `data-controls`, `data-layout`, `data-toggle`, `data-slider`,
+//! `data-light`, `data-render-size`) and, after `?bench=N`, `data-bench-ms`; the element
+//! `<canvas id>-description` holds the state in words for screen readers.
 
-use crate::app::{backend_name, App, Host, Mode, Shortcut};
+use crate::app::{backend_name, App, Host, Layout, Mode, Shortcut};
 use crate::i18n::{tr, Lang, Tr};
 use crate::lesson::State;
 use crate::lessons;
@@ -33,6 +35,11 @@ pub fn parse_query(query: &str) -> Vec<(String, String)> {
             (decode(k), decode(v))
         })
         .collect()
+}
+
+/// Whether a CSS media query holds (false where the browser cannot tell).
+fn media_matches(query: &str) -> bool {
+    web_sys::window().and_then(|w| w.match_media(query).ok().flatten()).is_some_and(|m| m.matches())
 }
 
 fn state_query(state: &State) -> String {
@@ -88,6 +95,30 @@ impl Host for PageHost {
                 set_attribute(&canvas, "data-gpu-ms", &text.join(";"));
             }
             set_attribute(&canvas, "data-cpu-ms", &format!("{:.3}", times.cpu_ms));
+        }
+    }
+
+    fn layout(&mut self, layout: &Layout) {
+        let Some(canvas) = self.canvas() else { return };
+        let rect =
+            |r: egui::Rect| format!("{:.0},{:.0},{:.0},{:.0}", r.min.x, r.min.y, r.width(), r.height());
+        set_attribute(&canvas, "data-view", &rect(layout.view));
+        set_attribute(&canvas, "data-controls", if layout.controls_open { "open" } else { "closed" });
+        set_attribute(&canvas, "data-layout", if layout.drawer { "drawer" } else { "side" });
+        set_attribute(&canvas, "data-toggle", &layout.toggle.map(rect).unwrap_or_default());
+        set_attribute(&canvas, "data-slider", &layout.first_slider.map(rect).unwrap_or_default());
+        let [w, h] = layout.render_size;
+        set_attribute(&canvas, "data-render-size", &format!("{w}x{h}"));
+        let light = layout.light.map(|p| format!("{:.0},{:.0}", p.x, p.y)).unwrap_or_default();
+        set_attribute(&canvas, "data-light", &light);
+    }
+
+    fn describe(&mut self, text: &str) {
+        let description = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.get_element_by_id(&format!("{}-description", self.canvas_id)));
+        if let Some(element) = description {
+            element.set_text_content(Some(text));
         }
     }
 
@@ -210,13 +241,17 @@ impl WebHandle {
             .filter(|s| s.is_finite())
             .map(|s| s.clamp(0.5, 3.0));
         // Slides are small: an embedded lesson starts with its controls folded away
-        // (H or the button brings them back) unless the canvas is wide; `controls=`
+        // (H or the button brings them back) unless the canvas is wide; a lesson page
+        // folds them into a drawer on a narrow canvas (the app decides); `controls=`
         // overrides either way.
-        let hide_controls = match page_value("controls").as_deref() {
-            Some("0") => true,
-            Some("1") => false,
-            _ => mode == Mode::Embed && canvas.client_width() < 900,
+        let show_controls = match page_value("controls").as_deref() {
+            Some("0") => Some(false),
+            Some("1") => Some(true),
+            _ if mode == Mode::Embed && canvas.client_width() < 900 => Some(false),
+            _ => None,
         };
+        let touch = media_matches("(pointer: coarse)");
+        let reduced_motion = media_matches("(prefers-reduced-motion: reduce)");
         let canvas_id = canvas.id();
         let element = canvas.clone();
         let key_canvas = canvas.clone();
@@ -233,6 +268,7 @@ impl WebHandle {
                     if let Some(scale) = scale {
                         cc.egui_ctx.set_zoom_factor(scale);
                     }
+                    cc.egui_ctx.all_styles_mut(|style| crate::app::page_style(style, touch, reduced_motion));
                     let host = PageHost { canvas_id: canvas_id.clone() };
                     let mut app = App::with(cc, Some(desc.id), lang, mode, Box::new(host))?;
                     for problem in app.apply_settings(&settings) {
@@ -244,8 +280,8 @@ impl WebHandle {
                         other => other,
                     };
                     set_attribute(&element, "data-backend", backend);
-                    if hide_controls {
-                        app.set_show_controls(false);
+                    if let Some(show) = show_controls {
+                        app.set_show_controls(show);
                     }
                     if let Some(frames) = bench {
                         app.start_bench(frames);

@@ -444,6 +444,10 @@ impl Lesson for Overview {
         self.tiles.iter().any(|tile| tile.target.timer.as_ref().is_some_and(|t| t.pending()))
     }
 
+    fn one_view(&self) -> bool {
+        false
+    }
+
     fn labels(&self, lang: Lang) -> Vec<([f32; 2], String)> {
         let (cols, row) = (self.grid.cols as f32, self.row_fraction());
         let at =

@@ -227,8 +227,12 @@ impl ShadowMaps {
             primitive: Default::default(),
         });
         // The inset is drawn in the overlay pass, which has the target's depth.
-        let inset =
-            ImagePipeline::new(gpu, COLOR_FORMAT, Some(scene_depth(false, wgpu::CompareFunction::Always)));
+        let inset = ImagePipeline::new(
+            gpu,
+            COLOR_FORMAT,
+            Some(scene_depth(false, wgpu::CompareFunction::Always)),
+            false,
+        );
         Self {
             uniforms,
             layout,

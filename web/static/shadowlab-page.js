@@ -68,6 +68,23 @@ function clampToTextureLimit(adapter) {
   window.addEventListener('resize', apply);
 }
 
+// Chromium's device emulation (DevTools' device mode, the tests' phones) reports
+// devicePixelContentBoxSize in CSS pixels while devicePixelRatio says 2.6: eframe
+// then sizes the canvas at a third of its pixels and draws egui 2.6× too big.
+// Where the two disagree, eframe is made to fall back on CSS size × devicePixelRatio.
+async function fixEmulatedPixelRatio() {
+  const dpr = window.devicePixelRatio || 1;
+  if (dpr === 1 || typeof ResizeObserver === 'undefined' || !('devicePixelContentBoxSize' in ResizeObserverEntry.prototype)) return;
+  const entry = await new Promise((resolve) => {
+    const observer = new ResizeObserver((entries) => { observer.disconnect(); resolve(entries[0]); });
+    observer.observe(canvas);
+  });
+  const css = entry.contentBoxSize[0].inlineSize, device = entry.devicePixelContentBoxSize?.[0]?.inlineSize;
+  if (css > 0 && device !== undefined && Math.abs(device - css * dpr) > dpr + 1) {
+    delete ResizeObserverEntry.prototype.devicePixelContentBoxSize;
+  }
+}
+
 let handle = null;
 let WebHandle = null;
 // The UI's font (a subset the site builder writes), fetched beside the wasm.
@@ -135,6 +152,10 @@ async function main() {
     return;
   }
   clampToTextureLimit(adapter);
+  await fixEmulatedPixelRatio();
+  if (!canvas.getAttribute('aria-label')) {
+    canvas.setAttribute('aria-label', lang === 'ru' ? `Живой урок: ${lesson}` : `Live lesson: ${lesson}`);
+  }
   // The wasm calls this when the GPU device is lost: start over with a new one.
   window.shadowlabRestart = () => setTimeout(start, 0);
   if (await tryStart()) return;

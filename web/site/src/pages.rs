@@ -21,6 +21,10 @@ const NO_GPU: Tr = tr(
     "Живой урок рисует через WebGPU или, если его нет, WebGL2, а этот браузер не даёт ни того, ни другого (или они отключены). Его покажут современные Chrome, Edge, Firefox или Safari с включённым аппаратным ускорением; настольное приложение работает без сети. Текст ниже объясняет всё и без него.",
 );
 const NOSCRIPT: Tr = tr("The live lesson needs JavaScript.", "Для живого урока нужен JavaScript.");
+const LIVE: Tr = tr(
+    "Live lesson: {title}. Drag to orbit, pinch or scroll to zoom; Tab reaches the controls, arrow keys move the light.",
+    "Живой урок: {title}. Тяните — вращение, щипок или колесо — масштаб; Tab — к регуляторам, стрелки двигают свет.",
+);
 
 /// TeX → MathML; a formula that does not parse fails the build (no red boxes on pages).
 fn mathml(tex: &str, display: bool) -> Result<String> {
@@ -107,7 +111,8 @@ fn nav(lang: Lang, current: Option<&str>, prefix: &str, switch_to: &str) -> Stri
 fn live_block(desc: &LessonDesc, lang: Lang, mode: &str) -> String {
     format!(
         r#"<figure class="live {mode}">
-<canvas id="lesson-canvas" data-lesson="{id}" data-lang="{code}" data-mode="{mode}"></canvas>
+<canvas id="lesson-canvas" data-lesson="{id}" data-lang="{code}" data-mode="{mode}" role="application" aria-label="{label}" aria-describedby="lesson-canvas-description"></canvas>
+<p id="lesson-canvas-description" class="sr-only" aria-live="polite"></p>
 <div id="lesson-canvas-fallback" class="fallback" hidden><p>{no_gpu}</p><p class="why"></p></div>
 <figcaption id="lesson-canvas-status" class="status">{loading}</figcaption>
 <noscript><p class="fallback">{noscript}</p></noscript>
@@ -115,6 +120,7 @@ fn live_block(desc: &LessonDesc, lang: Lang, mode: &str) -> String {
 "#,
         id = desc.id,
         code = lang.code(),
+        label = escape(&LIVE.get(lang).replace("{title}", desc.title.get(lang))),
         no_gpu = escape(NO_GPU.get(lang)),
         loading = escape(LOADING.get(lang)),
         noscript = escape(NOSCRIPT.get(lang)),
@@ -192,7 +198,8 @@ fn index_page() -> String {
 fn embed_page() -> String {
     format!(
         r#"{head}<body class="embed">
-<canvas id="lesson-canvas" data-mode="embed"></canvas>
+<canvas id="lesson-canvas" data-mode="embed" role="application" aria-describedby="lesson-canvas-description"></canvas>
+<p id="lesson-canvas-description" class="sr-only" aria-live="polite"></p>
 <div id="lesson-canvas-fallback" class="fallback" hidden><p class="text"></p><p class="why"></p></div>
 <p id="lesson-canvas-status" class="status" hidden></p>
 <details class="help"><summary>?</summary>
