@@ -1,5 +1,6 @@
-//! The command line: `shadowlab lessons | render | bench | app`. Bad arguments print
-//! one line and exit with code 2; no GPU adapter exits with 1.
+//! The command line: `shadowlab lessons | shader | render | bench | compare | app`.
+//! Bad arguments print one line and exit with code 2 (a shader that does not work,
+//! one line per problem); no GPU adapter exits with 1.
 
 use crate::export::SceneJson;
 use crate::gpu::{read_texture_rgba8, Gpu, Target};
@@ -17,9 +18,10 @@ shadowlab: an interactive course on real-time shadows
 usage:
   shadowlab [app] [--lesson ID] [--lang en|ru]   open the desktop app
   shadowlab lessons                              one line per lesson: id, then its --set keys
+  shadowlab shader --lesson ID [--with-prelude]  print the lesson's WGSL (after the shared prelude)
   shadowlab render --lesson ID --out img.png [--light X,Y,Z] [--plane-normal X,Y,Z]
                    [--res N] [--camera X,Y,Z] [--size WxH] [--set key=value]...
-                   [--mask mask.png] [--scene scene.json]
+                   [--mask mask.png] [--scene scene.json] [--shader FILE.wgsl]
   shadowlab bench [--lesson ID] [--frames N] [--size WxH]
                                                  median frame times, one line per case
   shadowlab compare [--light X,Y,Z] [--plane-normal X,Y,Z] [--res N] [--camera X,Y,Z]
@@ -43,11 +45,24 @@ fn usage(msg: impl Into<String>) -> anyhow::Error {
     anyhow::Error::new(UsageError(msg.into()))
 }
 
+/// An edited shader that does not work: one `FILE:LINE:COL: message` per problem,
+/// printed as they are; exit code 2.
+#[derive(Debug)]
+pub struct ShaderError(pub Vec<String>);
+
+impl std::fmt::Display for ShaderError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0.join("\n"))
+    }
+}
+impl std::error::Error for ShaderError {}
+
 /// What to do, parsed from the arguments.
 #[derive(Debug, PartialEq)]
 pub enum Command {
     App { lesson: Option<String>, lang: Lang },
     Lessons,
+    Shader { lesson: String, with_prelude: bool },
     Render(RenderArgs),
     Bench { lesson: Option<String>, frames: usize, size: (u32, u32) },
     Compare { settings: Vec<(String, String)>, frames: usize, size: (u32, u32) },
@@ -63,6 +78,8 @@ pub struct RenderArgs {
     pub size: (u32, u32),
     /// Settings in the state's key=value form (light, normal, res, camera, lesson keys).
     pub settings: Vec<(String, String)>,
+    /// A WGSL file drawn in place of the lesson's own shader.
+    pub shader: Option<PathBuf>,
 }
 
 pub fn parse_size(text: &str) -> anyhow::Result<(u32, u32)> {
@@ -86,6 +103,10 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
     while let Some(flag) = rest.next() {
         if flag == "--help" || flag == "-h" {
             return Ok(Command::Help);
+        }
+        if flag == "--with-prelude" {
+            flags.push((flag.clone(), String::new()));
+            continue;
         }
         if !flag.starts_with("--") {
             return Err(usage(format!("unexpected argument `{flag}`; try `shadowlab --help`")));
@@ -111,6 +132,14 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
         "lessons" => {
             done(&flags)?;
             Command::Lessons
+        }
+        "shader" => {
+            let lesson = check_lesson(
+                &take_flag(&mut flags, "--lesson").ok_or_else(|| usage("shader needs --lesson ID"))?,
+            )?;
+            let with_prelude = take_flag(&mut flags, "--with-prelude").is_some();
+            done(&flags)?;
+            Command::Shader { lesson, with_prelude }
         }
         "app" => {
             let lesson = take_flag(&mut flags, "--lesson").map(|l| check_lesson(&l)).transpose()?;
@@ -139,11 +168,12 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
             );
             let mask = take_flag(&mut flags, "--mask").map(PathBuf::from);
             let scene = take_flag(&mut flags, "--scene").map(PathBuf::from);
+            let shader = take_flag(&mut flags, "--shader").map(PathBuf::from);
             let size =
                 take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
             let settings = take_settings(&mut flags)?;
             done(&flags)?;
-            Command::Render(RenderArgs { lesson, out, mask, scene, size, settings })
+            Command::Render(RenderArgs { lesson, out, mask, scene, size, settings, shader })
         }
         "bench" => {
             let lesson = take_flag(&mut flags, "--lesson").map(|l| check_lesson(&l)).transpose()?;
@@ -243,7 +273,10 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
     let state = state_from(&gpu, &args.lesson, &args.settings)?;
     let (w, h) = args.size;
     let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
-    let mut stage = Stage::with_state(&gpu, state);
+    let mut stage = match &args.shader {
+        None => Stage::with_state(&gpu, state),
+        Some(path) => Stage::with_lesson(&gpu, state.clone(), edited_lesson(&gpu, state.desc(), path)?),
+    };
     stage.render(&gpu, &target);
     let color = read_texture_rgba8(&gpu, &target.color)?;
     image::save_buffer(&args.out, &color, w, h, image::ColorType::Rgba8)
@@ -260,6 +293,38 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
         let json = SceneJson::new(&args.lesson, stage.scene(&gpu), clip, light, w, h);
         std::fs::write(path, serde_json::to_string(&json)?)
             .with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// The lesson built with the shader in `path`, or every problem with it.
+fn edited_lesson(
+    gpu: &Gpu,
+    desc: &'static crate::lesson::LessonDesc,
+    path: &std::path::Path,
+) -> anyhow::Result<Box<dyn crate::lesson::Lesson>> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| usage(format!("--shader: cannot read {name}: {e}")))?;
+    let problems = match crate::shader_edit::text_of(&bytes) {
+        Err(problem) => vec![problem],
+        Ok(text) => match pollster::block_on(crate::shader_edit::compile(gpu, desc, &text)) {
+            Ok(lesson) => return Ok(lesson),
+            Err(problems) => problems,
+        },
+    };
+    Err(anyhow::Error::new(ShaderError(problems.iter().map(|p| p.render(&name)).collect())))
+}
+
+/// `shadowlab shader`: the lesson's own WGSL, with the prelude first if asked.
+pub fn shader(lesson: &str, with_prelude: bool) -> anyhow::Result<()> {
+    let desc = lessons::find(lesson).ok_or_else(|| usage(format!("unknown lesson `{lesson}`")))?;
+    let shader = crate::shader_edit::lesson_shader(desc).ok_or_else(|| {
+        usage(format!("the lesson `{lesson}` has no shader of its own (it shows the others')"))
+    })?;
+    if with_prelude {
+        print!("{}", shader.full_source());
+    } else {
+        print!("{}", shader.source);
     }
     Ok(())
 }
@@ -342,6 +407,7 @@ pub fn run(command: &Command) -> anyhow::Result<()> {
     match command {
         Command::Help => print!("{USAGE}"),
         Command::Lessons => lessons(),
+        Command::Shader { lesson, with_prelude } => shader(lesson, *with_prelude)?,
         Command::Render(args) => render(args)?,
         Command::Bench { lesson, frames, size } => bench(lesson.as_deref(), *frames, *size)?,
         Command::Compare { settings, frames, size } => compare(settings, *frames, *size)?,
@@ -352,7 +418,7 @@ pub fn run(command: &Command) -> anyhow::Result<()> {
 
 /// Exit code for an error: 2 for usage, 1 otherwise.
 pub fn exit_code(error: &anyhow::Error) -> i32 {
-    if error.downcast_ref::<UsageError>().is_some() {
+    if error.downcast_ref::<UsageError>().is_some() || error.downcast_ref::<ShaderError>().is_some() {
         2
     } else {
         1

@@ -20,6 +20,7 @@ pub mod raycast;
 pub mod reference;
 pub mod scene;
 pub mod settings;
+pub mod shader_edit;
 pub mod shaders;
 pub mod stage;
 

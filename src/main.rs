@@ -11,7 +11,11 @@ fn main() {
         other => shadowlab::cli::run(&other),
     });
     if let Err(error) = result {
-        eprintln!("error: {error:#}");
+        match error.downcast_ref::<shadowlab::cli::ShaderError>() {
+            // One `FILE:LINE:COL: message` per line, for editors to jump to.
+            Some(problems) => eprintln!("{problems}"),
+            None => eprintln!("error: {error:#}"),
+        }
         std::process::exit(shadowlab::cli::exit_code(&error));
     }
 }

@@ -30,8 +30,18 @@ pub fn measure(
     height: u32,
     only: Option<Role>,
 ) -> Result<Measurement, GpuError> {
+    measure_stage(gpu, Stage::with_state(gpu, state), width, height, only)
+}
+
+/// [`measure`] for a stage already built (one drawing with an edited shader).
+pub fn measure_stage(
+    gpu: &Gpu,
+    mut stage: Stage,
+    width: u32,
+    height: u32,
+    only: Option<Role>,
+) -> Result<Measurement, GpuError> {
     let target = Target::new(gpu, width, height)?;
-    let mut stage = Stage::with_state(gpu, state);
     stage.render(gpu, &target);
     let color = read_texture_rgba8(gpu, &target.color)?;
     let mask = read_texture_rgba8(gpu, &target.mask)?;

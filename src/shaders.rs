@@ -16,8 +16,18 @@ pub struct Shader {
 impl Shader {
     /// What is compiled: the prelude, then the file.
     pub fn full_source(&self) -> String {
-        format!("{COMMON}\n{}", self.source)
+        with_prelude(self.source)
     }
+}
+
+/// The prelude, then `source`: what a module compiles.
+pub fn with_prelude(source: &str) -> String {
+    format!("{COMMON}\n{source}")
+}
+
+/// How many lines come before the file's first line in [`with_prelude`]'s text.
+pub fn prelude_lines() -> u32 {
+    format!("{COMMON}\n").matches('\n').count() as u32
 }
 
 /// The line renderer's shader (wireframes, frusta, silhouettes).

@@ -71,12 +71,19 @@ impl Stage {
     }
 
     pub fn with_state(gpu: &Gpu, state: State) -> Self {
+        let lesson = (state.desc().create)(gpu);
+        Self::with_lesson(gpu, state, lesson)
+    }
+
+    /// A stage drawing with `lesson` (one built from an edited shader, see
+    /// `shader_edit.rs`).
+    pub fn with_lesson(gpu: &Gpu, state: State, lesson: Box<dyn Lesson>) -> Self {
         let desc = state.desc();
         let receiver = (desc.receiver)(&state);
         let scene = Scene::demo(receiver);
         Self {
             budget: None,
-            lesson: (desc.create)(gpu),
+            lesson,
             scene_gpu: SceneGpu::new(gpu, &scene),
             receiver,
             scene,
@@ -87,6 +94,12 @@ impl Stage {
 
     pub fn desc(&self) -> &'static LessonDesc {
         self.state.desc()
+    }
+
+    /// Draw with `lesson` from now on (the same technique, rebuilt from an edited
+    /// shader); the state stays.
+    pub fn set_lesson(&mut self, lesson: Box<dyn Lesson>) {
+        self.lesson = lesson;
     }
 
     /// The scene as the current state asks for it (rebuilt when the receiver changes).

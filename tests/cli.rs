@@ -185,3 +185,55 @@ fn out_of_range_values_are_clamped_with_a_note() {
         "{notes}"
     );
 }
+
+/// `shader` prints the lesson's file; `render --shader` takes it back, and refuses a
+/// file that cannot work with one `FILE:LINE:COL: message` per problem, exit 2.
+#[test]
+fn render_takes_an_edited_shader_and_names_its_problems() {
+    let dir = std::env::temp_dir().join(format!("shadowlab-cli-shader-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let printed = shadowlab(&["shader", "--lesson", "shadow-maps"]);
+    assert!(printed.status.success());
+    let source = String::from_utf8(printed.stdout).unwrap();
+    assert!(source.contains("fn fs_main") && !source.contains("fn lambert"), "the file, not the prelude");
+    let with_prelude =
+        String::from_utf8(shadowlab(&["shader", "--lesson", "shadow-maps", "--with-prelude"]).stdout)
+            .unwrap();
+    assert!(with_prelude.ends_with(&source) && with_prelude.len() > source.len());
+    let out = dir.join("img.png");
+    let render = |file: &std::path::Path| {
+        shadowlab(&[
+            "render",
+            "--lesson",
+            "shadow-maps",
+            "--size",
+            "64x36",
+            "--out",
+            out.to_str().unwrap(),
+            "--shader",
+            file.to_str().unwrap(),
+        ])
+    };
+    let good = dir.join("good.wgsl");
+    std::fs::write(&good, &source).unwrap();
+    let o = render(&good);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut lines: Vec<&str> = source.lines().collect();
+    lines[11] = "fn broken( {";
+    let cases = [
+        ("syntax.wgsl", lines.join("\n").into_bytes(), ":12:"),
+        ("binding.wgsl", source.replacen("@binding(1)", "@binding(7)", 1).into_bytes(), "binding"),
+        ("entry.wgsl", source.replace("fn fs_main", "fn fs_other").into_bytes(), "fs_main"),
+        ("empty.wgsl", Vec::new(), ":1:1: the file is empty"),
+        ("binary.wgsl", vec![0xff, 0xfe, 0x00, 0x9c], "not UTF-8"),
+    ];
+    for (name, bytes, expected) in cases {
+        let file = dir.join(name);
+        std::fs::write(&file, bytes).unwrap();
+        let o = render(&file);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert!(err.starts_with(&format!("{}:", file.display())) && err.contains(expected), "{name}: {err}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+    }
+}

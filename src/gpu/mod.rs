@@ -25,6 +25,9 @@ pub struct Gpu {
     pub queue: wgpu::Queue,
     pub limits: wgpu::Limits,
     pub adapter_info: wgpu::AdapterInfo,
+    /// A WGSL file's replacement text (an edited lesson shader, see
+    /// `shader_edit.rs`): [`Gpu::shader`] compiles it in place of the file.
+    shader_override: Option<std::sync::Arc<(&'static str, String)>>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -41,7 +44,18 @@ pub enum GpuError {
 
 impl Gpu {
     pub fn new(adapter: &wgpu::Adapter, device: wgpu::Device, queue: wgpu::Queue) -> Self {
-        Self { limits: device.limits(), device, queue, adapter_info: adapter.get_info() }
+        Self {
+            limits: device.limits(),
+            device,
+            queue,
+            adapter_info: adapter.get_info(),
+            shader_override: None,
+        }
+    }
+
+    /// The same device, compiling `source` in place of the WGSL file `file`.
+    pub fn with_shader(&self, file: &'static str, source: &str) -> Self {
+        Self { shader_override: Some(std::sync::Arc::new((file, source.to_string()))), ..self.clone() }
     }
 
     /// A device without a window, for the CLI, the benchmark and the tests. Honours
@@ -76,11 +90,16 @@ impl Gpu {
         self.limits.max_texture_dimension_2d
     }
 
-    /// A shader module: the prelude, then `shader`'s file.
+    /// A shader module: the prelude, then `shader`'s file (or its replacement,
+    /// see [`Gpu::with_shader`]).
     pub fn shader(&self, shader: crate::shaders::Shader) -> wgpu::ShaderModule {
+        let source = match self.shader_override.as_deref() {
+            Some((file, text)) if *file == shader.file => crate::shaders::with_prelude(text),
+            _ => shader.full_source(),
+        };
         self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(shader.file),
-            source: wgpu::ShaderSource::Wgsl(shader.full_source().into()),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
         })
     }
 
