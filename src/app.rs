@@ -45,6 +45,12 @@ const OPEN_DRAWER: Tr = tr("Controls", "Управление");
 const HIDE_DRAWER: Tr = tr("Hide", "Скрыть");
 const HIDE_PANEL: Tr = tr("« Hide", "« Скрыть");
 const RENDERED_AT: Tr = tr("View rendered at", "Вид отрисован в");
+const SHADER: Tr = tr("Shader", "Шейдер");
+const AGREEMENT: Tr =
+    tr("Agreement with the ray-traced truth, this view", "Совпадение с трассировкой лучей, этот вид");
+const FALSE_SHADOW: Tr = tr("false shadow", "ложная тень");
+const MISSED_SHADOW: Tr = tr("missed shadow", "пропущенная тень");
+const MEASURING: Tr = tr("Measuring against the ray-traced truth…", "Сравнение с трассировкой лучей…");
 const CAPPED: Tr = tr("px per CSS px; the screen has", "пикс. на CSS-пиксель; у экрана");
 const TOO_SMALL: Tr =
     tr("The viewport is too small to draw into.", "Область просмотра слишком мала для рисования.");
@@ -64,11 +70,16 @@ pub enum Mode {
 pub trait Host {
     /// A frame was rendered; `frame` counts them from 1.
     fn rendered(&mut self, _frame: u64, _state: &State) {}
-    /// A link (web) or command line (desktop) that reproduces `state`.
-    fn share(&self, state: &State) -> String {
+    /// A link (web) or command line (desktop) that reproduces `state`, drawn with
+    /// the edited `shader` if there is one.
+    fn share(&self, state: &State, shader: Option<&str>) -> String {
         let mut cmd = format!("shadowlab render --lesson {} --out {}.png", state.id(), state.id());
         for (k, v) in state.to_pairs() {
             cmd.push_str(&format!(" --set {k}={v}"));
+        }
+        if shader.is_some() {
+            // The edit itself is in the Shader tab: save it to a file to pass it on.
+            cmd.push_str(" --shader edited.wgsl");
         }
         cmd
     }
@@ -85,6 +96,24 @@ pub trait Host {
     fn layout(&mut self, _layout: &Layout) {}
     /// The state in words, for screen readers, when it changes.
     fn describe(&mut self, _text: &str) {}
+    /// The edit of `lesson`'s shader kept from an earlier visit (the page: local
+    /// storage; the URL's `#shader=`).
+    fn stored_shader(&self, _lesson: &str) -> Option<String> {
+        None
+    }
+    /// Keep `text` as the edit of `lesson`'s shader (`None`: forget it).
+    fn store_shader(&mut self, _lesson: &str, _text: Option<&str>) {}
+    /// The Shader tab's state, when it changes: `status` is "built-in", "compiling",
+    /// "edited" or "error"; `problems` one "LINE:COL: message" each; `agreement` the
+    /// truth probe's figure (0..1) where measured.
+    fn shader_report(&mut self, _status: &str, _problems: &[String], _agreement: Option<f64>) {}
+}
+
+/// The two tabs of the controls panel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tab {
+    Controls,
+    Shader,
 }
 
 /// Where the app put things, in CSS px (egui points) from the canvas's top left.
@@ -105,6 +134,10 @@ pub struct Layout {
     pub render_size: [u32; 2],
     /// The light's dot, where it is in view.
     pub light: Option<egui::Pos2>,
+    pub tab: Tab,
+    /// The shader editor's text area and its Reset button, while shown.
+    pub editor: Option<egui::Rect>,
+    pub reset: Option<egui::Rect>,
 }
 
 impl Default for Layout {
@@ -118,6 +151,9 @@ impl Default for Layout {
             first_slider: None,
             render_size: [0, 0],
             light: None,
+            tab: Tab::Controls,
+            editor: None,
+            reset: None,
         }
     }
 }
@@ -177,7 +213,13 @@ pub struct App {
     /// A drag that began on the light's dot moves the light, not the camera.
     dragging_light: bool,
     /// What the host was last told, so it hears only changes.
-    reported: (Layout, String),
+    reported: (Layout, String, (String, Vec<String>, Option<f64>)),
+    tab: Tab,
+    /// The Shader tab's editor (`None`: the lesson has no shader of its own).
+    editor: Option<crate::shader_editor::ShaderEditor>,
+    editor_rect: Option<egui::Rect>,
+    /// The agreement figure the Shader tab shows.
+    probe: crate::probe::Probe,
     /// Where the toggle button and the light's dot were drawn this frame.
     toggle: Option<egui::Rect>,
     light_dot: Option<egui::Pos2>,
@@ -211,7 +253,7 @@ impl App {
         let desc = lesson.and_then(crate::lessons::find).unwrap_or(LESSONS[0]);
         let mut stage = Stage::new(&gpu, desc);
         stage.budget = Some(FRAME_BUDGET);
-        Ok(Self {
+        let mut app = Self {
             renderer: rs.renderer.clone(),
             gpu,
             stage,
@@ -226,11 +268,49 @@ impl App {
             controls_chosen: false,
             dragging_light: false,
             reported: Default::default(),
+            tab: Tab::Controls,
+            editor: None,
+            editor_rect: None,
+            probe: Default::default(),
             toggle: None,
             light_dot: None,
             bench: None,
             ctx: cc.egui_ctx.clone(),
-        })
+        };
+        app.open_editor();
+        Ok(app)
+    }
+
+    /// The editor of the current lesson's shader, with the edit kept from last time.
+    fn open_editor(&mut self) {
+        let desc = self.stage.desc();
+        self.editor = crate::shader_editor::ShaderEditor::new(desc);
+        if let (Some(editor), Some(text)) = (&mut self.editor, self.host.stored_shader(desc.id)) {
+            editor.load(text);
+        }
+        if self.editor.is_none() {
+            self.tab = Tab::Controls;
+        }
+        self.probe = Default::default();
+    }
+
+    /// Open a tab of the controls panel (the page's `?tab=shader`).
+    pub fn set_tab(&mut self, tab: Tab) {
+        if tab == Tab::Controls || self.editor.is_some() {
+            self.tab = tab;
+        }
+    }
+
+    /// Take a finished compile of the edited shader, and keep the edit.
+    fn poll_editor(&mut self) {
+        let Some(editor) = &mut self.editor else { return };
+        if let Some(lesson) = editor.poll(&self.gpu, &self.ctx) {
+            self.stage.set_lesson(lesson);
+            self.shown = None;
+        }
+        if let Some(text) = editor.take_to_store() {
+            self.host.store_shader(self.stage.desc().id, text.as_deref());
+        }
     }
 
     pub fn gpu(&self) -> &Gpu {
@@ -299,6 +379,7 @@ impl App {
             self.stage.state.common = crate::params::Common { res, ..common };
             self.shown = None;
             self.message = Message::None;
+            self.open_editor();
         }
     }
 
@@ -383,6 +464,15 @@ impl App {
             // natively, wgpu calls back only inside a poll, which a frame does.
             if self.stage.gpu_times_pending() || (cfg!(not(target_arch = "wasm32")) && timer.pending()) {
                 ui.ctx().request_repaint_after(TIMINGS_REFRESH);
+            }
+        }
+        // The Shader tab's figure: the view measured small against the truth.
+        if let (Tab::Shader, true, Some(editor)) = (self.tab, self.show_controls, &self.editor) {
+            if self.probe.update(&self.gpu, &mut self.stage, editor.version, w as f32 / h as f32) {
+                ui.ctx().request_repaint();
+            }
+            if self.probe.busy() {
+                ui.ctx().request_repaint_after(web_time::Duration::from_millis(16));
             }
         }
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
@@ -477,26 +567,35 @@ impl App {
         // 190 px for "Slope-scale bias" and its number).
         let room = ui.available_width() - 190.0;
         ui.spacing_mut().slider_width = room.clamp(80.0, ui.spacing().slider_width.max(80.0));
-        egui::ScrollArea::vertical().show(ui, |ui| {
-            if self.mode != Mode::Desktop {
-                ui.horizontal(|ui| {
-                    let hide = if drawer { HIDE_DRAWER } else { HIDE_PANEL };
-                    let button = ui.button(hide.get(self.lang));
-                    self.toggle = Some(button.rect);
-                    if button.clicked() {
-                        self.show_controls = false;
-                        self.controls_chosen = true;
-                    }
-                    ui.add(
-                        egui::Label::new(
-                            egui::RichText::new(self.stage.desc().title.get(self.lang)).heading(),
-                        )
+        if self.mode != Mode::Desktop {
+            ui.horizontal(|ui| {
+                let hide = if drawer { HIDE_DRAWER } else { HIDE_PANEL };
+                let button = ui.button(hide.get(self.lang));
+                self.toggle = Some(button.rect);
+                if button.clicked() {
+                    self.show_controls = false;
+                    self.controls_chosen = true;
+                }
+                ui.add(
+                    egui::Label::new(egui::RichText::new(self.stage.desc().title.get(self.lang)).heading())
                         .wrap(),
-                    );
-                });
-            } else {
-                ui.heading(CONTROLS.get(self.lang));
-            }
+                );
+            });
+        } else {
+            ui.heading(CONTROLS.get(self.lang));
+        }
+        if self.editor.is_some() {
+            ui.horizontal(|ui| {
+                ui.selectable_value(&mut self.tab, Tab::Controls, CONTROLS.get(self.lang));
+                ui.selectable_value(&mut self.tab, Tab::Shader, SHADER.get(self.lang));
+            });
+            ui.separator();
+        }
+        if self.tab == Tab::Shader {
+            self.shader_tab_ui(ui);
+            return;
+        }
+        egui::ScrollArea::vertical().show(ui, |ui| {
             controls_ui(ui, &mut self.stage.state, self.lang, &mut self.message);
             ui.separator();
             if let Some(progress) = self.stage.progress() {
@@ -524,7 +623,8 @@ impl App {
             }
             ui.separator();
             if ui.button(self.host.share_label().get(self.lang)).clicked() {
-                let text = self.host.share(&self.stage.state);
+                let shader = self.editor.as_ref().filter(|e| e.is_edited()).map(|e| e.text.as_str());
+                let text = self.host.share(&self.stage.state, shader);
                 ui.ctx().copy_text(text);
             }
             if self.mode != Mode::Desktop {
@@ -532,6 +632,33 @@ impl App {
                 ui.weak(SHORTCUTS.get(self.lang));
             }
         });
+    }
+
+    /// The Shader tab: the truth's verdict on the current view, then the editor.
+    fn shader_tab_ui(&mut self, ui: &mut egui::Ui) {
+        let version = self.editor.as_ref().map_or(0, |e| e.version);
+        match self.probe.last.as_ref().filter(|a| a.version == version) {
+            Some(a) => {
+                let share = |n: usize| 100.0 * n as f64 / a.stats.covered.max(1) as f64;
+                ui.label(format!(
+                    "{} ({}×{}): {:.1}% · {} {:.1}% · {} {:.1}%",
+                    AGREEMENT.get(self.lang),
+                    a.width,
+                    a.height,
+                    100.0 * a.stats.agreement(),
+                    FALSE_SHADOW.get(self.lang),
+                    share(a.stats.false_shadow),
+                    MISSED_SHADOW.get(self.lang),
+                    share(a.stats.missed_shadow),
+                ));
+            }
+            None => {
+                ui.weak(MEASURING.get(self.lang));
+            }
+        }
+        if let Some(editor) = &mut self.editor {
+            self.editor_rect = Some(editor.ui(ui, self.lang));
+        }
     }
 
     /// Keyboard shortcuts through egui's input (the desktop app; on a page the
@@ -638,6 +765,7 @@ const SHOW_CONTROLS: Tr = tr("Show controls (H)", "Показать панель
 impl App {
     /// Tell the host where things are and what the state is, when either changed.
     fn report(&mut self, canvas: egui::Rect, view: egui::Rect, drawer: bool) {
+        let shader_shown = self.show_controls && self.tab == Tab::Shader;
         let first_slider = if self.show_controls {
             self.ctx.data(|d| d.get_temp::<egui::Rect>(egui::Id::unique(crate::ui::FIRST_SLIDER)))
         } else {
@@ -652,6 +780,12 @@ impl App {
             first_slider,
             render_size: self.viewport.as_ref().map_or([0, 0], |v| [v.target.width, v.target.height]),
             light: self.light_dot,
+            tab: self.tab,
+            editor: self.editor_rect.filter(|_| shader_shown),
+            reset: self
+                .ctx
+                .data(|d| d.get_temp::<egui::Rect>(egui::Id::unique(crate::shader_editor::RESET_BUTTON)))
+                .filter(|_| shader_shown),
         };
         if layout != self.reported.0 {
             self.host.layout(&layout);
@@ -661,6 +795,20 @@ impl App {
         if text != self.reported.1 {
             self.host.describe(&text);
             self.reported.1 = text;
+        }
+        if let Some(editor) = &self.editor {
+            let problems: Vec<String> =
+                editor.problems.iter().map(|p| format!("{}:{}: {}", p.line, p.column, p.message)).collect();
+            let report = (
+                editor.status.code().to_string(),
+                problems,
+                // Only a figure of the shader now drawing.
+                self.probe.last.as_ref().filter(|a| a.version == editor.version).map(|a| a.stats.agreement()),
+            );
+            if report != self.reported.2 {
+                self.host.shader_report(&report.0, &report.1, report.2);
+                self.reported.2 = report;
+            }
         }
     }
 }
@@ -727,13 +875,18 @@ impl eframe::App for App {
         let drawer = canvas.width() < NARROW_WIDTH;
         self.toggle = None;
         self.light_dot = None;
+        self.editor_rect = None;
+        self.poll_editor();
+        // The Shader tab has its own, wider panel (code lines are long).
+        let (panel_id, panel_share) =
+            if self.tab == Tab::Shader { ("shader", 0.6) } else { ("controls", 0.42) };
         match self.mode {
             Mode::Desktop => {
                 let panel = panel_frame(ui.style());
                 egui::Panel::top("top").frame(panel).show(ui, |ui| self.top_bar_ui(ui));
-                egui::Panel::left("controls")
+                egui::Panel::left(panel_id)
                     .frame(panel)
-                    .default_size(310.0)
+                    .default_size(if self.tab == Tab::Shader { 560.0 } else { 310.0 })
                     .resizable(true)
                     .show(ui, |ui| self.controls_panel_ui(ui, false));
                 // The lesson's text (on a page it is the page's HTML instead).
@@ -762,10 +915,14 @@ impl eframe::App for App {
                         .exact_size((canvas.height() * DRAWER_SHARE).round())
                         .show(ui, |ui| self.controls_panel_ui(ui, true));
                 } else if self.show_controls {
-                    let width = if self.mode == Mode::Embed { 250.0 } else { 290.0 };
+                    let width = match (self.tab, self.mode) {
+                        (Tab::Shader, _) => (canvas.width() * 0.5).max(290.0),
+                        (_, Mode::Embed) => 250.0,
+                        _ => 290.0,
+                    };
                     // The scene keeps most of a tablet's canvas.
-                    let widest = (canvas.width() * 0.42).max(width);
-                    egui::Panel::left("controls")
+                    let widest = (canvas.width() * panel_share).max(width);
+                    egui::Panel::left(panel_id)
                         .frame(panel_frame(ui.style()))
                         .default_size(width)
                         .max_size(widest)

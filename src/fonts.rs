@@ -55,7 +55,8 @@ pub fn embedded() -> egui::FontDefinitions {
 }
 
 /// Every non-ASCII character in the Rust sources the wasm is built from (every UI
-/// text is written there), with the first file it is in. The desktop-only modules
+/// text is written there) and in the lessons' WGSL (the Shader tab shows it), with
+/// the first file it is in. The desktop-only modules
 /// (markdown, CLI) are left out: the desktop has the whole fonts.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn web_source_chars(root: &std::path::Path) -> std::io::Result<std::collections::BTreeMap<char, String>> {
@@ -67,7 +68,7 @@ pub fn web_source_chars(root: &std::path::Path) -> std::io::Result<std::collecti
             let path = entry?.path();
             if path.is_dir() {
                 stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "rs")
+            } else if path.extension().is_some_and(|e| e == "rs" || e == "wgsl")
                 && !DESKTOP_ONLY.iter().any(|f| path.ends_with(f))
             {
                 for c in std::fs::read_to_string(&path)?.chars().filter(|c| !c.is_ascii()) {

@@ -16,11 +16,13 @@ pub mod lesson;
 pub mod lessons;
 pub mod lights;
 pub mod params;
+pub mod probe;
 pub mod raycast;
 pub mod reference;
 pub mod scene;
 pub mod settings;
 pub mod shader_edit;
+pub mod shader_editor;
 pub mod shaders;
 pub mod stage;
 

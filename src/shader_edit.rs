@@ -113,12 +113,17 @@ fn locate(source: &str, message: &wgpu::CompilationMessage) -> Problem {
 }
 
 /// One line from a message that may be a multi-line report (wgpu's validation
-/// errors: a headline, then the cause; naga's: a caret diagram).
+/// errors: a headline, then the cause; naga's: a caret diagram drawn with box
+/// characters, written as escapes here so that the web font's check skips them).
 fn summary(message: &str) -> String {
     let lines: Vec<&str> = message
         .lines()
         .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.starts_with(['┌', '│', '=', '^', '─']) && !l.contains(" │"))
+        .filter(|l| {
+            !l.is_empty()
+                && !l.starts_with(['\u{250c}', '\u{2502}', '=', '^', '\u{2500}'])
+                && !l.contains(" \u{2502}")
+        })
         .filter(|l| !matches!(*l, "Validation Error" | "Caused by:"))
         .collect();
     let text = lines.iter().take(4).copied().collect::<Vec<_>>().join(": ");

@@ -5,14 +5,34 @@
 //! `data-light`, `data-render-size`) and, after `?bench=N`, `data-bench-ms`; the element
 //! `<canvas id>-description` holds the state in words for screen readers.
 
-use crate::app::{backend_name, App, Host, Layout, Mode, Shortcut};
+use crate::app::{backend_name, App, Host, Layout, Mode, Shortcut, Tab};
 use crate::i18n::{tr, Lang, Tr};
 use crate::lesson::State;
 use crate::lessons;
 use wasm_bindgen::prelude::*;
 
 /// Keys of the URL that are about the page, not the lesson's state.
-const PAGE_KEYS: [&str; 6] = ["lesson", "lang", "embed", "bench", "scale", "controls"];
+const PAGE_KEYS: [&str; 7] = ["lesson", "lang", "embed", "bench", "scale", "controls", "tab"];
+
+/// A link carries an edited shader in its fragment (`#shader=…`, percent-encoded)
+/// up to this many characters; longer edits stay in the browser that made them.
+const MAX_SHADER_LINK: usize = 12_000;
+
+/// Where the page keeps a lesson's edited shader between visits.
+fn storage_key(lesson: &str) -> String {
+    format!("shadowlab-shader:{lesson}")
+}
+
+fn local_storage() -> Option<web_sys::Storage> {
+    web_sys::window()?.local_storage().ok().flatten()
+}
+
+/// The edited shader in the page's fragment, if it carries one.
+fn shader_in_fragment() -> Option<String> {
+    let hash = web_sys::window()?.location().hash().ok()?;
+    let encoded = hash.strip_prefix("#shader=")?;
+    js_sys::decode_uri_component(encoded).ok()?.as_string()
+}
 
 fn warn(text: &str) {
     web_sys::console::warn_1(&JsValue::from_str(text));
@@ -71,14 +91,50 @@ impl Host for PageHost {
         }
     }
 
-    fn share(&self, state: &State) -> String {
+    fn share(&self, state: &State, shader: Option<&str>) -> String {
         let location = web_sys::window().map(|w| w.location());
         let base = location
             .and_then(|l| Some(format!("{}{}", l.origin().ok()?, l.pathname().ok()?)))
             .unwrap_or_default();
         let embed_lesson =
             if base.ends_with("embed.html") { format!("lesson={}&", state.id()) } else { String::new() };
-        format!("{base}?{embed_lesson}{}", state_query(state))
+        let mut link = format!("{base}?{embed_lesson}{}", state_query(state));
+        if let Some(text) = shader {
+            let encoded = String::from(js_sys::encode_uri_component(text));
+            if encoded.len() <= MAX_SHADER_LINK {
+                link.push_str("#shader=");
+                link.push_str(&encoded);
+            } else {
+                warn("shadowlab: the edited shader is too long for a link; the link has the lesson's own");
+            }
+        }
+        link
+    }
+
+    fn stored_shader(&self, lesson: &str) -> Option<String> {
+        shader_in_fragment().or_else(|| local_storage()?.get_item(&storage_key(lesson)).ok().flatten())
+    }
+
+    fn store_shader(&mut self, lesson: &str, text: Option<&str>) {
+        let Some(storage) = local_storage() else { return };
+        let key = storage_key(lesson);
+        let result = match text {
+            Some(text) => storage.set_item(&key, text),
+            None => storage.remove_item(&key),
+        };
+        if let Err(e) = result {
+            warn(&format!("shadowlab: cannot keep the edited shader: {e:?}"));
+        }
+    }
+
+    /// `data-shader` (built-in, compiling, edited, error), `data-shader-errors`
+    /// ("LINE:COL: message" joined by newlines) and `data-agreement` (0..1).
+    fn shader_report(&mut self, status: &str, problems: &[String], agreement: Option<f64>) {
+        let Some(canvas) = self.canvas() else { return };
+        set_attribute(&canvas, "data-shader", status);
+        set_attribute(&canvas, "data-shader-errors", &problems.join("\n"));
+        let agreement = agreement.map(|a| format!("{a:.4}")).unwrap_or_default();
+        set_attribute(&canvas, "data-agreement", &agreement);
     }
 
     fn share_label(&self) -> Tr {
@@ -111,6 +167,9 @@ impl Host for PageHost {
         set_attribute(&canvas, "data-render-size", &format!("{w}x{h}"));
         let light = layout.light.map(|p| format!("{:.0},{:.0}", p.x, p.y)).unwrap_or_default();
         set_attribute(&canvas, "data-light", &light);
+        set_attribute(&canvas, "data-tab", if layout.tab == Tab::Shader { "shader" } else { "controls" });
+        set_attribute(&canvas, "data-editor", &layout.editor.map(rect).unwrap_or_default());
+        set_attribute(&canvas, "data-reset", &layout.reset.map(rect).unwrap_or_default());
     }
 
     fn describe(&mut self, text: &str) {
@@ -250,6 +309,7 @@ impl WebHandle {
             _ if mode == Mode::Embed && canvas.client_width() < 900 => Some(false),
             _ => None,
         };
+        let shader_tab = page_value("tab").as_deref() == Some("shader");
         let touch = media_matches("(pointer: coarse)");
         let reduced_motion = media_matches("(prefers-reduced-motion: reduce)");
         let canvas_id = canvas.id();
@@ -282,6 +342,9 @@ impl WebHandle {
                     set_attribute(&element, "data-backend", backend);
                     if let Some(show) = show_controls {
                         app.set_show_controls(show);
+                    }
+                    if shader_tab {
+                        app.set_tab(Tab::Shader);
                     }
                     if let Some(frames) = bench {
                         app.start_bench(frames);

@@ -187,6 +187,73 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.deepEqual(problems, []);
   });
 
+  // The Shader tab, as a student uses it: paste an edit (no bias), see the acne and
+  // the agreement drop; reload, the edit is still there; paste a syntax error, see
+  // it at its line while the last good shader keeps drawing; Reset.
+  test(`${backend}: the shader tab compiles edits, keeps them and shows errors at their lines`, async () => {
+    const { page, problems } = await open(backend, '/en/shadow-maps.html?tab=shader&inset=0');
+    const canvasData = () => page.evaluate(() => ({ ...document.getElementById('lesson-canvas').dataset }));
+    const waitFor = async (check, arg, what) => {
+      try {
+        await page.waitForFunction(check, arg, { timeout: 60_000 });
+      } catch {
+        const { state, ...rest } = await canvasData();
+        assert.fail(`${what}: ${JSON.stringify(rest)}`);
+      }
+    };
+    await waitFor(() => document.getElementById('lesson-canvas').dataset.agreement, null, 'a first figure');
+    const before = await canvasData();
+    assert.equal(before.shader, 'built-in');
+    assert.ok(Number(before.agreement) > 0.99, `the lesson's own shader: ${before.agreement}`);
+    const source = execFileSync(bin, ['shader', '--lesson', 'shadow-maps'], { encoding: 'utf8' });
+    const biasLine = 'let biased = world + to_light * (u.constant_bias + u.slope_bias * texel_footprint * slope);';
+    assert.ok(source.includes(biasLine), 'the lesson text names this line');
+    // Select all in the editor and paste (as a student pastes code).
+    const replaceText = async (text) => {
+      const d = await canvasData();
+      const [x, y] = d.editor.split(',').map(Number);
+      const r = await page.evaluate(() => document.getElementById('lesson-canvas').getBoundingClientRect().toJSON());
+      await page.mouse.click(r.left + Math.max(x, 0) + 60, r.top + Math.max(y, 0) + 20);
+      await page.keyboard.press('Control+A');
+      await page.evaluate((t) => {
+        const data = new DataTransfer();
+        data.setData('text/plain', t);
+        (document.activeElement || document).dispatchEvent(new ClipboardEvent('paste', { clipboardData: data, bubbles: true }));
+      }, text);
+    };
+    await replaceText(source.replace(biasLine, 'let biased = world;'));
+    await waitFor((a) => { const d = document.getElementById('lesson-canvas').dataset; return d.shader === 'edited' && d.agreement !== a; }, before.agreement, 'the edit draws');
+    const edited = await canvasData();
+    assert.ok(Number(edited.agreement) < 0.8, `no bias: acne, agreement ${edited.agreement}`);
+    assert.ok(Number(edited.frame) > Number(before.frame), 'the canvas was redrawn');
+    await page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-shader-no-bias.png`) });
+
+    await page.reload();
+    await waitFor(() => document.getElementById('lesson-canvas').dataset.shader === 'edited' && document.getElementById('lesson-canvas').dataset.agreement, null, 'the edit after a reload');
+    assert.ok(Number((await canvasData()).agreement) < 0.8, 'the edit survives a reload');
+
+    const lines = source.split('\n');
+    lines[11] = 'fn broken( {';
+    await replaceText(lines.join('\n'));
+    await waitFor(() => document.getElementById('lesson-canvas').dataset.shader === 'error', null, 'the error');
+    const broken = await canvasData();
+    assert.match(broken.shaderErrors, /^12:\d+: /, broken.shaderErrors);
+    await page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-shader-error.png`) });
+    // The last good shader keeps drawing: a key moves the light and a frame comes.
+    const r = await page.evaluate(() => document.getElementById('lesson-canvas').getBoundingClientRect().toJSON());
+    await page.mouse.click(r.right - 20, r.bottom - 20);
+    await page.keyboard.press('Escape');
+    await page.keyboard.press('ArrowRight');
+    await waitFor((f) => Number(document.getElementById('lesson-canvas').dataset.frame) > f, Number(broken.frame), 'a frame after the error');
+
+    const [x, y, w, h] = (await canvasData()).reset.split(',').map(Number);
+    await page.mouse.click(r.left + x + w / 2, r.top + y + h / 2);
+    await waitFor(() => { const d = document.getElementById('lesson-canvas').dataset; return d.shader === 'built-in' && Number(d.agreement) > 0.99; }, null, 'Reset');
+    assert.equal(await page.evaluate(() => localStorage.getItem('shadowlab-shader:shadow-maps')), null, 'Reset forgets the edit');
+    await page.close();
+    assert.deepEqual(problems, []);
+  });
+
   test(`${backend}: the shortcut keys move the light, one press one step`, async () => {
     const { page, problems } = await open(backend, '/embed.html?lesson=shadow-maps&light=1,6,1&controls=0');
     await firstFrame(page);
