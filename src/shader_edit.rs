@@ -134,6 +134,63 @@ fn summary(message: &str) -> String {
     }
 }
 
+/// An edit a lesson's text suggests: a fenced block ```` ```wgsl-edit [key=value&…] ````
+/// whose `-` lines are replaced by its `+` lines, in the state the settings give.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SuggestedEdit {
+    pub settings: Vec<(String, String)>,
+    pub remove: Vec<String>,
+    pub insert: Vec<String>,
+}
+
+impl SuggestedEdit {
+    /// `source` with the edit made: the `-` lines (compared without their
+    /// indentation) must occur exactly once, in a row. `None` when they do not.
+    pub fn apply(&self, source: &str) -> Option<String> {
+        let lines: Vec<&str> = source.lines().collect();
+        let n = self.remove.len();
+        let at: Vec<usize> = (0..=lines.len().saturating_sub(n))
+            .filter(|&i| n > 0 && (0..n).all(|k| lines[i + k].trim() == self.remove[k].trim()))
+            .collect();
+        let [i] = at[..] else { return None };
+        let mut out: Vec<&str> = lines[..i].to_vec();
+        out.extend(self.insert.iter().map(String::as_str));
+        out.extend(&lines[i + n..]);
+        Some(out.join("\n") + if source.ends_with('\n') { "\n" } else { "" })
+    }
+}
+
+/// The `wgsl-edit` blocks of a lesson's Markdown text, in order.
+pub fn suggested_edits(markdown: &str) -> Vec<SuggestedEdit> {
+    let mut edits = Vec::new();
+    let mut current: Option<SuggestedEdit> = None;
+    for line in markdown.lines() {
+        let trimmed = line.trim();
+        match &mut current {
+            None => {
+                if let Some(info) = trimmed.strip_prefix("```wgsl-edit") {
+                    let settings = info
+                        .split('&')
+                        .filter_map(|kv| kv.trim().split_once('='))
+                        .map(|(k, v)| (k.to_string(), v.to_string()))
+                        .collect();
+                    current = Some(SuggestedEdit { settings, remove: Vec::new(), insert: Vec::new() });
+                }
+            }
+            Some(edit) => {
+                if trimmed.starts_with("```") {
+                    edits.extend(current.take());
+                } else if let Some(rest) = trimmed.strip_prefix('-') {
+                    edit.remove.push(rest.to_string());
+                } else if let Some(rest) = trimmed.strip_prefix('+') {
+                    edit.insert.push(rest.to_string());
+                }
+            }
+        }
+    }
+    edits
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -145,6 +202,18 @@ mod tests {
         assert_eq!(binary.line, 2);
         assert!(text_of(&vec![b'a'; MAX_BYTES + 1]).is_err());
         assert_eq!(text_of(b"fn f() {}").unwrap(), "fn f() {}");
+    }
+
+    #[test]
+    fn suggested_edits_are_read_and_applied() {
+        let text = "Try:\n\n  ```wgsl-edit filter=pcf&pcf=5\n  -    return sum / n;\n  +    return sum;\n  +    // two\n  ```\n";
+        let edits = suggested_edits(text);
+        assert_eq!(edits.len(), 1);
+        assert_eq!(edits[0].settings, vec![("filter".into(), "pcf".into()), ("pcf".into(), "5".into())]);
+        let source = "fn f() -> f32 {\n        return sum / n;\n}\n";
+        assert_eq!(edits[0].apply(source).unwrap(), "fn f() -> f32 {\n    return sum;\n    // two\n}\n");
+        assert!(edits[0].apply("fn g() {}").is_none(), "not there");
+        assert!(edits[0].apply("return sum / n;\nreturn sum / n;").is_none(), "twice");
     }
 
     #[test]

@@ -70,3 +70,54 @@ fn broken_edits_are_problems_at_their_lines() {
     // The overview has no shader to edit.
     assert!(pollster::block_on(compile(&gpu, find("overview").unwrap(), "fn f() {}")).is_err());
 }
+
+/// Every edit a lesson's text suggests (its `wgsl-edit` blocks, the same in both
+/// languages) applies to the lesson's shader, compiles, and changes the picture or
+/// the mask (the agreement figure), in the state the block names. The figures the
+/// texts quote are printed here.
+#[test]
+fn the_suggested_edits_compile_and_change_the_picture() {
+    let gpu = gpu();
+    let mut total = 0;
+    for desc in shadowlab::LESSONS.iter().filter(|d| lesson_shader(d).is_some()) {
+        let edits = shadowlab::shader_edit::suggested_edits(desc.text_en);
+        assert_eq!(
+            edits,
+            shadowlab::shader_edit::suggested_edits(desc.text_ru),
+            "{}: en and ru differ",
+            desc.id
+        );
+        assert!((2..=4).contains(&edits.len()), "{}: {} suggested edits", desc.id, edits.len());
+        for (k, edit) in edits.iter().enumerate() {
+            let edited = edit
+                .apply(&source(desc.id))
+                .unwrap_or_else(|| panic!("{} edit {k}: {:?} not in the shader", desc.id, edit.remove));
+            let pairs: Vec<(&str, &str)> =
+                edit.settings.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
+            let s = state(&gpu, desc.id, &pairs);
+            let before = measure(&gpu, s.clone(), W, H, None).unwrap();
+            let lesson = pollster::block_on(compile(&gpu, desc, &edited))
+                .unwrap_or_else(|p| panic!("{} edit {k}: {p:?}", desc.id));
+            let after = measure_stage(&gpu, Stage::with_lesson(&gpu, s, lesson), W, H, None).unwrap();
+            save(&format!("shader-edit-{}-{k}", desc.id), &after);
+            eprintln!(
+                "{} edit {k}: agreement {:.4} -> {:.4}, false shadow {} -> {}, missed {} -> {}",
+                desc.id,
+                before.stats.agreement(),
+                after.stats.agreement(),
+                before.stats.false_shadow,
+                after.stats.false_shadow,
+                before.stats.missed_shadow,
+                after.stats.missed_shadow
+            );
+            let differ =
+                |a: &[u8], b: &[u8]| a.chunks_exact(4).zip(b.chunks_exact(4)).filter(|(a, b)| a != b).count();
+            let (picture, mask) = (differ(&after.color, &before.color), differ(&after.mask, &before.mask));
+            eprintln!("  {picture} pixels of the picture changed, {mask} of the mask");
+            // Something a student sees: the picture, or the agreement figure (the mask).
+            assert!(picture > 100 || mask > 100, "{} edit {k}: nothing to see", desc.id);
+            total += 1;
+        }
+    }
+    assert!(total >= 10, "{total} suggested edits");
+}

@@ -75,6 +75,7 @@ for (const backend of ['webgpu', 'webgl2']) {
         const text = await page.textContent('article');
         assert.doesNotMatch(text, /\$|\\(frac|cdot|vec|mathbf)/, 'raw TeX on the page');
         if (id !== 'overview') assert.ok(await page.$('article math'), 'formulas are MathML');
+        if (id !== 'overview') assert.ok(await page.$('article pre.wgsl-edit .del + .ins'), 'suggested shader edits as diffs');
         assert.equal(await page.getAttribute('a.lang', 'href'), `../${lang === 'en' ? 'ru' : 'en'}/${id}.html`);
         await page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-${lang}-${id}.png`) });
         await page.close();

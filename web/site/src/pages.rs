@@ -42,17 +42,46 @@ fn mathml(tex: &str, display: bool) -> Result<String> {
     Ok(out)
 }
 
+/// A suggested shader edit (a ```` ```wgsl-edit ```` block) as a coloured diff.
+fn edit_block(code: &str) -> String {
+    let mut out = String::from(r#"<pre class="wgsl-edit"><code>"#);
+    for line in code.lines() {
+        let class = match line.trim_start().chars().next() {
+            Some('-') => "del",
+            Some('+') => "ins",
+            _ => "",
+        };
+        out.push_str(&format!(r#"<span class="{class}">{}</span>"#, escape(line)));
+        out.push('\n');
+    }
+    out.push_str("</code></pre>\n");
+    out
+}
+
 /// Lesson Markdown → HTML with MathML.
 pub fn markdown_to_html(text: &str) -> Result<String> {
+    use pulldown_cmark::{CodeBlockKind, Tag, TagEnd};
     let mut events = Vec::new();
+    // The text of a `wgsl-edit` block being read.
+    let mut edit: Option<String> = None;
     for event in
         Parser::new_ext(text, Options::ENABLE_MATH | Options::ENABLE_TABLES | Options::ENABLE_STRIKETHROUGH)
     {
-        events.push(match event {
-            Event::InlineMath(t) => Event::InlineHtml(CowStr::from(mathml(&t, false)?)),
-            Event::DisplayMath(t) => Event::Html(CowStr::from(mathml(t.trim(), true)?)),
-            other => other,
-        });
+        match (&mut edit, event) {
+            (None, Event::Start(Tag::CodeBlock(CodeBlockKind::Fenced(info))))
+                if info.starts_with("wgsl-edit") =>
+            {
+                edit = Some(String::new());
+            }
+            (Some(code), Event::Text(t)) => code.push_str(&t),
+            (Some(code), Event::End(TagEnd::CodeBlock)) => {
+                events.push(Event::Html(CowStr::from(edit_block(code))));
+                edit = None;
+            }
+            (_, Event::InlineMath(t)) => events.push(Event::InlineHtml(CowStr::from(mathml(&t, false)?))),
+            (_, Event::DisplayMath(t)) => events.push(Event::Html(CowStr::from(mathml(t.trim(), true)?))),
+            (_, other) => events.push(other),
+        }
     }
     let mut out = String::new();
     html::push_html(&mut out, events.into_iter());
