@@ -22,6 +22,8 @@ usage:
   shadowlab render --lesson ID --out img.png [--light X,Y,Z] [--plane-normal X,Y,Z]
                    [--res N] [--camera X,Y,Z] [--size WxH] [--set key=value]...
                    [--mask mask.png] [--scene scene.json] [--shader FILE.wgsl]
+  shadowlab thumbnails --out DIR                  each lesson's landing-page picture, DIR/<id>/thumbnail.png
+                                                 (the committed ones: --out lessons)
   shadowlab bench [--lesson ID] [--frames N] [--size WxH]
                                                  median frame times, one line per case
   shadowlab compare [--light X,Y,Z] [--plane-normal X,Y,Z] [--res N] [--camera X,Y,Z]
@@ -63,6 +65,7 @@ pub enum Command {
     App { lesson: Option<String>, lang: Lang },
     Lessons,
     Shader { lesson: String, with_prelude: bool },
+    Thumbnails { out: PathBuf },
     Render(RenderArgs),
     Bench { lesson: Option<String>, frames: usize, size: (u32, u32) },
     Compare { settings: Vec<(String, String)>, frames: usize, size: (u32, u32) },
@@ -132,6 +135,11 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
         "lessons" => {
             done(&flags)?;
             Command::Lessons
+        }
+        "thumbnails" => {
+            let out = take_flag(&mut flags, "--out").ok_or_else(|| usage("thumbnails needs --out DIR"))?;
+            done(&flags)?;
+            Command::Thumbnails { out: PathBuf::from(out) }
         }
         "shader" => {
             let lesson = check_lesson(
@@ -315,6 +323,46 @@ fn edited_lesson(
     Err(anyhow::Error::new(ShaderError(problems.iter().map(|p| p.render(&name)).collect())))
 }
 
+/// A lesson's thumbnail: its card's state rendered at [`THUMBNAIL_SIZE`], RGBA8.
+pub fn render_thumbnail(gpu: &Gpu, desc: &'static crate::lesson::LessonDesc) -> anyhow::Result<Vec<u8>> {
+    let (w, h) = crate::lesson::THUMBNAIL_SIZE;
+    let mut state = State::new(desc, gpu.max_texture_size());
+    state
+        .apply_all(crate::lesson::query_pairs(desc.card.thumbnail))
+        .with_context(|| format!("{}: the thumbnail's state", desc.id))?;
+    let target = Target::new(gpu, w, h)?;
+    let mut stage = Stage::with_state(gpu, state);
+    // Slow work (a bake) finishes first: the CLI has no frame budget.
+    stage.render(gpu, &target);
+    Ok(read_texture_rgba8(gpu, &target.color)?)
+}
+
+/// `shadowlab thumbnails --out DIR`: DIR/<id>/thumbnail.png for every lesson.
+pub fn thumbnails(out: &std::path::Path) -> anyhow::Result<()> {
+    let gpu = headless_gpu()?;
+    let (w, h) = crate::lesson::THUMBNAIL_SIZE;
+    for desc in LESSONS {
+        let pixels = render_thumbnail(&gpu, desc)?;
+        let dir = out.join(desc.id);
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        let path = dir.join("thumbnail.png");
+        save_png(&path, &pixels, w, h)?;
+        println!("{} {} bytes", path.display(), std::fs::metadata(&path)?.len());
+    }
+    Ok(())
+}
+
+/// An opaque RGBA8 image as a small RGB PNG (best compression, adaptive filters).
+pub fn save_png(path: &std::path::Path, rgba: &[u8], w: u32, h: u32) -> anyhow::Result<()> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    use image::ImageEncoder;
+    let rgb: Vec<u8> = rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+    let file = std::fs::File::create(path).with_context(|| format!("writing {}", path.display()))?;
+    PngEncoder::new_with_quality(std::io::BufWriter::new(file), CompressionType::Best, FilterType::Adaptive)
+        .write_image(&rgb, w, h, image::ExtendedColorType::Rgb8)
+        .with_context(|| format!("writing {}", path.display()))
+}
+
 /// `shadowlab shader`: the lesson's own WGSL, with the prelude first if asked.
 pub fn shader(lesson: &str, with_prelude: bool) -> anyhow::Result<()> {
     let desc = lessons::find(lesson).ok_or_else(|| usage(format!("unknown lesson `{lesson}`")))?;
@@ -408,6 +456,7 @@ pub fn run(command: &Command) -> anyhow::Result<()> {
         Command::Help => print!("{USAGE}"),
         Command::Lessons => lessons(),
         Command::Shader { lesson, with_prelude } => shader(lesson, *with_prelude)?,
+        Command::Thumbnails { out } => thumbnails(out)?,
         Command::Render(args) => render(args)?,
         Command::Bench { lesson, frames, size } => bench(lesson.as_deref(), *frames, *size)?,
         Command::Compare { settings, frames, size } => compare(settings, *frames, *size)?,

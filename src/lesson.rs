@@ -108,6 +108,40 @@ pub struct LessonDesc {
     pub text_ru: &'static str,
     /// How the technique appears as a tile of the overview; `None`: it does not.
     pub overview: Option<OverviewEntry>,
+    /// How the lesson appears on the course's landing page.
+    pub card: Card,
+}
+
+/// A lesson on the landing page: its thumbnail, what it teaches, and its row of the
+/// lecture's table, each plus and minus a link to a state that shows it.
+pub struct Card {
+    /// The state the thumbnail shows (URL query form): the lesson's most telling one.
+    pub thumbnail: &'static str,
+    /// What a student can do after the lesson.
+    pub outcome: Tr,
+    pub pros: &'static [Claim],
+    pub cons: &'static [Claim],
+}
+
+/// One cell of the lecture's table: the claim, and a state (URL query) that shows it.
+pub struct Claim {
+    pub text: Tr,
+    pub state: &'static str,
+}
+
+/// Thumbnails are this size (`shadowlab thumbnails`, the landing page).
+pub const THUMBNAIL_SIZE: (u32, u32) = (256, 144);
+
+/// `a=1&b=2,3` as pairs (no percent-decoding: the registry's own states).
+pub fn query_pairs(query: &str) -> Vec<(&str, &str)> {
+    query.split('&').filter(|p| !p.is_empty()).map(|p| p.split_once('=').unwrap_or((p, ""))).collect()
+}
+
+impl Card {
+    /// Every state the card links to: the thumbnail's, then each claim's.
+    pub fn states(&self) -> impl Iterator<Item = &'static str> + '_ {
+        std::iter::once(self.thumbnail).chain(self.pros.iter().chain(self.cons).map(|c| c.state))
+    }
 }
 
 /// A technique's place in the overview: which of its controls the overview shows
@@ -442,6 +476,19 @@ mod tests {
         assert!(note.unwrap().contains("device"));
         state.reset();
         assert!(state.common.res <= 1024);
+    }
+
+    #[test]
+    fn every_card_state_is_a_valid_state_of_its_lesson() {
+        for desc in LESSONS {
+            for query in desc.card.states() {
+                let mut state = State::new(desc, 16384);
+                let notes = state.apply_all(query_pairs(query));
+                assert!(notes.as_ref().is_ok_and(|n| n.is_empty()), "{}: `{query}`: {notes:?}", desc.id);
+            }
+            let techniques = desc.overview.is_some();
+            assert_eq!(!desc.card.pros.is_empty() && !desc.card.cons.is_empty(), techniques, "{}", desc.id);
+        }
     }
 
     #[test]

@@ -6,7 +6,8 @@
 //!
 //! Metric: per pixel, the largest channel difference in [0, 1]. Pass when the mean
 //! is ≤ 0.02 (the bound wgpu's own examples use with FLIP) and at most 1% of pixels
-//! differ by more than 0.25 (a few edge pixels may flip between drivers).
+//! differ by more than 0.25 (a few edge pixels may flip between drivers). The
+//! landing page's thumbnails are held to the same tolerance.
 
 mod common;
 
@@ -27,54 +28,60 @@ fn default_states_match_their_golden_images() {
         let mut stage = Stage::new(&gpu, desc);
         stage.render(&gpu, &target);
         let actual = read_texture_rgba8(&gpu, &target.color).unwrap();
-        let golden_path =
-            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/{}.png", desc.id));
-        let Ok(golden) = image::open(&golden_path) else {
-            failures.push(format!("{}: no reference at {}", desc.id, golden_path.display()));
-            continue;
-        };
-        let golden = golden.to_rgba8();
-        if golden.dimensions() != (W, H) {
-            failures.push(format!("{}: reference is {:?}, expected {W}x{H}", desc.id, golden.dimensions()));
-            continue;
-        }
-        let diffs: Vec<f32> = actual
-            .chunks_exact(4)
-            .zip(golden.as_raw().chunks_exact(4))
-            .map(|(a, g)| (0..3).map(|k| (a[k] as f32 - g[k] as f32).abs() / 255.0).fold(0.0, f32::max))
-            .collect();
-        let mean = diffs.iter().sum::<f32>() / diffs.len() as f32;
-        let large = diffs.iter().filter(|d| **d > 0.25).count() as f32 / diffs.len() as f32;
-        eprintln!("{}: mean difference {mean:.4}, {:.3}% pixels over 0.25", desc.id, large * 100.0);
-        if mean > 0.02 || large > 0.01 {
-            let dir = out_dir();
-            image::save_buffer(
-                dir.join(format!("golden-{}.actual.png", desc.id)),
-                &actual,
-                W,
-                H,
-                image::ColorType::Rgba8,
-            )
-            .unwrap();
-            let diff: Vec<u8> = diffs
-                .iter()
-                .flat_map(|d| [(d * 4.0).min(1.0).mul_add(255.0, 0.0) as u8, 0, 0, 255])
-                .collect();
-            image::save_buffer(
-                dir.join(format!("golden-{}.diff.png", desc.id)),
-                &diff,
-                W,
-                H,
-                image::ColorType::Rgba8,
-            )
-            .unwrap();
-            failures.push(format!(
-                "{}: mean {mean:.4}, {:.2}% large; see tests/out/golden-{}.*.png",
-                desc.id,
-                large * 100.0,
-                desc.id
-            ));
-        }
+        let golden = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/{}.png", desc.id));
+        failures.extend(compare(&format!("golden-{}", desc.id), &actual, (W, H), &golden).err());
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The landing page's thumbnails (`lessons/<id>/thumbnail.png`, written by
+/// `shadowlab thumbnails --out lessons`) are what the renderer draws for each card's
+/// state, with the same tolerance; a lesson without one fails.
+#[test]
+fn thumbnails_match_what_the_renderer_draws() {
+    let gpu = gpu();
+    let mut failures = Vec::new();
+    for desc in LESSONS {
+        let actual = shadowlab::cli::render_thumbnail(&gpu, desc).unwrap();
+        let path =
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("lessons/{}/thumbnail.png", desc.id));
+        let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+        assert!(bytes <= 40_000, "{}: the thumbnail has {bytes} bytes; at most 40 000", desc.id);
+        failures.extend(
+            compare(&format!("thumbnail-{}", desc.id), &actual, shadowlab::lesson::THUMBNAIL_SIZE, &path)
+                .err(),
+        );
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// `actual` (RGBA8, `size`) against the PNG at `reference`; on a failure the
+/// actual image and a difference map are written to tests/out/<name>.*.png.
+fn compare(name: &str, actual: &[u8], size: (u32, u32), reference: &std::path::Path) -> Result<(), String> {
+    let (w, h) = size;
+    let Ok(golden) = image::open(reference) else {
+        return Err(format!("{name}: no reference at {}", reference.display()));
+    };
+    let golden = golden.to_rgba8();
+    if golden.dimensions() != size {
+        return Err(format!("{name}: reference is {:?}, expected {w}x{h}", golden.dimensions()));
+    }
+    let diffs: Vec<f32> = actual
+        .chunks_exact(4)
+        .zip(golden.as_raw().chunks_exact(4))
+        .map(|(a, g)| (0..3).map(|k| (a[k] as f32 - g[k] as f32).abs() / 255.0).fold(0.0, f32::max))
+        .collect();
+    let mean = diffs.iter().sum::<f32>() / diffs.len() as f32;
+    let large = diffs.iter().filter(|d| **d > 0.25).count() as f32 / diffs.len() as f32;
+    eprintln!("{name}: mean difference {mean:.4}, {:.3}% pixels over 0.25", large * 100.0);
+    if mean <= 0.02 && large <= 0.01 {
+        return Ok(());
+    }
+    let dir = out_dir();
+    image::save_buffer(dir.join(format!("{name}.actual.png")), actual, w, h, image::ColorType::Rgba8)
+        .unwrap();
+    let diff: Vec<u8> =
+        diffs.iter().flat_map(|d| [(d * 4.0).min(1.0).mul_add(255.0, 0.0) as u8, 0, 0, 255]).collect();
+    image::save_buffer(dir.join(format!("{name}.diff.png")), &diff, w, h, image::ColorType::Rgba8).unwrap();
+    Err(format!("{name}: mean {mean:.4}, {:.2}% large; see tests/out/{name}.*.png", large * 100.0))
 }

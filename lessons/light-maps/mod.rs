@@ -12,7 +12,7 @@ pub mod bake;
 
 use crate::gpu::{scene_depth, scene_targets, uniform_entry, Gpu, PipelineSpec, SceneVertex, Target};
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Action, Frame, Lesson, LessonDesc, OverviewEntry, State};
+use crate::lesson::{Action, Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::lights::{light_samples, Light, AREA_RADIUS, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION};
 use crate::params::{ResKnob, Spec, DEFAULT_LIGHT};
 use crate::scene::Role;
@@ -49,6 +49,19 @@ crate::settings! {
 
 pub const SHADER: Shader = Shader { file: "light-maps.wgsl", source: include_str!("light-maps.wgsl") };
 
+const CARD: Card = Card {
+    thumbnail: "res=16&filter=nearest&camera=3.3,4,5.4",
+    outcome: tr(
+        "Bake the light of every texel of a surface ahead of time, and say what that costs in memory and what it cannot follow.",
+        "Заранее рассчитать свет каждого текселя поверхности и сказать, сколько это стоит памяти и за чем оно не успевает.",
+    ),
+    pros: &[Claim { text: tr("fast at render time", "быстро при рендеринге"), state: "res=512" }],
+    cons: &[
+        Claim { text: tr("memory", "память"), state: "res=1024" },
+        Claim { text: tr("static", "статичность"), state: "rebake=0&light=-3,6,2" },
+    ],
+};
+
 pub static DESC: LessonDesc = LessonDesc {
     id: "light-maps",
     title: tr("Light maps", "Карты освещения"),
@@ -68,6 +81,7 @@ pub static DESC: LessonDesc = LessonDesc {
     shaders: &[SHADER],
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
+    card: CARD,
     overview: Some(OverviewEntry {
         knob: Some(Spec::int(
             "lm-texels",

@@ -11,7 +11,7 @@
 
 use crate::gpu::{Gpu, Readback, Target};
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Action, Frame, Lesson, LessonDesc, State};
+use crate::lesson::{Action, Card, Frame, Lesson, LessonDesc, State};
 use crate::lessons::techniques;
 use crate::params::{ResKnob, Spec};
 use crate::reference::{heatmap, MaskStats, Tracer, Truth, TruthMesh, Verdict};
@@ -28,6 +28,16 @@ crate::settings! {
         heatmap: bool = false, "heatmap", tr("Error heatmap", "Карта ошибок"), Bool;
     }
 }
+
+const CARD: Card = Card {
+    thumbnail: "",
+    outcome: tr(
+        "Weigh the five against each other: the same scene, each one's error against the ray tracer and its GPU time.",
+        "Сравнить все пять: одна сцена, ошибка каждого метода относительно трассировки лучей и его время на GPU.",
+    ),
+    pros: &[],
+    cons: &[],
+};
 
 pub static DESC: LessonDesc = LessonDesc {
     id: "overview",
@@ -51,6 +61,7 @@ pub static DESC: LessonDesc = LessonDesc {
     shaders: &[],
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
+    card: CARD,
     overview: None,
 };
 

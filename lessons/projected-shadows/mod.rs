@@ -16,7 +16,7 @@ use crate::gpu::{
     color_target, mask_target, scene_depth, scene_targets, Gpu, PipelineSpec, SceneVertex, Target,
 };
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Frame, Lesson, LessonDesc, OverviewEntry};
+use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
 use crate::lights::{light_samples, AREA_RADIUS};
 use crate::params::{ResKnob, Spec};
 use crate::projection::{clip_to_shadow_slab, project, Formula};
@@ -42,6 +42,22 @@ crate::settings! {
 pub const SHADER: Shader =
     Shader { file: "projected-shadows.wgsl", source: include_str!("projected-shadows.wgsl") };
 
+const CARD: Card = Card {
+    thumbnail: "size=5&clip=0&light=1,4,1&camera=3.3,4,5.4",
+    outcome: tr(
+        "Flatten an object onto a plane with one matrix, soften its shadow, and fix hanging shadows and double blending with the stencil.",
+        "Сплющить объект на плоскость одной матрицей, смягчить тень и исправить висячие тени и двойное смешение стенсилом.",
+    ),
+    pros: &[
+        Claim { text: tr("simple", "простота"), state: "formula=matrix" },
+        Claim { text: tr("shadows can be softened", "тени можно смягчить"), state: "res=16" },
+    ],
+    cons: &[
+        Claim { text: tr("hanging shadows", "висячие тени"), state: "size=5&clip=0&light=1,4,1" },
+        Claim { text: tr("double blending", "двойное смешение"), state: "blend-once=0&res=8" },
+    ],
+};
+
 pub static DESC: LessonDesc = LessonDesc {
     id: "projected-shadows",
     title: tr("Projected shadows", "Проекционные тени"),
@@ -66,6 +82,7 @@ pub static DESC: LessonDesc = LessonDesc {
     shaders: &[SHADER],
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
+    card: CARD,
     overview: Some(OverviewEntry {
         knob: Some(Spec::int(
             "ps-samples",

@@ -20,7 +20,7 @@ use crate::gpu::{
     SceneVertex, Target, COLOR_FORMAT,
 };
 use crate::i18n::{tr, Lang};
-use crate::lesson::{default_receiver, Frame, Lesson, LessonDesc, OverviewEntry};
+use crate::lesson::{default_receiver, Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
 use crate::params::ResKnob;
 use crate::settings::Settings as _;
 use crate::shaders::Shader;
@@ -51,6 +51,23 @@ crate::settings! {
 
 pub const SHADER: Shader = Shader { file: "shadow-maps.wgsl", source: include_str!("shadow-maps.wgsl") };
 
+const CARD: Card = Card {
+    thumbnail: "res=64&filter=none&inset=0&camera=2.6,3.2,4.2",
+    outcome: tr(
+        "Render depth from the light and compare, then produce and cure staircases, acne and peter-panning.",
+        "Отрисовать глубину от источника и сравнить, затем получить и вылечить ступеньки, акне и «Питера Пэна».",
+    ),
+    pros: &[
+        Claim { text: tr("fast", "скорость"), state: "" },
+        Claim { text: tr("adjustable precision", "настраиваемая точность"), state: "res=2048" },
+        Claim { text: tr("hardware support", "аппаратная поддержка"), state: "filter=hardware" },
+    ],
+    cons: &[
+        Claim { text: tr("texture size is limited", "размер текстуры ограничен"), state: "res=8192" },
+        Claim { text: tr("staircase aliasing", "ступенчатость"), state: "res=64&filter=none" },
+    ],
+};
+
 pub static DESC: LessonDesc = LessonDesc {
     id: "shadow-maps",
     title: tr("Shadow maps", "Карты теней"),
@@ -70,6 +87,7 @@ pub static DESC: LessonDesc = LessonDesc {
     shaders: &[SHADER],
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
+    card: CARD,
     overview: Some(OverviewEntry {
         knob: None,
         shared: &[],

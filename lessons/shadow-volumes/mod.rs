@@ -16,7 +16,7 @@ use crate::gpu::{
     COLOR_FORMAT, MASK_FORMAT,
 };
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Frame, Lesson, LessonDesc, OverviewEntry, State};
+use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::params::{ResKnob, Spec};
 use crate::scene::{SPHERE_CENTRE, SPHERE_RADIUS};
 use crate::settings::Settings as _;
@@ -54,6 +54,23 @@ crate::settings! {
 pub const SHADER: Shader =
     Shader { file: "shadow-volumes.wgsl", source: include_str!("shadow-volumes.wgsl") };
 
+const CARD: Card = Card {
+    thumbnail: "show-stencil=1&show-volumes=1&camera=3.3,4,5.4",
+    outcome: tr(
+        "Count a pixel in or out of shadow with the stencil, break z-pass by putting the eye in a volume, and mend it with z-fail.",
+        "Посчитать стенсилом, в тени ли пиксель, сломать z-pass, поместив глаз в объём, и починить его z-fail.",
+    ),
+    pros: &[Claim { text: tr("correct", "корректность"), state: "show-volumes=1" }],
+    cons: &[
+        Claim { text: tr("costly", "дороговизна"), state: "res=512&show-volumes=1" },
+        Claim {
+            text: tr("not invariant to the viewer's position", "зависимость от положения наблюдателя"),
+            state: "view=inside&method=zpass&show-stencil=1",
+        },
+        Claim { text: tr("hard edges", "резкие края"), state: "light=1.5,3,1.5" },
+    ],
+};
+
 pub static DESC: LessonDesc = LessonDesc {
     id: "shadow-volumes",
     title: tr("Shadow volumes", "Теневые объёмы"),
@@ -79,6 +96,7 @@ pub static DESC: LessonDesc = LessonDesc {
     shaders: &[SHADER],
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
+    card: CARD,
     overview: Some(OverviewEntry {
         knob: Some(Spec::int(
             "sv-segments",

@@ -13,7 +13,7 @@ use crate::gpu::{
     scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, PipelineSpec, SceneVertex, Target,
 };
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Frame, Lesson, LessonDesc, OverviewEntry, State};
+use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::lights::{Light, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION};
 use crate::params::{ResKnob, Spec};
 use crate::scene::{ReceiverDesc, Role, Scene};
@@ -36,6 +36,23 @@ crate::settings! {
 
 pub const SHADER: Shader =
     Shader { file: "vertex-shadows.wgsl", source: include_str!("vertex-shadows.wgsl") };
+
+const CARD: Card = Card {
+    thumbnail: "res=4&wireframe=1&camera=3.3,4,5.4",
+    outcome: tr(
+        "Say why a shadow computed at the vertices smears across a coarse mesh, and how fine a mesh makes it right.",
+        "Объяснить, почему тень, посчитанная в вершинах, размазывается по грубой сетке, и какая сетка её исправляет.",
+    ),
+    pros: &[
+        Claim { text: tr("simple", "простота"), state: "wireframe=1" },
+        Claim { text: tr("fast", "скорость"), state: "res=16" },
+        Claim { text: tr("dynamic", "динамичность"), state: "light=-2,5,2" },
+    ],
+    cons: &[Claim {
+        text: tr("the shadow is interpolated across the primitive", "тень интерполируется по примитиву"),
+        state: "res=2&wireframe=1",
+    }],
+};
 
 pub static DESC: LessonDesc = LessonDesc {
     id: "vertex-shadows",
@@ -61,6 +78,7 @@ pub static DESC: LessonDesc = LessonDesc {
     shaders: &[SHADER],
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
+    card: CARD,
     overview: Some(OverviewEntry {
         knob: Some(Spec::int(
             "vs-cells",
