@@ -56,6 +56,12 @@ static DESC: LessonDesc = LessonDesc {
     shaders: &[SHADER],
     text_en: "# No shadows",
     text_ru: "# Без теней",
+    card: shadowlab::lesson::Card {
+        thumbnail: "",
+        outcome: tr("Nothing to learn here", "Здесь нечему учиться"),
+        pros: &[],
+        cons: &[],
+    },
     overview: Some(OverviewEntry {
         knob: None,
         shared: &[(

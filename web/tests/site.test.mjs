@@ -303,11 +303,56 @@ test('a browser with neither WebGPU nor WebGL2 gets the explanation', async () =
   }
 });
 
-test('the index links every lesson in both languages', async () => {
-  const { page, problems } = await open('webgl2', '/index.html');
+// The landing pages: every thumbnail loads; every entry of the lecture's table opens
+// its lesson in the linked state (the English ones opened, the Russian ones the
+// same links); the language switch goes there and back; /index.html picks by the
+// browser's language; a first visit stays under 300 KB.
+test('the landing pages show the course and link the lecture table to live states', async () => {
+  const tableLinks = {};
   for (const lang of ['en', 'ru']) {
-    for (const id of lessons) assert.ok(await page.$(`a[href="${lang}/${id}.html"]`), `${lang}/${id}`);
+    const { page, problems } = await open('webgl2', `/${lang}/index.html`);
+    const bytes = [];
+    page.on('response', async (r) => { try { bytes.push((await r.body()).length); } catch {} });
+    await page.reload({ waitUntil: 'load' });
+    await page.waitForTimeout(300);
+    const total = bytes.reduce((a, b) => a + b, 0);
+    assert.ok(total > 0 && total <= 300_000, `${lang}: a first visit of the index moves ${total} bytes`);
+    const thumbs = await page.$$eval('img.thumb', (imgs) => imgs.map((i) => [i.getAttribute('src'), i.complete && i.naturalWidth > 0]));
+    assert.equal(thumbs.length, lessons.length, JSON.stringify(thumbs));
+    for (const [src, ok] of thumbs) assert.ok(ok, `${lang}: ${src} did not load`);
+    for (const id of lessons) assert.ok(await page.$(`a[href="${id}.html"]`), `${lang}/${id}`);
+    tableLinks[lang] = await page.$$eval('table.lecture a[data-state]', (as) => as.map((a) => a.getAttribute('href')));
+    assert.ok(tableLinks[lang].length >= 14, `${lang}: ${tableLinks[lang].length} table links`);
+    assert.ok(await page.$('meta[name="description"]') && await page.$('link[rel="icon"][href$="favicon.svg"]'));
+    await page.screenshot({ path: path.join(out, `index-${lang}.png`), fullPage: true });
+    // The language switch, there and back.
+    const other = lang === 'en' ? 'ru' : 'en';
+    await page.click('a.lang');
+    await page.waitForURL(`**/${other}/index.html`);
+    await page.click('a.lang');
+    await page.waitForURL(`**/${lang}/index.html`);
+    await page.close();
+    assert.deepEqual(problems, []);
   }
-  await page.close();
-  assert.deepEqual(problems, []);
+  assert.deepEqual(tableLinks.ru, tableLinks.en, 'both languages link the same states');
+  for (const href of tableLinks.en) {
+    const { page, problems } = await open('webgl2', `/en/${href}`);
+    await firstFrame(page);
+    const state = stateOf(await attr(page, 'data-state'));
+    await page.close();
+    assert.deepEqual(problems, [], href);
+    const query = href.split('?')[1] || '';
+    for (const [k, v] of Object.entries(query ? stateOf(query) : {})) {
+      // `view=inside` is a command: it moves the camera, then reads "free" again.
+      if (k === 'view' && v === 'inside') assert.notEqual(state.camera, '5.5,6,9', href);
+      else assert.equal(state[k], v, `${href}: ${k}`);
+    }
+  }
+  for (const [locale, lang] of [['ru-RU', 'ru'], ['en-GB', 'en'], ['de-DE', 'en']]) {
+    const context = await browsers.webgl2.newContext({ locale });
+    const page = await context.newPage();
+    await page.goto(`${base}/index.html`);
+    await page.waitForURL(`**/${lang}/index.html`);
+    await context.close();
+  }
 });

@@ -5,6 +5,7 @@
 //! nothing from anywhere else.
 
 mod fonts;
+mod index;
 mod pages;
 mod serve;
 mod wasm;
@@ -12,9 +13,21 @@ mod wasm;
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 
-const USAGE: &str = "usage: cargo site build            write dist/
+const USAGE: &str = "usage: cargo site build [--base-url URL]   write dist/
        cargo site serve [--port N] [--no-build]   build, then serve dist/ on 127.0.0.1 (default port 8080)
-       cargo site pages            rewrite only the HTML (after editing lessons/*/*.md)";
+       cargo site pages [--base-url URL]   rewrite only the HTML (after editing lessons/*/*.md)
+--base-url: where the site will be published (https://example.org/shadowlab/), for the
+link previews' absolute URLs (og:image, og:url); without it they are left out.";
+
+/// `--base-url URL` among the arguments, if given (it must be absolute).
+fn base_url(args: &[String]) -> Result<Option<String>> {
+    let Some(i) = args.iter().position(|a| a == "--base-url") else { return Ok(None) };
+    let url = args.get(i + 1).context("--base-url needs a URL")?;
+    if !(url.starts_with("https://") || url.starts_with("http://")) {
+        bail!("--base-url: `{url}` is not an absolute http(s) URL");
+    }
+    Ok(Some(url.clone()))
+}
 
 fn main() {
     if let Err(e) = run(std::env::args().skip(1).collect()) {
@@ -29,10 +42,12 @@ fn run(args: Vec<String>) -> Result<()> {
         .canonicalize()
         .context("the repository root")?;
     let dist = root.join("dist");
+    let base = base_url(&args)?;
+    let base = base.as_deref();
     match args.first().map(String::as_str) {
-        Some("build") => build(&root, &dist),
+        Some("build") => build(&root, &dist, base),
         Some("pages") => {
-            pages::write_all(&root, &dist)?;
+            pages::write_all(&root, &dist, base)?;
             fonts::write(&dist)?;
             pages::compress_assets(&dist).map(|_| ())
         }
@@ -50,7 +65,7 @@ fn run(args: Vec<String>) -> Result<()> {
                 }
             }
             if !no_build {
-                build(&root, &dist)?;
+                build(&root, &dist, None)?;
             }
             serve::serve(&dist, port)
         }
@@ -58,7 +73,7 @@ fn run(args: Vec<String>) -> Result<()> {
     }
 }
 
-fn build(root: &Path, dist: &Path) -> Result<()> {
+fn build(root: &Path, dist: &Path, base_url: Option<&str>) -> Result<()> {
     if dist.exists() {
         std::fs::remove_dir_all(dist).with_context(|| format!("clearing {}", dist.display()))?;
     }
@@ -66,7 +81,7 @@ fn build(root: &Path, dist: &Path) -> Result<()> {
         let wasm = wasm::compile(root, build)?;
         wasm::bindgen(&wasm, &dist.join(build.dir()))?;
     }
-    pages::write_all(root, dist)?;
+    pages::write_all(root, dist, base_url)?;
     fonts::write(dist)?;
     for (build, sizes) in wasm::Build::ALL.iter().zip(pages::compress_assets(dist)?) {
         eprintln!(

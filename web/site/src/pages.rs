@@ -10,11 +10,11 @@ use shadowlab::{LessonDesc, LESSONS};
 use std::io::Write;
 use std::path::Path;
 
-const COURSE: Tr = tr("shadowlab: real-time shadows", "shadowlab: тени в реальном времени");
+pub const COURSE: Tr = tr("shadowlab: real-time shadows", "shadowlab: тени в реальном времени");
 const INDEX: Tr = tr("All lessons", "Все уроки");
 const PREV: Tr = tr("Previous", "Назад");
 const NEXT: Tr = tr("Next", "Далее");
-const EMBED: Tr = tr("Embed in slides", "Встроить в слайды");
+pub const EMBED: Tr = tr("Embed in slides", "Встроить в слайды");
 const LOADING: Tr = tr("Loading the live lesson…", "Загрузка живого урока…");
 const NO_GPU: Tr = tr(
     "This live lesson draws with WebGPU or, failing that, WebGL2, and this browser offers neither (or has them switched off). A current Chrome, Edge, Firefox or Safari with hardware acceleration on will show it; the desktop app runs offline. The text below still explains everything.",
@@ -88,18 +88,55 @@ pub fn markdown_to_html(text: &str) -> Result<String> {
     Ok(out)
 }
 
-fn escape(s: &str) -> String {
+pub fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-fn other(lang: Lang) -> Lang {
+pub fn other(lang: Lang) -> Lang {
     match lang {
         Lang::En => Lang::Ru,
         Lang::Ru => Lang::En,
     }
 }
 
-fn head(lang: Lang, title: &str, prefix: &str) -> String {
+/// What a page says about itself to search results and link previews.
+pub struct Meta<'a> {
+    pub title: &'a str,
+    pub description: &'a str,
+    /// The page's path from the site's root (`en/shadow-maps.html`).
+    pub path: &'a str,
+    /// Its preview image, from the site's root (`thumbnails/shadow-maps.png`).
+    pub image: &'a str,
+    /// `cargo site build --base-url`: where the site will live. Without it the
+    /// previews' absolute URLs are left out rather than guessed.
+    pub base_url: Option<&'a str>,
+}
+
+pub fn head(lang: Lang, meta: &Meta<'_>, prefix: &str) -> String {
+    let (title, description) = (escape(meta.title), escape(meta.description));
+    let mut tags = format!(
+        r#"<meta name="description" content="{description}">
+<meta property="og:type" content="website">
+<meta property="og:title" content="{title}">
+<meta property="og:description" content="{description}">
+<meta property="og:locale" content="{locale}">
+"#,
+        locale = if lang == Lang::Ru { "ru_RU" } else { "en_US" },
+    );
+    match meta.base_url {
+        Some(base) => {
+            let base = base.trim_end_matches('/');
+            tags.push_str(&format!(
+                r#"<meta property="og:url" content="{base}/{path}">
+<meta property="og:image" content="{base}/{image}">
+<meta name="twitter:card" content="summary_large_image">
+"#,
+                path = escape(meta.path),
+                image = escape(meta.image),
+            ));
+        }
+        None => tags.push_str("<meta name=\"twitter:card\" content=\"summary\">\n"),
+    }
     format!(
         r#"<!doctype html>
 <html lang="{code}">
@@ -107,12 +144,11 @@ fn head(lang: Lang, title: &str, prefix: &str) -> String {
 <meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>{title}</title>
-<link rel="icon" href="data:,">
+{tags}<link rel="icon" href="{prefix}favicon.svg" type="image/svg+xml">
 <link rel="stylesheet" href="{prefix}style.css">
 </head>
 "#,
         code = lang.code(),
-        title = escape(title),
     )
 }
 
@@ -128,8 +164,9 @@ fn nav(lang: Lang, current: Option<&str>, prefix: &str, switch_to: &str) -> Stri
         ));
     }
     let o = other(lang);
+    let code = lang.code();
     format!(
-        r#"<header class="site"><a class="brand" href="{prefix}index.html">{}</a><nav class="lessons">{links}</nav><a class="lang" href="{switch_to}" hreflang="{}">{}</a></header>"#,
+        r#"<header class="site"><a class="brand" href="{prefix}{code}/index.html">{}</a><nav class="lessons">{links}</nav><a class="lang" href="{switch_to}" hreflang="{}">{}</a></header>"#,
         escape(COURSE.get(lang)),
         o.code(),
         o.code().to_uppercase(),
@@ -156,7 +193,7 @@ fn live_block(desc: &LessonDesc, lang: Lang, mode: &str) -> String {
     )
 }
 
-fn lesson_page(index: usize, lang: Lang) -> Result<String> {
+fn lesson_page(index: usize, lang: Lang, base_url: Option<&str>) -> Result<String> {
     let desc = LESSONS[index];
     let body = markdown_to_html(desc.text(lang))
         .with_context(|| format!("lessons/{}/{}.md", desc.id, lang.code()))?;
@@ -170,7 +207,7 @@ fn lesson_page(index: usize, lang: Lang) -> Result<String> {
             label.get(lang),
             escape(d.title.get(lang))
         ),
-        None => format!(r#"<a rel="{rel}" href="../index.html">{}</a>"#, INDEX.get(lang)),
+        None => format!(r#"<a rel="{rel}" href="index.html">{}</a>"#, INDEX.get(lang)),
     };
     Ok(format!(
         r#"{head}<body>
@@ -185,7 +222,17 @@ fn lesson_page(index: usize, lang: Lang) -> Result<String> {
 </body>
 </html>
 "#,
-        head = head(lang, &format!("{} · shadowlab", desc.title.get(lang)), "../"),
+        head = head(
+            lang,
+            &Meta {
+                title: &format!("{} · shadowlab", desc.title.get(lang)),
+                description: desc.card.outcome.get(lang),
+                path: &format!("{}/{}.html", lang.code(), desc.id),
+                image: &format!("thumbnails/{}.png", desc.id),
+                base_url,
+            },
+            "../"
+        ),
         nav = nav(lang, Some(desc.id), "../", &format!("../{}/{}.html", other(lang).code(), desc.id)),
         live = live_block(desc, lang, "page"),
         id = desc.id,
@@ -196,35 +243,7 @@ fn lesson_page(index: usize, lang: Lang) -> Result<String> {
     ))
 }
 
-fn index_page() -> String {
-    let mut sections = String::new();
-    for lang in Lang::ALL {
-        let mut items = String::new();
-        for desc in LESSONS {
-            items.push_str(&format!(r#"<li><a href="{}/{}.html">{}</a> · <a class="embed" href="embed.html?lesson={}&amp;lang={}">{}</a></li>"#, lang.code(), desc.id, escape(desc.title.get(lang)), desc.id, lang.code(), EMBED.get(lang)));
-        }
-        let intro = match lang {
-            Lang::En => "An interactive course on the shadow techniques of the lecture “Interactive computer graphics, part 4-1: shadows”. Each lesson runs live in the page (WebGPU, or WebGL2 where WebGPU is missing) and is checked against a ray tracer.",
-            Lang::Ru => "Интерактивный курс по методам расчёта теней из лекции «Интерактивная компьютерная графика, часть 4-1: тени». Каждый урок работает прямо на странице (WebGPU, а где его нет — WebGL2) и проверен трассировкой лучей.",
-        };
-        sections.push_str(&format!(
-            r#"<section lang="{}"><h2>{}</h2><p>{intro}</p><ol>{items}</ol></section>"#,
-            lang.code(),
-            COURSE.get(lang)
-        ));
-    }
-    format!(
-        r#"{head}<body>
-<header class="site"><span class="brand">shadowlab</span></header>
-<main class="index">{sections}</main>
-</body>
-</html>
-"#,
-        head = head(Lang::En, "shadowlab", ""),
-    )
-}
-
-fn embed_page() -> String {
+fn embed_page(base_url: Option<&str>) -> String {
     format!(
         r#"{head}<body class="embed">
 <canvas id="lesson-canvas" data-mode="embed" role="application" aria-describedby="lesson-canvas-description"></canvas>
@@ -239,12 +258,22 @@ fn embed_page() -> String {
 </body>
 </html>
 "#,
-        head = head(Lang::En, "shadowlab", ""),
+        head = head(
+            Lang::En,
+            &Meta {
+                title: "shadowlab: a live lesson",
+                description: "A live lesson of shadowlab, the interactive course on real-time shadows.",
+                path: "embed.html",
+                image: "thumbnails/overview.png",
+                base_url,
+            },
+            ""
+        ),
     )
 }
 
 /// Write every page and copy the static files.
-pub fn write_all(root: &Path, dist: &Path) -> Result<()> {
+pub fn write_all(root: &Path, dist: &Path, base_url: Option<&str>) -> Result<()> {
     let write = |rel: &str, text: &str| -> Result<()> {
         let path = dist.join(rel);
         std::fs::create_dir_all(path.parent().expect("a file in dist"))?;
@@ -252,11 +281,19 @@ pub fn write_all(root: &Path, dist: &Path) -> Result<()> {
     };
     for lang in Lang::ALL {
         for (i, desc) in LESSONS.iter().enumerate() {
-            write(&format!("{}/{}.html", lang.code(), desc.id), &lesson_page(i, lang)?)?;
+            write(&format!("{}/{}.html", lang.code(), desc.id), &lesson_page(i, lang, base_url)?)?;
         }
+        write(&format!("{}/index.html", lang.code()), &crate::index::landing_page(lang, base_url))?;
     }
-    write("index.html", &index_page())?;
-    write("embed.html", &embed_page())?;
+    write("index.html", &crate::index::language_picker(base_url))?;
+    write("embed.html", &embed_page(base_url))?;
+    // The landing page's thumbnails, committed beside each lesson (`shadowlab thumbnails`).
+    std::fs::create_dir_all(dist.join("thumbnails"))?;
+    for desc in LESSONS {
+        let from = root.join("lessons").join(desc.id).join("thumbnail.png");
+        std::fs::copy(&from, dist.join("thumbnails").join(format!("{}.png", desc.id)))
+            .with_context(|| format!("{}: run `shadowlab thumbnails --out lessons`", from.display()))?;
+    }
     // The no-backend explanation for the embed page, in both languages, read by the loader.
     write("messages.json", &format!(r#"{{"en": {:?}, "ru": {:?}}}"#, NO_GPU.en, NO_GPU.ru))?;
     // Figures live in their lesson's folder; the texts link them as ../figures/<name>.svg.
@@ -338,7 +375,12 @@ mod tests {
     fn every_lesson_page_renders_with_mathml() {
         for lang in Lang::ALL {
             for (i, desc) in LESSONS.iter().enumerate() {
-                let page = lesson_page(i, lang).unwrap();
+                let page = lesson_page(i, lang, Some("https://example.org/course/")).unwrap();
+                assert!(page.contains(&format!(
+                    r#"<meta property="og:image" content="https://example.org/course/thumbnails/{}.png">"#,
+                    desc.id
+                )));
+                assert!(!lesson_page(i, lang, None).unwrap().contains("og:image"), "no base URL, no guess");
                 assert!(page.contains(r#"<canvas id="lesson-canvas""#));
                 assert!(page.contains(&format!(r#"hreflang="{}""#, other(lang).code())));
                 if desc.text(lang).contains('$') {

@@ -1,0 +1,153 @@
+//! The landing pages: `/en/index.html` and `/ru/index.html` (the course as a
+//! picture: a card per lesson with its thumbnail and what it teaches, then the
+//! lecture's table as the map of the course, each plus and minus a link to the
+//! lesson in a state that shows it), and `/index.html`, which picks one by the
+//! browser's language.
+
+use crate::pages::{escape, head, other, Meta, COURSE, EMBED};
+use shadowlab::i18n::{tr, Lang, Tr};
+use shadowlab::lesson::{Claim, THUMBNAIL_SIZE};
+use shadowlab::LESSONS;
+
+const INTRO: Tr = tr(
+    "An interactive course on the shadow techniques of the lecture “Interactive computer graphics, part 4-1: shadows”. Each lesson runs live in the page, lets you produce every weakness the lecture names and then remove it, lets you edit the technique's own shader, and is checked against a ray tracer.",
+    "Интерактивный курс по методам расчёта теней из лекции «Интерактивная компьютерная графика, часть 4-1: тени». Каждый урок работает прямо на странице: в нём можно получить каждый недостаток, названный лекцией, и затем устранить его, править шейдер самого метода, а результат сверяется с трассировкой лучей.",
+);
+const LESSONS_HEADING: Tr = tr("The lessons", "Уроки");
+const TABLE_HEADING: Tr = tr("The lecture's table, live", "Таблица лекции — вживую");
+const TABLE_INTRO: Tr = tr(
+    "The lecture sums the techniques up in one table of pluses and minuses. Each entry opens its lesson in a state that shows it.",
+    "Лекция подытоживает методы одной таблицей плюсов и минусов. Каждый пункт открывает свой урок в состоянии, которое его показывает.",
+);
+const TECHNIQUE: Tr = tr("technique", "метод");
+const PROS: Tr = tr("+", "+");
+const CONS: Tr = tr("−", "−");
+const OFFLINE_HEADING: Tr = tr("Browsers, and offline", "Браузеры и работа без сети");
+const BROWSERS: Tr = tr(
+    "The live lessons run in Chromium-based browsers (Chrome, Edge) and Firefox with WebGPU, and fall back to WebGL2 elsewhere (Safari 16.4 and later, older versions of the others); the tests run every page on both, on phones and tablets too. A browser with neither gets the text and an explanation.",
+    "Живые уроки работают в браузерах на Chromium (Chrome, Edge) и в Firefox через WebGPU, а в остальных — через WebGL2 (Safari 16.4 и новее, более старые версии прочих); тесты проверяют каждую страницу в обоих режимах, в том числе на телефонах и планшетах. Браузер без того и другого покажет текст и объяснение.",
+);
+const DESKTOP: Tr = tr(
+    "Offline, the same lessons run as a desktop app: in the source, <code>cargo run --release</code> (the README's “The desktop app” says what it needs), and <code>shadowlab render</code> draws any state to a PNG for slides.",
+    "Без сети те же уроки работают как настольное приложение: в исходниках <code>cargo run --release</code> (что для этого нужно, сказано в README, раздел «The desktop app»), а <code>shadowlab render</code> рисует любое состояние в PNG для слайдов.",
+);
+const PICK: Tr = tr(
+    "shadowlab: real-time shadows — choose a language",
+    "shadowlab: тени в реальном времени — выберите язык",
+);
+
+/// A lesson link in a state, from a page in `/<lang>/`.
+fn state_link(id: &str, state: &str) -> String {
+    if state.is_empty() {
+        format!("{id}.html")
+    } else {
+        format!("{id}.html?{}", escape(state))
+    }
+}
+
+fn claims(id: &str, claims: &[Claim], lang: Lang) -> String {
+    let items: Vec<String> = claims
+        .iter()
+        .map(|c| {
+            format!(
+                r#"<li><a href="{}" data-state="{}">{}</a></li>"#,
+                state_link(id, c.state),
+                escape(c.state),
+                escape(c.text.get(lang))
+            )
+        })
+        .collect();
+    format!("<ul>{}</ul>", items.join(""))
+}
+
+/// `/<lang>/index.html`.
+pub fn landing_page(lang: Lang, base_url: Option<&str>) -> String {
+    let (w, h) = THUMBNAIL_SIZE;
+    let mut cards = String::new();
+    let mut rows = String::new();
+    for desc in LESSONS {
+        let title = escape(desc.title.get(lang));
+        cards.push_str(&format!(
+            r#"<li class="card"><a href="{id}.html"><img class="thumb" src="../thumbnails/{id}.png" width="{w}" height="{h}" alt="{alt}"><span class="title">{title}</span></a><p>{outcome}</p><a class="embed" href="../embed.html?lesson={id}&amp;lang={code}">{embed}</a></li>"#,
+            id = desc.id,
+            alt = title,
+            outcome = escape(desc.card.outcome.get(lang)),
+            code = lang.code(),
+            embed = escape(EMBED.get(lang)),
+        ));
+        if desc.overview.is_some() {
+            rows.push_str(&format!(
+                r#"<tr><th scope="row"><a href="{id}.html">{title}</a></th><td>{pros}</td><td>{cons}</td></tr>"#,
+                id = desc.id,
+                pros = claims(desc.id, desc.card.pros, lang),
+                cons = claims(desc.id, desc.card.cons, lang),
+            ));
+        }
+    }
+    let o = other(lang);
+    let meta = Meta {
+        title: COURSE.get(lang),
+        description: INTRO.get(lang),
+        path: &format!("{}/index.html", lang.code()),
+        image: "thumbnails/overview.png",
+        base_url,
+    };
+    format!(
+        r#"{head}<body>
+<header class="site"><a class="brand" href="index.html">{course}</a><nav class="lessons"></nav><a class="lang" href="../{other}/index.html" hreflang="{other}">{other_upper}</a></header>
+<main class="index">
+<h1>{course}</h1>
+<p class="intro">{intro}</p>
+<h2>{lessons}</h2>
+<ol class="cards">{cards}</ol>
+<h2>{table}</h2>
+<p>{table_intro}</p>
+<table class="lecture"><thead><tr><th scope="col">{technique}</th><th scope="col">{pros}</th><th scope="col">{cons}</th></tr></thead><tbody>{rows}</tbody></table>
+<h2>{offline}</h2>
+<p>{browsers}</p>
+<p>{desktop}</p>
+</main>
+</body>
+</html>
+"#,
+        head = head(lang, &meta, "../"),
+        course = escape(COURSE.get(lang)),
+        other = o.code(),
+        other_upper = o.code().to_uppercase(),
+        intro = escape(INTRO.get(lang)),
+        lessons = LESSONS_HEADING.get(lang),
+        table = TABLE_HEADING.get(lang),
+        table_intro = escape(TABLE_INTRO.get(lang)),
+        technique = TECHNIQUE.get(lang),
+        pros = PROS.get(lang),
+        cons = CONS.get(lang),
+        offline = OFFLINE_HEADING.get(lang),
+        browsers = escape(BROWSERS.get(lang)),
+        desktop = DESKTOP.get(lang),
+    )
+}
+
+/// `/index.html`: on to the page in the browser's language (Russian for `ru*`,
+/// English otherwise), with both links for browsers without scripts.
+pub fn language_picker(base_url: Option<&str>) -> String {
+    let meta = Meta {
+        title: COURSE.get(Lang::En),
+        description: INTRO.get(Lang::En),
+        path: "index.html",
+        image: "thumbnails/overview.png",
+        base_url,
+    };
+    format!(
+        r#"{head}<body>
+<script>location.replace((navigator.language || "en").toLowerCase().startsWith("ru") ? "ru/index.html" : "en/index.html");</script>
+<main class="index picker">
+<h1>{pick}</h1>
+<p><a href="en/index.html" hreflang="en" lang="en">English</a> · <a href="ru/index.html" hreflang="ru" lang="ru">Русский</a></p>
+</main>
+</body>
+</html>
+"#,
+        head = head(Lang::En, &meta, ""),
+        pick = escape(PICK.get(Lang::En)),
+    )
+}
