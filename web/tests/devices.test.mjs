@@ -2,8 +2,8 @@
 // in Chromium's emulation of a Pixel 7 and an iPad Mini held upright, on WebGPU and
 // on WebGL2: a frame is drawn, the scene covers at least half of the canvas, the
 // view is not rendered past 2 device pixels per CSS pixel, nothing overflows the
-// screen. Then, by touch on the phone: one-finger drag orbits, a pinch zooms, the
-// drawer opens and its first slider moves, the light's dot drags the light, a
+// screen. Then, by touch on both: one-finger drag orbits, a pinch zooms, the
+// controls fold and open and their first slider moves, the light's dot drags the light, a
 // swipe over the canvas does not scroll the page but one over the text does. And
 // the keyboard alone reaches a control. Screenshots land in tests/out/web/devices/.
 import { test, before, after } from 'node:test';
@@ -69,9 +69,9 @@ const vec = (text) => text.split(',').map(Number);
 const distance = (eye) => Math.hypot(eye[0], eye[1] - 0.7, eye[2]); // the camera's target is (0, 0.7, 0)
 
 // Wait until the canvas's dataset satisfies `check` (a function of it, run in the page).
-async function until(page, check, what, timeout = 20_000) {
+async function until(page, check, what, arg = null, timeout = 20_000) {
   try {
-    await page.waitForFunction(check, null, { timeout });
+    await page.waitForFunction(check, arg, { timeout });
   } catch {
     assert.fail(`${what}: ${JSON.stringify(await data(page))}`);
   }
@@ -138,34 +138,35 @@ for (const backend of BACKENDS) {
     });
   }
 
-  test(`${backend} on a phone: touch orbits, pinches, opens the drawer, moves a slider and the light`, async () => {
-    const { page, context, problems } = await open(backend, 'phone', '/en/shadow-maps.html?light=1,3,1');
+  for (const device of Object.keys(DEVICES)) test(`${backend} on a ${device}: touch orbits, pinches, folds the controls, moves a slider and the light`, async () => {
+    const { page, context, problems } = await open(backend, device, '/en/shadow-maps.html?light=1,3,1');
     let d = await data(page);
-    assert.equal(d.controls, 'closed', 'the drawer starts folded on a phone');
+    const phone = device === 'phone';
+    assert.equal(d.controls, phone ? 'closed' : 'open', 'a phone starts with the drawer folded, a tablet with the panel beside the view');
     const origin = await canvasOrigin(page);
     const view = rect(d.view);
     const scrollY = await page.evaluate(() => scrollY);
 
     // One finger, away from the light's dot: the camera orbits.
     const before = stateOf(d.state);
-    const c = [view.w * 0.3, view.h * 0.7];
+    const c = [view.x + view.w * 0.3, view.y + view.h * 0.7];
     await gesture(page, origin, [line(c, [c[0] + 120, c[1] + 30])]);
     await until(page, (cam) => !document.getElementById('lesson-canvas').dataset.state.includes(`camera=5.5,6,9&`), 'a drag orbits the camera');
     d = await data(page);
     const orbited = stateOf(d.state);
     assert.equal(orbited.light, before.light, 'orbiting leaves the light');
     assert.equal(await page.evaluate(() => scrollY), scrollY, 'a drag on the canvas does not scroll the page');
-    await page.screenshot({ path: path.join(out, `${backend}-phone-orbited.png`) });
+    await page.screenshot({ path: path.join(out, `${backend}-${device}-orbited.png`) });
 
     // Two fingers spreading: closer.
-    const m = [view.w / 2, view.h / 2];
+    const m = [view.x + view.w / 2, view.y + view.h / 2];
     await gesture(page, origin, [line([m[0] - 40, m[1]], [m[0] - 80, m[1] - 10]), line([m[0] + 40, m[1]], [m[0] + 80, m[1] + 10])]);
     await until(page, () => true, 'pinch');
     await page.waitForTimeout(300);
     d = await data(page);
     const pinched = stateOf(d.state);
     assert.ok(distance(vec(pinched.camera)) < distance(vec(orbited.camera)) - 0.5, `a pinch zooms in: ${orbited.camera} → ${pinched.camera}`);
-    await page.screenshot({ path: path.join(out, `${backend}-phone-pinched.png`) });
+    await page.screenshot({ path: path.join(out, `${backend}-${device}-pinched.png`) });
 
     // The light's dot, dragged sideways: the light moves at its height.
     assert.ok(d.light, `the light's dot is in view: ${JSON.stringify(d)}`);
@@ -177,13 +178,16 @@ for (const backend of BACKENDS) {
     assert.notEqual(moved.light, pinched.light, 'dragging the dot moves the light');
     assert.equal(vec(moved.light)[1], vec(pinched.light)[1], 'at its height');
     assert.equal(moved.camera, pinched.camera, 'and leaves the camera');
-    await page.screenshot({ path: path.join(out, `${backend}-phone-light-dragged.png`) });
+    await page.screenshot({ path: path.join(out, `${backend}-${device}-light-dragged.png`) });
 
-    // The drawer: tap its button, then slide the light's x with a thumb.
-    const toggle = rect(d.toggle);
-    assert.ok(toggle.h >= 44, `the drawer's button is ${toggle.h} px tall`);
-    await gesture(page, origin, [[[toggle.x + toggle.w / 2, toggle.y + toggle.h / 2]]]);
-    await until(page, () => document.getElementById('lesson-canvas').dataset.controls === 'open', 'a tap opens the drawer');
+    // The controls' button: a tap folds or opens them (a tablet's twice: folded, back).
+    const tap = async (r) => gesture(page, origin, [[[r.x + r.w / 2, r.y + r.h / 2]]]);
+    for (const want of phone ? ['open'] : ['closed', 'open']) {
+      const toggle = rect((await data(page)).toggle);
+      assert.ok(toggle.h >= 44, `the controls' button is ${toggle.h} px tall`);
+      await tap(toggle);
+      await until(page, (w) => document.getElementById('lesson-canvas').dataset.controls === w, `a tap makes the controls ${want}`, want);
+    }
     await until(page, () => document.getElementById('lesson-canvas').dataset.slider, 'the drawer shows its sliders');
     d = await data(page);
     assert.ok(rect(d.view).h * rect(d.view).w > 0, 'the scene stays in view above the drawer');
@@ -196,7 +200,7 @@ for (const backend of BACKENDS) {
     d = await data(page);
     const slid = stateOf(d.state).light;
     assert.ok(vec(slid)[0] > vec(beforeSlide)[0], `the slider moves the light's x: ${beforeSlide} → ${slid}`);
-    await page.screenshot({ path: path.join(out, `${backend}-phone-drawer.png`) });
+    await page.screenshot({ path: path.join(out, `${backend}-${device}-controls.png`) });
 
     // Scrolling. Headless Chromium scrolls no page for synthetic touches, so this
     // checks what decides it: the canvas takes its touches (touch-action: none, and
