@@ -3,9 +3,9 @@
 // on WebGL2: a frame is drawn, the scene covers at least half of the canvas, the
 // view is not rendered past 2 device pixels per CSS pixel, nothing overflows the
 // screen. Then, by touch on both: one-finger drag orbits, a pinch zooms, the
-// controls fold and open and their first slider moves, the light's dot drags the light, a
-// swipe over the canvas does not scroll the page but one over the text does. And
-// the keyboard alone reaches a control. Screenshots land in tests/out/web/devices/.
+// controls fold and open and their first slider moves, the light's dot drags the
+// light, the canvas keeps its touches (no page scroll) and the text leaves them to
+// the browser. And the keyboard alone reaches a control. Screenshots land in tests/out/web/devices/.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
