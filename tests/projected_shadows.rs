@@ -103,6 +103,42 @@ fn blend_once_darkens_each_pixel_once() {
     assert!(twice_ratios.iter().filter(|r| **r < 0.3).count() > 1000, "overlaps are darker without the fix");
 }
 
+/// The lesson's claim about soft shadows and double blending: each of N samples is
+/// blended with α_s = 1 − (1 − α)^(1/N), so a pixel under k overlapping layers of
+/// every sample keeps (1 − α)^k of its light, whatever N: soft shadows do not make
+/// double blending worse. With the samples within a hair of one point (radius 0.002;
+/// at radius 0 the lesson takes one sample) the N = 16 image must then be the N = 1
+/// image within the 8-bit rounding of 16 times as many blends, on the shadow pixels
+/// of the receiver: measured, 10 of 4 876 pixels more than 6 levels of 255 apart,
+/// all on the rim, where some samples' copies just miss. The bar: 99% within 6.
+#[test]
+fn double_blending_is_the_same_for_any_number_of_samples() {
+    let gpu = gpu();
+    let image = |n: &str| {
+        let pairs = [("opacity", "0.5"), ("blend-once", "0"), ("radius", "0.002"), ("res", n)];
+        measure(&gpu, state(&gpu, "projected-shadows", &pairs), W, H, Some(Role::Receiver)).unwrap()
+    };
+    let (one, many) = (image("1"), image("16"));
+    save("projected-soft-double-blend", &many);
+    let (mut shadowed, mut off, mut worst) = (0, 0, 0u8);
+    for i in 0..(W * H) as usize {
+        if one.truth.pixels[i].role == Some(Role::Receiver)
+            && one.mask[i * 4] < 128
+            && one.mask[i * 4 + 3] > 0
+        {
+            shadowed += 1;
+            let d = (0..3).map(|k| one.color[i * 4 + k].abs_diff(many.color[i * 4 + k])).max().unwrap_or(0);
+            worst = worst.max(d);
+            off += usize::from(d > 6);
+        }
+    }
+    eprintln!(
+        "{shadowed} shadowed receiver pixels; N = 1 vs N = 16: {off} more than 6 levels apart, worst {worst}"
+    );
+    assert!(shadowed > 2000, "enough shadow to compare: {shadowed}");
+    assert!(off * 100 <= shadowed, "{off} of {shadowed} pixels differ by more than 6 levels");
+}
+
 /// A light lower than the sphere's top: the parts above it must cast nothing
 /// (no anti-shadows), and the rest is still right.
 #[test]

@@ -459,9 +459,21 @@ impl Lesson for ShadowMaps {
         let mut lines = Vec::new();
         if let Some(map) = &self.map {
             let mib = (map.size as f64).powi(2) * 4.0 / (1024.0 * 1024.0);
+            // The inset's picture: an RGBA8 image and its depth, 4 + 4 bytes a texel.
+            let kib = (map.size.min(PREVIEW_MAX) as f64).powi(2) * 8.0 / 1024.0;
             lines.push(match lang {
-                Lang::En => format!("Map: {0}×{0} depth texels, {mib:.1} MiB", map.size),
-                Lang::Ru => format!("Карта: {0}×{0} текселей глубины, {mib:.1} МиБ", map.size),
+                Lang::En => {
+                    format!(
+                        "Map: {0}×{0} depth texels, {mib:.1} MiB (+ {kib:.0} KiB for the inset)",
+                        map.size
+                    )
+                }
+                Lang::Ru => {
+                    format!(
+                        "Карта: {0}×{0} текселей глубины, {mib:.1} МиБ (+ {kib:.0} КиБ на врезку)",
+                        map.size
+                    )
+                }
             });
         }
         if let Some(f) = &self.frustum {

@@ -3,8 +3,9 @@
 //! What the learner should see: correct, hard shadows from stencil counting, and
 //! the machinery: the volumes themselves (silhouette edges extruded away from the
 //! light, to infinity), the stencil count as a colour map, and the cost. Put the
-//! camera inside a volume and z-pass counting breaks (Everitt & Kilgard 2002);
-//! z-fail ("Carmack's reverse") with capped volumes stays right.
+//! camera inside a volume and z-pass counting breaks; z-fail (Bilodeau & Songy 1999,
+//! Carmack 2000: "Carmack's reverse"), made robust with capped volumes and an
+//! infinite far plane by Everitt & Kilgard (2002), stays right.
 //!
 //! Steps, as in `en.md` / `ru.md` beside this file:
 //! 1. the scene with ambient light only, depth on;
