@@ -137,7 +137,11 @@ fn spec_ui(ui: &mut egui::Ui, spec: &Spec, value: Value, lang: Lang) -> Option<V
         (Kind::Choice(options), Value::Choice(mut c)) => {
             let mut changed = false;
             let selected = options.get(c).map_or("", |o| o.1.get(lang));
-            egui::ComboBox::from_label(label).selected_text(selected).show_ui(ui, |ui| {
+            // The label above its box: beside a long choice ("z-fail («обратный Кармак»),
+            // с крышками") a narrow panel leaves the label one letter per line.
+            ui.label(label);
+            let combo = egui::ComboBox::from_id_salt(spec.key).selected_text(selected).truncate();
+            combo.width(ui.available_width()).show_ui(ui, |ui| {
                 for (k, (_, text)) in options.iter().enumerate() {
                     changed |= ui.selectable_value(&mut c, k, text.get(lang)).changed();
                 }
