@@ -14,7 +14,8 @@ use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 
 const USAGE: &str = "usage: cargo site build [--base-url URL]   write dist/
-       cargo site serve [--port N] [--no-build]   build, then serve dist/ on 127.0.0.1 (default port 8080)
+       cargo site serve [--port N] [--host ADDR] [--no-build]   build, then serve dist/ on
+                                   127.0.0.1 (or ADDR, e.g. 0.0.0.0 for the network), port 8080 by default
        cargo site pages [--base-url URL]   rewrite only the HTML (after editing lessons/*/*.md)
 --base-url: where the site will be published (https://example.org/shadowlab/), for the
 link previews' absolute URLs (og:image, og:url); without it they are left out.";
@@ -52,7 +53,7 @@ fn run(args: Vec<String>) -> Result<()> {
             pages::compress_assets(&dist).map(|_| ())
         }
         Some("serve") => {
-            let (mut port, mut no_build) = (8080u16, false);
+            let (mut port, mut no_build, mut host) = (8080u16, false, "127.0.0.1".to_string());
             let mut rest = args[1..].iter();
             while let Some(flag) = rest.next() {
                 match flag.as_str() {
@@ -61,13 +62,14 @@ fn run(args: Vec<String>) -> Result<()> {
                         port = v.parse().with_context(|| format!("--port: `{v}` is not a port number"))?;
                     }
                     "--no-build" => no_build = true,
+                    "--host" => host = rest.next().context("--host needs an address")?.clone(),
                     other => bail!("unknown option `{other}`\n{USAGE}"),
                 }
             }
             if !no_build {
                 build(&root, &dist, None)?;
             }
-            serve::serve(&dist, port)
+            serve::serve(&dist, &host, port)
         }
         _ => bail!("{USAGE}"),
     }
