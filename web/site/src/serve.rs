@@ -99,12 +99,12 @@ fn handle(mut stream: TcpStream, dist: &Path) -> std::io::Result<()> {
     reader.read_until(b'\n', &mut raw)?;
     if !raw.ends_with(b"\n") {
         // Longer than MAX_HEAD, or the client stopped mid-line.
-        return stream.write_all(
-            b"HTTP/1.1 414 URI Too Long\r\nContent-Length: 0\r\nConnection: close\r\n\r\n",
-        );
+        return stream
+            .write_all(b"HTTP/1.1 414 URI Too Long\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");
     }
     let Ok(request) = String::from_utf8(raw) else {
-        return stream.write_all(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");
+        return stream
+            .write_all(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");
     };
     let mut accept_encoding = String::new();
     loop {
