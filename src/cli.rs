@@ -259,8 +259,17 @@ pub fn compare(settings: &[(String, String)], frames: usize, (w, h): (u32, u32))
     Ok(())
 }
 
+/// Set when the GPU reported an error the command did not catch (wgpu would
+/// otherwise panic); [`run`] then fails with exit code 1 instead of a crash.
+static GPU_FAILED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 pub fn headless_gpu() -> anyhow::Result<Gpu> {
-    pollster::block_on(Gpu::headless()).context("cannot render")
+    let gpu = pollster::block_on(Gpu::headless()).context("cannot render")?;
+    gpu.device.on_uncaptured_error(std::sync::Arc::new(|e| {
+        eprintln!("error: the GPU reported: {e}");
+        GPU_FAILED.store(true, std::sync::atomic::Ordering::SeqCst);
+    }));
+    Ok(gpu)
 }
 
 /// Build a state from key=value settings; print notes about adjusted values.
@@ -461,6 +470,9 @@ pub fn run(command: &Command) -> anyhow::Result<()> {
         Command::Bench { lesson, frames, size } => bench(lesson.as_deref(), *frames, *size)?,
         Command::Compare { settings, frames, size } => compare(settings, *frames, *size)?,
         Command::App { .. } => bail!("the app is started by main"),
+    }
+    if GPU_FAILED.load(std::sync::atomic::Ordering::SeqCst) {
+        bail!("the GPU reported errors (above); the output may be wrong");
     }
     Ok(())
 }

@@ -16,9 +16,6 @@ const RUNNING = {
 };
 
 async function fail(why) {
-  canvas.dataset.backend = 'none';
-  canvas.hidden = true;
-  fallback.hidden = false;
   const text = fallback.querySelector('.text');
   if (text) {
     try {
@@ -28,7 +25,11 @@ async function fail(why) {
     }
   }
   fallback.querySelector('.why').textContent = why;
+  canvas.hidden = true;
+  fallback.hidden = false;
   if (status) status.hidden = true;
+  // Last: whoever waits for it (the tests) finds the explanation complete.
+  canvas.dataset.backend = 'none';
 }
 
 function hasWebGL2() {
