@@ -994,7 +994,22 @@ pub fn run_native(lesson: Option<&str>, lang: Lang) -> anyhow::Result<()> {
     eframe::run_native(
         "shadowlab",
         options,
-        Box::new(move |cc| Ok(Box::new(App::new(cc, lesson.as_deref(), lang)?))),
+        Box::new(move |cc| {
+            let app = App::new(cc, lesson.as_deref(), lang)?;
+            // A lost device (a driver reset) cannot be recreated under eframe's
+            // renderer: say so and end, rather than draw nothing or crash.
+            app.gpu().device.set_device_lost_callback(|reason, message| {
+                // `Destroyed` is our own doing (the device dropped at exit).
+                if reason == wgpu::DeviceLostReason::Destroyed {
+                    return;
+                }
+                eprintln!(
+                    "error: the GPU device was lost ({reason:?}: {message}); shadowlab has to close. Start it again."
+                );
+                std::process::exit(1);
+            });
+            Ok(Box::new(app))
+        }),
     )
     .map_err(|e| anyhow::anyhow!("cannot open the window: {e}"))
 }

@@ -383,6 +383,14 @@ impl WebHandle {
         self.runner.panic_summary().map(|s| s.message())
     }
 
+    /// Destroy the GPU device, as a driver reset would (the tests' device-loss hook,
+    /// `window.shadowlabLoseDevice()`); the page then restarts the lesson.
+    pub fn lose_device(&self) {
+        if let Some(app) = self.runner.app_mut::<App>() {
+            app.gpu().device.destroy();
+        }
+    }
+
     pub fn destroy(&self) {
         if let Some(keys) = self.keys.borrow_mut().take() {
             keys.remove();

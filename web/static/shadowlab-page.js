@@ -106,11 +106,21 @@ async function load(dir) {
 
 // Start the lesson; false (with the error kept for the caller) when it cannot.
 let lastError = null;
+// The URL to start from: the page's own, with the live state (the canvas's
+// data-state, once a frame was drawn) over it, so that a restart keeps the light,
+// the sliders and the camera where the student left them.
+function startQuery() {
+  const query = new URLSearchParams(location.search);
+  for (const [k, v] of new URLSearchParams(canvas.dataset.state || '')) query.set(k, v);
+  const text = query.toString().replace(/%2C/g, ',');
+  return text ? `?${text}` : '';
+}
+
 async function tryStart() {
   if (handle) handle.destroy();
   handle = new WebHandle();
   try {
-    await handle.start(canvas, lesson, lang, mode, location.search, font);
+    await handle.start(canvas, lesson, lang, mode, startQuery(), font);
     const backend = canvas.dataset.backend;
     if (status) status.textContent = (RUNNING[lang] || RUNNING.en)[backend] || backend;
     return true;
@@ -157,8 +167,36 @@ async function main() {
   if (!canvas.getAttribute('aria-label')) {
     canvas.setAttribute('aria-label', lang === 'ru' ? `Живой урок: ${lesson}` : `Live lesson: ${lesson}`);
   }
-  // The wasm calls this when the GPU device is lost: start over with a new one.
-  window.shadowlabRestart = () => setTimeout(start, 0);
+  // The wasm calls this when the GPU device is lost: start over with a new one,
+  // in the same state, and say so.
+  window.shadowlabRestart = () => setTimeout(async () => {
+    canvas.dataset.restarts = String(Number(canvas.dataset.restarts || 0) + 1);
+    delete canvas.dataset.frame;
+    await start();
+    if (status && canvas.dataset.backend !== 'none') {
+      status.textContent += lang === 'ru' ? ' Устройство GPU было потеряно; урок перезапущен.' : ' The GPU device was lost; the lesson restarted.';
+    }
+  }, 0);
+  // WebGL2 reports a lost context on the canvas, not to wgpu: ask for it back, and
+  // restart once it is.
+  canvas.addEventListener('webglcontextlost', (e) => {
+    e.preventDefault();
+    console.warn('shadowlab: WebGL context lost; restarting when the browser restores it');
+  });
+  canvas.addEventListener('webglcontextrestored', () => window.shadowlabRestart());
+  // For tests: lose the device as a driver reset would (WebGPU: destroy the device;
+  // WebGL2: WEBGL_lose_context, restored 100 ms later).
+  window.shadowlabLoseDevice = () => {
+    if (canvas.dataset.backend === 'webgl2') {
+      const lose = canvas.getContext('webgl2')?.getExtension('WEBGL_lose_context');
+      if (lose) {
+        lose.loseContext();
+        setTimeout(() => lose.restoreContext(), 100);
+      }
+    } else if (handle) {
+      handle.lose_device();
+    }
+  };
   if (await tryStart()) return;
   // An adapter that then refuses a device (or a lesson that cannot start on it) is
   // given a second chance on WebGL2, as wgpu alone would do.

@@ -255,6 +255,37 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.deepEqual(problems, []);
   });
 
+  // A lost GPU device (a driver reset, a GPU process crash): the page starts the
+  // lesson again within 3 s, in the state the student left, and says so.
+  test(`${backend}: a lost device restarts the lesson in the same state`, async () => {
+    const { page, problems, warnings } = await open(backend, '/en/shadow-maps.html?light=1,6,1&res=512&controls=0');
+    await firstFrame(page);
+    await page.mouse.click(640, 300);
+    await page.keyboard.press('ArrowRight');
+    await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.state.includes('light=1.25,6,1&'), null, { timeout: 20_000 });
+    const before = await attr(page, 'data-state');
+    const t0 = Date.now();
+    await page.evaluate(() => window.shadowlabLoseDevice());
+    await page.waitForFunction(() => {
+      const c = document.getElementById('lesson-canvas');
+      return c.dataset.restarts === '1' && Number(c.dataset.frame) >= 1;
+    }, null, { timeout: 30_000 });
+    const seconds = (Date.now() - t0) / 1000;
+    console.log(`${backend}: drawing again ${seconds.toFixed(2)} s after the device was lost`);
+    assert.equal(await attr(page, 'data-state'), before, 'the same state after the restart');
+    await page.waitForTimeout(1500);
+    assert.equal(await attr(page, 'data-restarts'), '1', 'one restart, not a loop');
+    const shot = decodePng(await page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-after-device-loss.png`) }));
+    const shades = new Set();
+    for (let i = 0; i < shot.rgba.length; i += 4 * 97) shades.add(shot.rgba[i] >> 3);
+    assert.ok(shades.size > 8, `a picture after the restart, not a blank canvas (${shades.size} shades)`);
+    assert.match(await page.textContent('#lesson-canvas-status'), /device was lost/);
+    assert.ok(warnings.some((w) => /device lost|context lost/i.test(w)), warnings.join('\n'));
+    assert.ok(seconds < 3, `${seconds} s to draw again`);
+    await page.close();
+    assert.deepEqual(problems, []);
+  });
+
   test(`${backend}: the shortcut keys move the light, one press one step`, async () => {
     const { page, problems } = await open(backend, '/embed.html?lesson=shadow-maps&light=1,6,1&controls=0');
     await firstFrame(page);
