@@ -573,8 +573,7 @@ impl App {
                 let button = ui.button(hide.get(self.lang));
                 self.toggle = Some(button.rect);
                 if button.clicked() {
-                    self.show_controls = false;
-                    self.controls_chosen = true;
+                    self.set_show_controls(false);
                 }
                 ui.add(
                     egui::Label::new(egui::RichText::new(self.stage.desc().title.get(self.lang)).heading())
@@ -637,7 +636,7 @@ impl App {
     /// The Shader tab: the truth's verdict on the current view, then the editor.
     fn shader_tab_ui(&mut self, ui: &mut egui::Ui) {
         let version = self.editor.as_ref().map_or(0, |e| e.version);
-        match self.probe.last.as_ref().filter(|a| a.version == version) {
+        match self.probe.figure(version) {
             Some(a) => {
                 let share = |n: usize| 100.0 * n as f64 / a.stats.covered.max(1) as f64;
                 ui.label(format!(
@@ -700,8 +699,7 @@ impl App {
                 state.apply("res", &res.min(state.res_cap).to_string())
             }
             Shortcut::ToggleControls => {
-                self.show_controls = !self.show_controls;
-                self.controls_chosen = true;
+                self.set_show_controls(!self.show_controls);
                 Ok(None)
             }
             Shortcut::Reset => {
@@ -797,13 +795,11 @@ impl App {
             self.reported.1 = text;
         }
         if let Some(editor) = &self.editor {
-            let problems: Vec<String> =
-                editor.problems.iter().map(|p| format!("{}:{}: {}", p.line, p.column, p.message)).collect();
+            let problems: Vec<String> = editor.problems.iter().map(ToString::to_string).collect();
             let report = (
                 editor.status.code().to_string(),
                 problems,
-                // Only a figure of the shader now drawing.
-                self.probe.last.as_ref().filter(|a| a.version == editor.version).map(|a| a.stats.agreement()),
+                self.probe.figure(editor.version).map(|a| a.stats.agreement()),
             );
             if report != self.reported.2 {
                 self.host.shader_report(&report.0, &report.1, report.2);
@@ -906,8 +902,7 @@ impl eframe::App for App {
                 self.shortcuts(ui.ctx());
                 if !self.controls_chosen {
                     // A phone held upright: the scene first, the controls folded away.
-                    self.show_controls = !drawer;
-                    self.controls_chosen = true;
+                    self.set_show_controls(!drawer);
                 }
                 if self.show_controls && drawer {
                     egui::Panel::bottom("drawer")
@@ -951,8 +946,7 @@ impl eframe::App for App {
                         let button = ui.button(label);
                         self.toggle = Some(button.rect);
                         if button.clicked() {
-                            self.show_controls = true;
-                            self.controls_chosen = true;
+                            self.set_show_controls(true);
                         }
                     });
             }

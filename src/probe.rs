@@ -83,6 +83,12 @@ impl Probe {
         true
     }
 
+    /// The last figure, if it was measured with the shader `version` (one of an
+    /// earlier shader is not this one's).
+    pub fn figure(&self, version: u64) -> Option<&Agreement> {
+        self.last.as_ref().filter(|a| a.version == version)
+    }
+
     /// Whether a measurement is under way (the app keeps repainting for it).
     pub fn busy(&self) -> bool {
         self.running.is_some()

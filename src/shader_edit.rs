@@ -31,7 +31,14 @@ impl Problem {
 
     /// `FILE:LINE:COL: message`, as compilers write them.
     pub fn render(&self, file: &str) -> String {
-        format!("{file}:{}:{}: {}", self.line, self.column, self.message)
+        format!("{file}:{self}")
+    }
+}
+
+/// `LINE:COL: message` (the Shader tab and the page's `data-shader-errors`).
+impl std::fmt::Display for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}: {}", self.line, self.column, self.message)
     }
 }
 

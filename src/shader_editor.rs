@@ -188,7 +188,7 @@ impl ShaderEditor {
         ui.label(status.get(lang));
         let error = ui.visuals().error_fg_color;
         for p in &self.problems {
-            ui.colored_label(error, format!("{}:{}: {}", p.line, p.column, p.message));
+            ui.colored_label(error, p.to_string());
         }
         let reset = ui.add_enabled(self.is_edited(), egui::Button::new(RESET.get(lang)));
         ui.data_mut(|d| d.insert_temp(egui::Id::unique(RESET_BUTTON), reset.rect));

@@ -64,28 +64,29 @@ pub fn controls_ui(ui: &mut egui::Ui, state: &mut State, lang: Lang, message: &m
 /// data: its `egui::Rect`, written each frame the controls are shown.
 pub const FIRST_SLIDER: &str = "shadowlab-first-slider";
 
-/// Three sliders for a point in the light's range; `Some` when one moved. The
-/// rectangles of the sliders go to `rects`.
-fn point_ui(ui: &mut egui::Ui, mut p: Vec3, rects: &mut Vec<egui::Rect>) -> Option<Vec3> {
+/// Three sliders for a point in the light's range; `Some` when one moved, and
+/// where the first (x) slider is.
+fn point_ui(ui: &mut egui::Ui, mut p: Vec3) -> (Option<Vec3>, egui::Rect) {
     let mut moved = false;
+    let mut first = egui::Rect::NOTHING;
     for (axis, name) in ["x", "y", "z"].iter().enumerate() {
         let slider = egui::Slider::new(&mut p[axis], -LIGHT_RANGE..=LIGHT_RANGE).text(*name).max_decimals(2);
         let response = ui.add(slider);
-        rects.push(response.rect);
+        if axis == 0 {
+            first = response.rect;
+        }
         moved |= response.changed();
     }
-    moved.then_some(p)
+    (moved.then_some(p), first)
 }
 
 fn light_ui(ui: &mut egui::Ui, state: &State, lang: Lang, changes: &mut Vec<(&'static str, String)>) {
     ui.strong(LIGHT.get(lang));
-    let mut rects = Vec::new();
-    if let Some(light) = point_ui(ui, state.common.light, &mut rects) {
+    let (light, first) = point_ui(ui, state.common.light);
+    if let Some(light) = light {
         changes.push(("light", format_vec3(light)));
     }
-    if let Some(&first) = rects.first() {
-        ui.ctx().data_mut(|d| d.insert_temp(egui::Id::unique(FIRST_SLIDER), first));
-    }
+    ui.ctx().data_mut(|d| d.insert_temp(egui::Id::unique(FIRST_SLIDER), first));
 }
 
 /// The plane normal as tilt and azimuth (a unit vector by construction).
@@ -132,7 +133,7 @@ fn spec_ui(ui: &mut egui::Ui, spec: &Spec, value: Value, lang: Lang) -> Option<V
         (Kind::Bool, Value::Bool(mut v)) => ui.checkbox(&mut v, label).changed().then_some(Value::Bool(v)),
         (Kind::Point, Value::Point(p)) => {
             ui.label(label);
-            point_ui(ui, p, &mut Vec::new()).map(Value::Point)
+            point_ui(ui, p).0.map(Value::Point)
         }
         (Kind::Choice(options), Value::Choice(mut c)) => {
             let mut changed = false;

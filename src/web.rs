@@ -57,6 +57,11 @@ pub fn parse_query(query: &str) -> Vec<(String, String)> {
         .collect()
 }
 
+/// The page's element with this id.
+fn element(id: &str) -> Option<web_sys::Element> {
+    web_sys::window()?.document()?.get_element_by_id(id)
+}
+
 /// Whether a CSS media query holds (false where the browser cannot tell).
 fn media_matches(query: &str) -> bool {
     web_sys::window().and_then(|w| w.match_media(query).ok().flatten()).is_some_and(|m| m.matches())
@@ -79,7 +84,7 @@ fn set_attribute(element: &web_sys::Element, name: &str, value: &str) {
 
 impl PageHost {
     fn canvas(&self) -> Option<web_sys::Element> {
-        web_sys::window()?.document()?.get_element_by_id(&self.canvas_id)
+        element(&self.canvas_id)
     }
 }
 
@@ -173,10 +178,7 @@ impl Host for PageHost {
     }
 
     fn describe(&mut self, text: &str) {
-        let description = web_sys::window()
-            .and_then(|w| w.document())
-            .and_then(|d| d.get_element_by_id(&format!("{}-description", self.canvas_id)));
-        if let Some(element) = description {
+        if let Some(element) = element(&format!("{}-description", self.canvas_id)) {
             element.set_text_content(Some(text));
         }
     }

@@ -13,6 +13,7 @@ import path from 'node:path';
 import { execFileSync } from 'node:child_process';
 import { chromium, devices } from 'playwright-core';
 import { serve, BASE_FLAGS, BACKEND_FLAGS, CHROMIUM } from './server.mjs';
+import { firstFrame, stateOf } from './lesson.mjs';
 
 const root = path.resolve(import.meta.dirname, '../..');
 const dist = path.join(root, 'dist');
@@ -53,7 +54,7 @@ async function load(context, url) {
   page.on('pageerror', (e) => problems.push(`uncaught: ${e.message}`));
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console.error: ${m.text()}`); });
   await page.goto(base + url);
-  await page.waitForFunction(() => Number(document.getElementById('lesson-canvas')?.dataset.frame) >= 1, null, { timeout: 120_000 });
+  await firstFrame(page);
   return { page, problems };
 }
 
@@ -64,7 +65,6 @@ async function open(backend, device, url, extra = {}) {
 
 const data = (page) => page.evaluate(() => ({ ...document.getElementById('lesson-canvas').dataset }));
 const rect = (text) => { const [x, y, w, h] = text.split(',').map(Number); return { x, y, w, h }; };
-const stateOf = (query) => Object.fromEntries(query.split('&').map((kv) => kv.split('=')));
 const vec = (text) => text.split(',').map(Number);
 const distance = (eye) => Math.hypot(eye[0], eye[1] - 0.7, eye[2]); // the camera's target is (0, 0.7, 0)
 

@@ -11,6 +11,7 @@ import { execFileSync } from 'node:child_process';
 import { chromium } from 'playwright-core';
 import { serve, BASE_FLAGS, BACKEND_FLAGS, CHROMIUM } from './server.mjs';
 import { decodePng } from './png.mjs';
+import { firstFrame, stateOf } from './lesson.mjs';
 
 const root = path.resolve(import.meta.dirname, '../..');
 const dist = path.join(root, 'dist');
@@ -52,15 +53,7 @@ async function open(backend, url, viewport = { width: 1280, height: 900 }) {
   return { page, problems, warnings };
 }
 
-async function firstFrame(frame, timeout = 120_000) {
-  await frame.waitForFunction(() => Number(document.getElementById('lesson-canvas')?.dataset.frame) >= 1, null, { timeout });
-}
-
 const attr = (frame, name) => frame.evaluate((n) => document.getElementById('lesson-canvas').getAttribute(n), name);
-
-function stateOf(query) {
-  return Object.fromEntries(query.split('&').map((kv) => kv.split('=')));
-}
 
 for (const backend of ['webgpu', 'webgl2']) {
   for (const lang of ['en', 'ru']) {
