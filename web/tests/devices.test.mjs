@@ -183,6 +183,10 @@ for (const backend of BACKENDS) {
     // The controls' button: a tap folds or opens them (a tablet's twice: folded, back).
     const tap = async (r) => gesture(page, origin, [[[r.x + r.w / 2, r.y + r.h / 2]]]);
     for (const want of phone ? ['open'] : ['closed', 'open']) {
+      // A button that has just appeared (egui lays a new area out unseen for a
+      // frame, and a frame here takes a few hundred ms) is tapped once it is drawn,
+      // as a thumb would.
+      await page.waitForTimeout(800);
       const toggle = rect((await data(page)).toggle);
       assert.ok(toggle.h >= 44, `the controls' button is ${toggle.h} px tall`);
       await tap(toggle);
