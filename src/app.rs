@@ -235,8 +235,18 @@ pub struct App {
     /// Where the toggle button and the light's dot were drawn this frame.
     toggle: Option<egui::Rect>,
     light_dot: Option<egui::Pos2>,
-    bench: Option<crate::bench::FrameBench>,
+    bench: Bench,
+    /// The screen's format (the benchmark copies its picture into one).
+    screen_format: wgpu::TextureFormat,
     ctx: egui::Context,
+}
+
+/// The page's `?bench=N` (see `bench.rs`): asked for, then started once the view
+/// has its size, then its median reported.
+enum Bench {
+    Idle,
+    Wanted(usize, crate::bench::Finish),
+    Running(crate::bench::FrameBench),
 }
 
 impl App {
@@ -287,7 +297,8 @@ impl App {
             exercises: Default::default(),
             toggle: None,
             light_dot: None,
-            bench: None,
+            bench: Bench::Idle,
+            screen_format: rs.target_format,
             ctx: cc.egui_ctx.clone(),
         };
         app.open_editor();
@@ -424,9 +435,37 @@ impl App {
         text
     }
 
-    /// Render `frames` frames back to back and report their median to the host.
-    pub fn start_bench(&mut self, frames: usize) {
-        self.bench = Some(crate::bench::FrameBench::new(frames));
+    /// Time `frames` frames of the lesson back to back, each waited for by `finish`,
+    /// once the view has its size, and report their median to the host.
+    pub fn start_bench(&mut self, frames: usize, finish: crate::bench::Finish) {
+        self.bench = Bench::Wanted(frames, finish);
+    }
+
+    /// Start a wanted benchmark at the view's size; report a finished one.
+    fn bench_ui(&mut self, (w, h): (u32, u32)) {
+        match std::mem::replace(&mut self.bench, Bench::Idle) {
+            Bench::Idle => {}
+            Bench::Wanted(frames, finish) => {
+                let ctx = self.ctx.clone();
+                let state = self.stage.state.clone();
+                match crate::bench::FrameBench::start(
+                    &self.gpu,
+                    state,
+                    (w, h),
+                    self.screen_format,
+                    frames,
+                    finish,
+                    move || ctx.request_repaint(),
+                ) {
+                    Ok(bench) => self.bench = Bench::Running(bench),
+                    Err(e) => log::warn!("bench: cannot start at {w}x{h}: {e}"),
+                }
+            }
+            Bench::Running(bench) => match bench.result() {
+                Some(median) => self.host.bench_done(median),
+                None => self.bench = Bench::Running(bench),
+            },
+        }
     }
 
     /// Another lesson in the same window (the desktop's lesson list, the embed API).
@@ -496,13 +535,7 @@ impl App {
         }
         let Some(viewport) = &self.viewport else { return };
         let key = (self.stage.state.clone(), w, h);
-        if let Some(bench) = &mut self.bench {
-            if let Some(median) = bench.step(&self.gpu, &mut self.stage, &viewport.target) {
-                self.host.bench_done(median);
-                self.bench = None;
-            }
-            ui.ctx().request_repaint();
-        } else if self.shown.as_ref() != Some(&key) {
+        if self.shown.as_ref() != Some(&key) {
             self.stage.render(&self.gpu, &viewport.target);
             // Slow work (a bake) goes on over the next frames.
             self.shown = if self.stage.progress().is_some() {
@@ -568,6 +601,9 @@ impl App {
             ui.painter().text(at, egui::Align2::LEFT_TOP, &text, font, egui::Color32::WHITE);
         }
         self.view_input_ui(ui, rect, &response);
+        if self.shown.is_some() {
+            self.bench_ui((w, h));
+        }
     }
 
     /// The light's dot over the view, and what the pointer does there: a drag

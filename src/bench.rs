@@ -1,49 +1,193 @@
-//! Frame timing that works where blocking is impossible (the browser): each frame is
-//! submitted, and its time runs until the GPU reports the work done.
+//! The page's `?bench=N`: the lesson's frame timed alone, as the three.js peer
+//! times its `render()`. A frame is the lesson's passes into its target and the
+//! copy of that picture into a screen-sized image (what the page's paint callback
+//! draws), finished on the GPU: WebGL2 calls the context's `finish()` (three.js:
+//! `gl.finish()`), WebGPU awaits the queue's `onSubmittedWorkDone` (three.js: the
+//! same). Frames follow each other at once; no UI frame and no animation frame
+//! comes between them. The bench draws with its own [`Stage`] and targets, built
+//! from the page's state, so the page's own frame is left as it was.
+//!
+//! The page's whole frame (controls, compositing) is measured from outside by the
+//! benchmark's key presses (`web/bench.mjs`).
 
-use crate::gpu::{Gpu, Target};
+use crate::gpu::{Gpu, GpuError, ImagePipeline, Target};
+use crate::lesson::State;
 use crate::stage::Stage;
+use std::future::Future;
+use std::pin::Pin;
 use std::sync::{Arc, Mutex};
+use std::task::{Context, Poll, Waker};
 use web_time::Instant;
 
-type Done = Arc<Mutex<Option<Instant>>>;
+/// Frames rendered and thrown away first: pipelines built, caches warm (the peer
+/// page renders 5).
+const WARM_UP: usize = 5;
 
+/// How a frame is waited for.
+pub enum Finish {
+    /// Call this after the frame's submit; it returns once the GPU is done
+    /// (WebGL2: the canvas context's `finish()`).
+    Call(Box<dyn Fn()>),
+    /// Wait for the queue to report the work done (WebGPU; natively a blocking poll).
+    Queue,
+}
+
+/// A benchmark under way; its median, once done, from [`FrameBench::result`].
 pub struct FrameBench {
-    wanted: usize,
-    times: Vec<f64>,
-    in_flight: Option<(Instant, Done)>,
+    result: Arc<Mutex<Option<f64>>>,
 }
 
 impl FrameBench {
-    pub fn new(frames: usize) -> Self {
-        Self { wanted: frames.max(1), times: Vec::new(), in_flight: None }
+    /// Start timing `frames` frames of `state` at `width`×`height`, the image copied
+    /// into `format` (the screen's). `done` is called once the median is ready. In
+    /// the browser this runs beside the page's event loop; natively it blocks.
+    pub fn start(
+        gpu: &Gpu,
+        state: State,
+        (width, height): (u32, u32),
+        format: wgpu::TextureFormat,
+        frames: usize,
+        finish: Finish,
+        done: impl FnOnce() + 'static,
+    ) -> Result<Self, GpuError> {
+        let frame = BenchFrame::new(gpu, state, width, height, format)?;
+        let result = Arc::new(Mutex::new(None));
+        let out = result.clone();
+        let run = async move {
+            let median = frame.time(frames.max(1), &finish).await;
+            *out.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = Some(median);
+            done();
+        };
+        #[cfg(target_arch = "wasm32")]
+        wasm_bindgen_futures::spawn_local(run);
+        #[cfg(not(target_arch = "wasm32"))]
+        pollster::block_on(run);
+        Ok(Self { result })
     }
 
-    /// Advance: collect a finished frame, start the next. Returns the median in
-    /// milliseconds once all frames are done.
-    pub fn step(&mut self, gpu: &Gpu, stage: &mut Stage, target: &Target) -> Option<f64> {
-        if let Some((start, done)) = &self.in_flight {
-            let Some(end) = *done.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) else {
-                return None; // the GPU is still on it
-            };
-            self.times.push((end - *start).as_secs_f64() * 1e3);
-            self.in_flight = None;
-        }
-        if self.times.len() >= self.wanted {
-            return Some(median(&mut self.times));
-        }
-        // Frames back to back: no vsync between submit and completion.
-        while self.in_flight.is_none() {
+    /// The median frame time in milliseconds, once every frame is done.
+    pub fn result(&self) -> Option<f64> {
+        *self.result.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+}
+
+/// What one benchmark frame draws with.
+struct BenchFrame {
+    gpu: Gpu,
+    stage: Stage,
+    target: Target,
+    copy: ImagePipeline,
+    image: wgpu::BindGroup,
+    screen: wgpu::TextureView,
+}
+
+impl BenchFrame {
+    fn new(
+        gpu: &Gpu,
+        state: State,
+        width: u32,
+        height: u32,
+        format: wgpu::TextureFormat,
+    ) -> Result<Self, GpuError> {
+        let target = Target::new(gpu, width, height)?;
+        let copy = ImagePipeline::new(gpu, format, None, false);
+        let image = copy.bind_group(gpu, &target.color_view);
+        let screen = gpu
+            .device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("bench screen"),
+                size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            })
+            .create_view(&Default::default());
+        let mut stage = Stage::with_state(gpu, state);
+        stage.redraw = true;
+        Ok(Self { stage, gpu: gpu.clone(), target, copy, image, screen })
+    }
+
+    /// The median of `frames` frames, after the warm-up.
+    async fn time(mut self, frames: usize, finish: &Finish) -> f64 {
+        let mut times = Vec::with_capacity(frames);
+        for i in 0..WARM_UP + frames {
             let start = Instant::now();
-            stage.render(gpu, target);
-            let done: Done = Arc::default();
-            let signal = done.clone();
-            gpu.queue.on_submitted_work_done(move || {
-                *signal.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = Some(Instant::now());
-            });
-            self.in_flight = Some((start, done));
+            self.draw();
+            match finish {
+                Finish::Call(f) => f(),
+                Finish::Queue => work_done(&self.gpu).await,
+            }
+            if i >= WARM_UP {
+                times.push(start.elapsed().as_secs_f64() * 1e3);
+            }
         }
-        None
+        median(&mut times)
+    }
+
+    fn draw(&mut self) {
+        self.stage.render(&self.gpu, &self.target);
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("bench copy to the screen"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &self.screen,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                ..Default::default()
+            });
+            self.copy.draw(&mut pass, &self.image);
+        }
+        self.gpu.queue.submit([encoder.finish()]);
+    }
+}
+
+/// Resolves once the queue's submitted work is done.
+fn work_done(gpu: &Gpu) -> impl Future<Output = ()> {
+    let signal = Signal::default();
+    let set = signal.clone();
+    gpu.queue.on_submitted_work_done(move || set.set());
+    // Natively the callback runs inside a poll; the browser calls it by itself.
+    #[cfg(not(target_arch = "wasm32"))]
+    if let Err(e) = gpu.device.poll(wgpu::PollType::wait_indefinitely()) {
+        log::error!("bench: waiting for the GPU: {e}");
+        signal.set();
+    }
+    signal
+}
+
+/// A one-shot flag a callback sets and a future waits for.
+#[derive(Clone, Default)]
+struct Signal(Arc<Mutex<(bool, Option<Waker>)>>);
+
+impl Signal {
+    fn set(&self) {
+        let mut inner = self.0.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        inner.0 = true;
+        if let Some(waker) = inner.1.take() {
+            waker.wake();
+        }
+    }
+}
+
+impl Future for Signal {
+    type Output = ();
+    fn poll(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<()> {
+        let mut inner = self.0.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        if inner.0 {
+            Poll::Ready(())
+        } else {
+            inner.1 = Some(cx.waker().clone());
+            Poll::Pending
+        }
     }
 }
 
@@ -54,5 +198,17 @@ pub fn median(values: &mut [f64]) -> f64 {
         0 => f64::NAN,
         _ if n % 2 == 1 => values[n / 2],
         _ => (values[n / 2 - 1] + values[n / 2]) / 2.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn median_of_odd_and_even_counts() {
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), 2.5);
+        assert!(median(&mut []).is_nan());
     }
 }

@@ -585,6 +585,8 @@ pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow:
     );
     for desc in LESSONS.iter().filter(|d| lesson.is_none_or(|l| l == d.id)) {
         let mut stage = Stage::new(&gpu, desc);
+        // Every frame drawn whole, as a changed one is (the overview keeps unchanged tiles).
+        stage.redraw = true;
         let resolutions = if desc.bench_res.is_empty() {
             vec![stage.state.common.res, stage.state.res_cap]
         } else {

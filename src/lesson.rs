@@ -63,6 +63,9 @@ pub struct Frame<'a> {
     /// CPU time the lesson may spend on slow work (a bake) this frame; `None`:
     /// finish it now (the CLI and the tests).
     pub budget: Option<web_time::Duration>,
+    /// Draw everything again, reusing nothing a lesson kept of its earlier frames'
+    /// pictures (the benchmark: every frame costs what a changed one does).
+    pub redraw: bool,
 }
 
 /// A button of a lesson: a change to its state (e.g. "re-bake now").

@@ -57,6 +57,8 @@ pub struct Stage {
     pub state: State,
     /// CPU time per frame for slow work (see [`Frame::budget`]); `None` in the CLI and tests.
     pub budget: Option<web_time::Duration>,
+    /// See [`Frame::redraw`]; set by the benchmark.
+    pub redraw: bool,
     lesson: Box<dyn Lesson>,
     receiver: ReceiverDesc,
     scene: Scene,
@@ -83,6 +85,7 @@ impl Stage {
         let scene = Scene::demo(receiver);
         Self {
             budget: None,
+            redraw: false,
             lesson,
             scene_gpu: SceneGpu::new(gpu, &scene),
             receiver,
@@ -127,6 +130,7 @@ impl Stage {
             scene_gpu: &self.scene_gpu,
             clip_from_world: self.state.clip_from_world(target.width, target.height),
             budget: self.budget,
+            redraw: self.redraw,
         };
         self.lesson.render(gpu, &frame, target);
         if let Some(timer) = &target.timer {

@@ -202,6 +202,42 @@ impl Host for PageHost {
     }
 }
 
+/// How `?bench` waits for a frame. On WebGL2, as the three.js peer's bench does:
+/// the context's `finish()` (Chromium treats it as a flush) and a 1-pixel
+/// `readPixels` from the canvas, which returns only once the GPU has run every
+/// command before it; `getContext` hands back the context wgpu draws with. The
+/// bindings the read needs (no pack buffer, the canvas as the read framebuffer)
+/// are put back as wgpu left them. On WebGPU: the queue's `onSubmittedWorkDone`.
+fn bench_finish(canvas: &web_sys::HtmlCanvasElement, gpu: &crate::gpu::Gpu) -> crate::bench::Finish {
+    use crate::bench::Finish;
+    use web_sys::WebGl2RenderingContext as Gl;
+    if gpu.adapter_info.backend != wgpu::Backend::Gl {
+        return Finish::Queue;
+    }
+    let Some(gl) = canvas.get_context("webgl2").ok().flatten().and_then(|c| c.dyn_into::<Gl>().ok()) else {
+        warn("shadowlab: bench: the canvas has no WebGL2 context; frames are not waited for");
+        return Finish::Call(Box::new(|| {}));
+    };
+    Finish::Call(Box::new(move || {
+        let binding = |name| gl.get_parameter(name).ok().filter(|v| !v.is_null() && !v.is_undefined());
+        let pack =
+            binding(Gl::PIXEL_PACK_BUFFER_BINDING).and_then(|v| v.dyn_into::<web_sys::WebGlBuffer>().ok());
+        let read = binding(Gl::READ_FRAMEBUFFER_BINDING)
+            .and_then(|v| v.dyn_into::<web_sys::WebGlFramebuffer>().ok());
+        gl.bind_buffer(Gl::PIXEL_PACK_BUFFER, None);
+        gl.bind_framebuffer(Gl::READ_FRAMEBUFFER, None);
+        gl.finish();
+        let mut pixel = [0u8; 4];
+        if let Err(e) =
+            gl.read_pixels_with_opt_u8_array(0, 0, 1, 1, Gl::RGBA, Gl::UNSIGNED_BYTE, Some(&mut pixel))
+        {
+            warn(&format!("shadowlab: bench: readPixels failed: {e:?}"));
+        }
+        gl.bind_framebuffer(Gl::READ_FRAMEBUFFER, read.as_ref());
+        gl.bind_buffer(Gl::PIXEL_PACK_BUFFER, pack.as_ref());
+    }))
+}
+
 #[wasm_bindgen]
 pub struct WebHandle {
     runner: eframe::WebRunner,
@@ -365,7 +401,7 @@ impl WebHandle {
                         app.set_tab(tab);
                     }
                     if let Some(frames) = bench {
-                        app.start_bench(frames);
+                        app.start_bench(frames, bench_finish(&element, app.gpu()));
                     }
                     // A lost device (driver reset, GPU process crash) restarts the lesson.
                     app.gpu().device.set_device_lost_callback(move |reason, message| {

@@ -136,3 +136,22 @@ fn compare_is_parseable_plausible_and_the_lessons_own() {
         .collect();
     assert!(maps[0] > maps[1] && maps[1] > maps[2], "shadow maps' error should fall with size: {maps:?}");
 }
+
+/// The overview draws a tile again only when its state moves (frames while the
+/// truth is traced keep the rest). A stage taken through changes, the light moved
+/// and the heatmap switched on and off, ends with the very picture a fresh stage
+/// draws of the last state.
+#[test]
+fn kept_tiles_show_what_a_fresh_frame_draws() {
+    let gpu = gpu();
+    let target = Target::new(&gpu, TILE.0 * 3, TILE.1 * 2).unwrap();
+    let mut stage = Stage::with_state(&gpu, state(&gpu, "overview", &[]));
+    for (key, value) in [("light", "-3,6,2"), ("heatmap", "1"), ("light", "1,5,-2"), ("heatmap", "0")] {
+        stage.state.apply(key, value).unwrap();
+        stage.render(&gpu, &target);
+        stage.render(&gpu, &target); // unchanged: every tile kept
+    }
+    let kept = read_texture_rgba8(&gpu, &target.color).unwrap();
+    let (fresh, _) = overview(&[("light", "1,5,-2")]);
+    assert!(kept == fresh, "the kept picture differs from a fresh one");
+}

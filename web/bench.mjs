@@ -6,9 +6,14 @@
 //   peer ...    our shadow-maps embed page against the three.js page of the same scene
 //               (../shared/peers/three-shadows/, laid out by .ci/bench in $PEER_DIR), in
 //               the same browser, 1280×720, map 2048: (a) each page's own back-to-back
-//               frame median (`?bench=N`), (b) end-to-end frames driven by key presses,
-//               measured from outside the page;
-//   lesson ...  per lesson: its key-press frame against its own bench frame.
+//               frame median (`?bench=N`): for both pages the scene's frame alone,
+//               finished on the GPU (ours: the lesson's passes and the copy to the
+//               screen, with the controls folded away so that the view has three.js's
+//               1280×720 pixels; see src/bench.rs); (b) end-to-end frames driven by key
+//               presses, measured from outside the page, ours with its controls shown;
+//   lesson ...  per lesson, the page as a student sees it (controls shown): its
+//               key-press frame (the whole page) against its bench frame (the lesson
+//               alone): what the page's shell adds.
 // Needs a built dist/ (`cargo site build`).
 import fs from 'node:fs';
 import path from 'node:path';
@@ -120,7 +125,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     const q = 'res=2048';
     const a = [[], []], b = [[], []];
     for (let r = 0; r < rounds; r++) {
-      a[0].push(await pageBench(context, OURS.bench('shadow-maps', q), OURS.counter));
+      a[0].push(await pageBench(context, OURS.bench('shadow-maps', `${q}&controls=0`), OURS.counter));
       a[1].push(await pageBench(context, THREE.bench(backend), THREE.counter));
       b[0].push(await keyFrames(context, OURS.live('shadow-maps', q), OURS.counter));
       b[1].push(await keyFrames(context, THREE.live(backend), THREE.counter));

@@ -170,6 +170,9 @@ struct Tile {
     readback: Option<Readback>,
     mask: Option<Vec<u8>>,
     stats: Option<(MaskStats, Vec<Verdict>)>,
+    /// What its place in the view shows: the state drawn, and whether the heatmap
+    /// was painted over it. A tile whose state has not moved is not drawn again.
+    shown: Option<(State, bool)>,
 }
 
 impl Tile {
@@ -199,6 +202,11 @@ pub struct Overview {
     truth: Option<(TruthKey, Truth)>,
     /// The last view had fewer pixels than the grid has tiles.
     too_small: bool,
+    /// The view's image the tiles were last composed into (a new one, or a new
+    /// tile size, is cleared and composed afresh), and the truth its reference
+    /// tile shows.
+    composed_into: Option<wgpu::Texture>,
+    reference_shown: Option<TruthKey>,
 }
 
 impl Overview {
@@ -212,6 +220,8 @@ impl Overview {
             tracer: None,
             truth: None,
             too_small: false,
+            composed_into: None,
+            reference_shown: None,
         }
     }
 
@@ -264,6 +274,7 @@ impl Overview {
                 readback: None,
                 mask: None,
                 stats: None,
+                shown: None,
             });
         }
         self.tile_size = size;
@@ -297,8 +308,11 @@ impl Overview {
         }
     }
 
-    /// Render every tile into its own target, copy it into place, and start the
-    /// read-back of masks whose state changed.
+    /// Render every tile whose state moved into its own target and copy it into
+    /// place; once the truth for the current light and camera is traced, read back
+    /// the masks not yet measured. (Not before: the score needs the truth anyway,
+    /// and a read-back waits for the GPU, so a frame in the middle of a drag would
+    /// pay for one it cannot use.)
     fn render_tiles(
         &mut self,
         gpu: &Gpu,
@@ -307,29 +321,39 @@ impl Overview {
         encoder: &mut wgpu::CommandEncoder,
     ) {
         let size = self.tile_size;
+        let heatmap = own_settings(frame.state).heatmap;
+        let truth_ready = self.truth.is_some() && self.tracer.is_none();
         for (k, tile) in self.tiles.iter_mut().enumerate() {
             if let Some(state) = tile.desc.tile_state(frame.state, gpu.max_texture_size()) {
                 tile.stage.state = state;
             }
             tile.stage.budget = frame.budget;
-            tile.stage.render(gpu, &tile.target);
-            let origin = self.grid.origin(k as u32, size);
-            for (from, to) in [(&tile.target.color, &target.color), (&tile.target.mask, &target.mask)] {
-                let to = wgpu::TexelCopyTextureInfo {
-                    texture: to,
-                    mip_level: 0,
-                    origin,
-                    aspect: wgpu::TextureAspect::All,
-                };
-                encoder.copy_texture_to_texture(from.as_image_copy(), to, from.size());
+            tile.stage.redraw = frame.redraw;
+            let busy = tile.stage.progress().is_some();
+            let painted = heatmap && tile.stats.is_some();
+            if busy || frame.redraw || tile.shown.as_ref() != Some(&(tile.stage.state.clone(), painted)) {
+                tile.stage.render(gpu, &tile.target);
+                let origin = self.grid.origin(k as u32, size);
+                for (from, to) in [(&tile.target.color, &target.color), (&tile.target.mask, &target.mask)] {
+                    let to = wgpu::TexelCopyTextureInfo {
+                        texture: to,
+                        mip_level: 0,
+                        origin,
+                        aspect: wgpu::TextureAspect::All,
+                    };
+                    encoder.copy_texture_to_texture(from.as_image_copy(), to, from.size());
+                }
+                tile.shown = Some((tile.stage.state.clone(), false));
             }
             // A new state (once its slow work is done) gets its mask read back.
             let key = (tile.stage.state.clone(), size.0, size.1);
-            if tile.stage.progress().is_none() && tile.measured.as_ref() != Some(&key) {
-                tile.readback = Some(Readback::copy(gpu, encoder, &tile.target.mask));
-                tile.measured = Some(key);
+            if tile.measured.as_ref() != Some(&key) {
                 tile.mask = None;
                 tile.stats = None;
+                if truth_ready && tile.stage.progress().is_none() && tile.readback.is_none() {
+                    tile.readback = Some(Readback::copy(gpu, encoder, &tile.target.mask));
+                    tile.measured = Some(key);
+                }
             }
         }
     }
@@ -368,12 +392,25 @@ impl Lesson for Overview {
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("overview") });
-        // Clear the whole view (tiles may not fill it to the last pixel).
-        drop(target.scene_pass(&mut encoder, tr("clear", "очистка")));
         // A view with fewer pixels than tiles (`bench --size 1x1`) shows only that.
         let (grid, size) = Grid::for_view(self.tile_count(), target.width, target.height);
         self.too_small = target.width < grid.cols || target.height < grid.rows;
+        // A new image, or new tiles: clear the whole view (tiles may not fill it to
+        // the last pixel) and draw every tile into it again.
+        if self.too_small
+            || frame.redraw
+            || self.composed_into.as_ref() != Some(&target.color)
+            || self.tile_size != size
+        {
+            drop(target.scene_pass(&mut encoder, tr("clear", "очистка")));
+            self.composed_into = Some(target.color.clone());
+            self.reference_shown = None;
+            for tile in &mut self.tiles {
+                tile.shown = None;
+            }
+        }
         if self.too_small {
+            self.composed_into = None;
             gpu.queue.submit([encoder.finish()]);
             return;
         }
@@ -397,14 +434,22 @@ impl Lesson for Overview {
         for tile in &mut self.tiles {
             tile.collect(truth);
         }
-        // The reference tile, and the heatmaps over the technique tiles.
-        if let Some(truth) = truth {
-            self.write_tile(gpu, target, &reference_image(truth), self.tiles.len() as u32);
+        // The reference tile, and the heatmaps over the technique tiles (each once).
+        if let Some((key, truth)) = &self.truth {
+            if self.reference_shown.as_ref() != Some(key) {
+                self.write_tile(gpu, target, &reference_image(truth), self.tiles.len() as u32);
+                self.reference_shown = Some(*key);
+            }
         }
         if own_settings(frame.state).heatmap {
-            for (k, tile) in self.tiles.iter().enumerate() {
-                if let (Some((_, verdicts)), Some(mask)) = (&tile.stats, &tile.mask) {
+            for k in 0..self.tiles.len() {
+                let tile = &self.tiles[k];
+                if let (Some((_, verdicts)), Some(mask), Some((state, false))) =
+                    (&tile.stats, &tile.mask, &tile.shown)
+                {
+                    let state = state.clone();
                     self.write_tile(gpu, target, &heatmap(verdicts, mask), k as u32);
+                    self.tiles[k].shown = Some((state, true));
                 }
             }
         }
