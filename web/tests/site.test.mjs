@@ -157,9 +157,17 @@ for (const backend of ['webgpu', 'webgl2']) {
     const { page, problems } = await open(backend, '/en/shadow-maps.html?bench=8');
     await page.waitForFunction(() => document.getElementById('lesson-canvas')?.dataset.benchMs, null, { timeout: 120_000 });
     const ms = Number(await attr(page, 'data-bench-ms'));
+    // The bench draws with a stage of its own: the page drew its own frame or two
+    // (not the bench's 5 + 8), and still shows it.
+    const frames = Number(await attr(page, 'data-frame'));
+    assert.ok(frames >= 1 && frames < 5, `bench frames are not the page's frames (data-frame=${frames})`);
+    const shot = decodePng(await page.locator('#lesson-canvas').screenshot());
+    const shades = new Set();
+    for (let i = 0; i < shot.rgba.length; i += 4 * 97) shades.add(shot.rgba[i] >> 3);
     await page.close();
     assert.deepEqual(problems, []);
     assert.ok(ms > 0 && ms < 10_000, `bench ${ms}`);
+    assert.ok(shades.size > 8, `the page's picture after the bench, not a blank canvas (${shades.size} shades)`);
   });
 
   // The panel's timings, mirrored in the DOM: GPU time per pass where the browser has
