@@ -280,7 +280,9 @@ impl Overview {
         self.tile_size = size;
     }
 
-    fn advance_truth(&mut self, frame: &Frame<'_>) {
+    /// Trace the truth for the current light and camera, within `budget` (the
+    /// frame's, less what the tiles spent; at least a few rows a frame).
+    fn advance_truth(&mut self, frame: &Frame<'_>, budget: Option<web_time::Duration>) {
         let s = frame.state;
         let (w, h) = self.tile_size;
         let key = (s.common.light, s.common.plane_normal, s.common.camera, w, h);
@@ -297,7 +299,7 @@ impl Overview {
         let start = Instant::now();
         while !tracer.done() {
             tracer.rows(4);
-            if frame.budget.is_some_and(|b| start.elapsed() >= b) {
+            if budget.is_some_and(|b| start.elapsed() >= b) {
                 break;
             }
         }
@@ -317,6 +319,7 @@ impl Overview {
         &mut self,
         gpu: &Gpu,
         frame: &Frame<'_>,
+        budget_left: impl Fn() -> Option<web_time::Duration>,
         target: &Target,
         encoder: &mut wgpu::CommandEncoder,
     ) {
@@ -327,7 +330,7 @@ impl Overview {
             if let Some(state) = tile.desc.tile_state(frame.state, gpu.max_texture_size()) {
                 tile.stage.state = state;
             }
-            tile.stage.budget = frame.budget;
+            tile.stage.budget = budget_left();
             tile.stage.redraw = frame.redraw;
             let busy = tile.stage.progress().is_some();
             let painted = heatmap && tile.stats.is_some();
@@ -418,8 +421,19 @@ impl Lesson for Overview {
         self.grid = grid;
         self.ensure_tiles(gpu, size, frame.state);
         self.view_height = target.height;
-        self.advance_truth(frame);
-        self.render_tiles(gpu, frame, target, &mut encoder);
+        // One budget for the frame's slow work, shared: the tiles' first (a re-bake
+        // is part of the picture), then the truth's, each getting what is left of
+        // it. Headless (no budget) the truth comes first, so that the masks are read
+        // back against it in this very frame.
+        let start = Instant::now();
+        let left = || frame.budget.map(|b| b.saturating_sub(start.elapsed()));
+        if frame.budget.is_none() {
+            self.advance_truth(frame, None);
+        }
+        self.render_tiles(gpu, frame, left, target, &mut encoder);
+        if frame.budget.is_some() {
+            self.advance_truth(frame, left());
+        }
         gpu.queue.submit([encoder.finish()]);
         for readback in self.tiles.iter_mut().filter_map(|t| t.readback.as_mut()) {
             readback.request();
