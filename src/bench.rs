@@ -1,9 +1,9 @@
 //! The page's `?bench=N`: the lesson's frame timed alone, as the three.js peer
 //! times its `render()`. A frame is the lesson's passes into its target and the
 //! copy of that picture into a screen-sized image (what the page's paint callback
-//! draws), finished on the GPU: WebGL2 calls the context's `finish()` (three.js:
-//! `gl.finish()`), WebGPU awaits the queue's `onSubmittedWorkDone` (three.js: the
-//! same). Frames follow each other at once; no UI frame and no animation frame
+//! draws), finished on the GPU as three.js finishes its frames: on WebGL2 the
+//! context's `finish()` and a 1-pixel `readPixels` (`finish()` alone is a flush in
+//! Chromium), on WebGPU the queue's `onSubmittedWorkDone`. Frames follow each other at once; no UI frame and no animation frame
 //! comes between them. The bench draws with its own [`Stage`] and targets, built
 //! from the page's state, so the page's own frame is left as it was.
 //!
@@ -26,7 +26,7 @@ const WARM_UP: usize = 5;
 /// How a frame is waited for.
 pub enum Finish {
     /// Call this after the frame's submit; it returns once the GPU is done
-    /// (WebGL2: the canvas context's `finish()`).
+    /// (WebGL2: `finish()` and a 1-pixel `readPixels`, see `web.rs`).
     Call(Box<dyn Fn()>),
     /// Wait for the queue to report the work done (WebGPU; natively a blocking poll).
     Queue,
