@@ -334,7 +334,9 @@ impl Overview {
             tile.stage.redraw = frame.redraw;
             let busy = tile.stage.progress().is_some();
             let painted = heatmap && tile.stats.is_some();
-            if busy || frame.redraw || tile.shown.as_ref() != Some(&(tile.stage.state.clone(), painted)) {
+            let moved =
+                tile.shown.as_ref().is_none_or(|(state, p)| *state != tile.stage.state || *p != painted);
+            if busy || frame.redraw || moved {
                 tile.stage.render(gpu, &tile.target);
                 let origin = self.grid.origin(k as u32, size);
                 for (from, to) in [(&tile.target.color, &target.color), (&tile.target.mask, &target.mask)] {
@@ -458,12 +460,13 @@ impl Lesson for Overview {
         if own_settings(frame.state).heatmap {
             for k in 0..self.tiles.len() {
                 let tile = &self.tiles[k];
-                if let (Some((_, verdicts)), Some(mask), Some((state, false))) =
+                if let (Some((_, verdicts)), Some(mask), Some((_, false))) =
                     (&tile.stats, &tile.mask, &tile.shown)
                 {
-                    let state = state.clone();
                     self.write_tile(gpu, target, &heatmap(verdicts, mask), k as u32);
-                    self.tiles[k].shown = Some((state, true));
+                    if let Some((_, painted)) = &mut self.tiles[k].shown {
+                        *painted = true;
+                    }
                 }
             }
         }
