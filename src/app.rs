@@ -505,6 +505,16 @@ impl App {
         });
     }
 
+    /// The view's GPU times that have arrived (a frame or two after their frame), taken
+    /// before the panel is drawn: the repaint their arrival asks for (`on_ready` in
+    /// `viewport_ui`) then shows them, with no second repaint.
+    fn poll_timings(&mut self) {
+        let Some(viewport) = &self.viewport else { return };
+        if viewport.target.timer.as_ref().is_some_and(|timer| timer.poll()) {
+            self.host.timings(&self.stage.frame_times(&viewport.target));
+        }
+    }
+
     fn viewport_ui(&mut self, ui: &mut egui::Ui) {
         let size = ui.available_size();
         let ppp = ui.ctx().pixels_per_point().min(RENDER_MAX_PPP);
@@ -548,13 +558,9 @@ impl App {
             self.host.rendered(self.frames, &self.stage.state);
             self.host.timings(&self.stage.frame_times(&viewport.target));
         }
-        // GPU times arrive a frame or two after their frame (see `on_ready` above).
+        // GPU times arrive a frame or two after their frame (see `on_ready` above);
+        // `poll_timings` takes them at the start of the frame that wakes.
         if let Some(timer) = &viewport.target.timer {
-            if timer.poll() {
-                self.host.timings(&self.stage.frame_times(&viewport.target));
-                // The panel was drawn before this frame's times arrived.
-                ui.ctx().request_repaint_after(TIMINGS_REFRESH);
-            }
             // The overview's tiles have timers of their own, which nothing else wakes;
             // natively, wgpu calls back only inside a poll, which a frame does.
             if self.stage.gpu_times_pending() || (cfg!(not(target_arch = "wasm32")) && timer.pending()) {
@@ -996,6 +1002,7 @@ impl eframe::App for App {
         self.light_dot = None;
         self.editor_rect = None;
         self.poll_editor();
+        self.poll_timings();
         // The Shader tab has its own, wider panel (code lines are long).
         let (panel_id, panel_share) =
             if self.tab == Tab::Shader { ("shader", 0.6) } else { ("controls", 0.42) };

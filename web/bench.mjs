@@ -11,6 +11,8 @@
 //               screen, with the controls folded away so that the view has three.js's
 //               1280×720 pixels; see src/bench.rs); (b) end-to-end frames driven by key
 //               presses, measured from outside the page, ours with its controls shown;
+//   floor ...   on WebGL2, what wgpu's surface and our view's copy cost per frame in raw
+//               WebGL2 (see webgl2Floor);
 //   lesson ...  per lesson, the page as a student sees it (controls shown): its
 //               key-press frame (the whole page) against its bench frame (the lesson
 //               alone): what the page's shell adds.
@@ -91,8 +93,85 @@ async function keyFrames(context, url, counter) {
   return median(times);
 }
 
+// What wgpu's WebGL2 surface and egui's view add to every frame, measured in raw
+// WebGL2 on this browser at 1280×720, each op finished like the pages' ?bench frames
+// (finish() and a 1-pixel readPixels from the canvas), the empty frame subtracted:
+// present_blit: wgpu's present, a Y-flipped blitFramebuffer of its offscreen
+// framebuffer into the canvas (wgpu-hal gles/web.rs `Surface::present`; three.js
+// draws into the canvas itself); view_copy: our view's texel-for-texel copy of the
+// lesson's picture in egui's pass (shaders/image.wgsl). Together they bound how close
+// a wgpu + egui page can come to three.js's frame on WebGL2.
+function webgl2Floor() {
+  const W = 1280, H = 720, canvas = document.createElement('canvas');
+  canvas.width = W; canvas.height = H;
+  document.body.append(canvas);
+  const gl = canvas.getContext('webgl2', { antialias: false });
+  const texture = () => {
+    const t = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, t);
+    gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA8, W, H);
+    const f = gl.createFramebuffer();
+    gl.bindFramebuffer(gl.FRAMEBUFFER, f);
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, t, 0);
+    gl.clearColor(0.2, 0.3, 0.4, 1);
+    gl.clear(gl.COLOR_BUFFER_BIT);
+    return [t, f];
+  };
+  const [picture, pictureFb] = texture();
+  const [, screenFb] = texture();
+  const shader = (type, text) => { const s = gl.createShader(type); gl.shaderSource(s, text); gl.compileShader(s); return s; };
+  const copy = gl.createProgram();
+  gl.attachShader(copy, shader(gl.VERTEX_SHADER, `#version 300 es
+    out vec2 uv;
+    void main() { vec2 xy = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2)) * 2.0 - 1.0; uv = xy * 0.5 + 0.5; gl_Position = vec4(xy, 0, 1); }`));
+  gl.attachShader(copy, shader(gl.FRAGMENT_SHADER, `#version 300 es
+    precision highp float; uniform highp sampler2D image; in vec2 uv; out vec4 color;
+    void main() { ivec2 size = textureSize(image, 0); color = texelFetch(image, min(ivec2(uv * vec2(size)), size - 1), 0); }`));
+  gl.linkProgram(copy);
+  const pixel = new Uint8Array(4);
+  const finish = () => { gl.bindFramebuffer(gl.FRAMEBUFFER, null); gl.finish(); gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel); };
+  const ops = {
+    empty: () => {},
+    present_blit: () => {
+      gl.bindFramebuffer(gl.READ_FRAMEBUFFER, pictureFb);
+      gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
+      gl.blitFramebuffer(0, H, W, 0, 0, 0, W, H, gl.COLOR_BUFFER_BIT, gl.NEAREST);
+    },
+    view_copy: () => {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, screenFb);
+      gl.viewport(0, 0, W, H);
+      gl.useProgram(copy);
+      gl.bindTexture(gl.TEXTURE_2D, picture);
+      gl.drawArrays(gl.TRIANGLES, 0, 3);
+    },
+  };
+  const rounds = {};
+  for (let round = 0; round < 3; round++) {
+    for (const [name, op] of Object.entries(ops)) {
+      const times = [];
+      for (let i = 0; i < 30; i++) {
+        const start = performance.now();
+        op();
+        finish();
+        if (i >= 5) times.push(performance.now() - start);
+      }
+      times.sort((a, b) => a - b);
+      (rounds[name] ||= []).push(times[times.length >> 1]);
+    }
+  }
+  const mid = (xs) => [...xs].sort((a, b) => a - b)[xs.length >> 1];
+  return { present_blit: mid(rounds.present_blit) - mid(rounds.empty), view_copy: mid(rounds.view_copy) - mid(rounds.empty) };
+}
+
 for (const backend of ['webgpu', 'webgl2']) {
   const browser = await chromium.launch({ executablePath: CHROMIUM, args: [...BASE_FLAGS, ...BACKEND_FLAGS[backend]] });
+  let floor = null;
+  if (backend === 'webgl2') {
+    const page = await browser.newPage({ viewport: VIEWPORT });
+    floor = await page.evaluate(webgl2Floor);
+    await page.close();
+    console.log(`floor backend=webgl2 present_blit_ms=${fmt(floor.present_blit)} view_copy_ms=${fmt(floor.view_copy)} size=1280x720`);
+  }
 
   // First visits: a new context each time, an empty cache.
   const firstFrames = [];
@@ -131,7 +210,10 @@ for (const backend of ['webgpu', 'webgl2']) {
       b[1].push(await keyFrames(context, THREE.live(backend), THREE.counter));
     }
     for (const [measure, [ours, three], n] of [['bench', a.map(median), `frames=${frames}`], ['keys', b.map(median), `presses=${presses}`]]) {
-      console.log(`peer backend=${backend} measure=${measure} ours_ms=${fmt(ours)} three_ms=${fmt(three)} ratio=${(ours / three).toFixed(2)} ${n} rounds=${rounds} size=1280x720 map=2048`);
+      // On WebGL2 a wgpu page's key-press frame has at least three.js's frame plus
+      // wgpu's present blit: the best ratio it can reach, whatever the lesson does.
+      const best = floor && measure === 'keys' ? ` wgpu_floor_ratio=${((three + floor.present_blit) / three).toFixed(2)}` : '';
+      console.log(`peer backend=${backend} measure=${measure} ours_ms=${fmt(ours)} three_ms=${fmt(three)} ratio=${(ours / three).toFixed(2)}${best} ${n} rounds=${rounds} size=1280x720 map=2048`);
     }
   }
   for (const lesson of lessons) {
