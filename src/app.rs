@@ -245,7 +245,7 @@ pub struct App {
 /// has its size, then its median reported.
 enum Bench {
     Idle,
-    Wanted(usize, crate::bench::Finish),
+    Wanted(usize, crate::bench::Motion, crate::bench::Finish),
     Running(crate::bench::FrameBench),
 }
 
@@ -437,23 +437,22 @@ impl App {
 
     /// Time `frames` frames of the lesson back to back, each waited for by `finish`,
     /// once the view has its size, and report their median to the host.
-    pub fn start_bench(&mut self, frames: usize, finish: crate::bench::Finish) {
-        self.bench = Bench::Wanted(frames, finish);
+    pub fn start_bench(&mut self, frames: usize, motion: crate::bench::Motion, finish: crate::bench::Finish) {
+        self.bench = Bench::Wanted(frames, motion, finish);
     }
 
     /// Start a wanted benchmark at the view's size; report a finished one.
     fn bench_ui(&mut self, (w, h): (u32, u32)) {
         match std::mem::replace(&mut self.bench, Bench::Idle) {
             Bench::Idle => {}
-            Bench::Wanted(frames, finish) => {
+            Bench::Wanted(frames, motion, finish) => {
                 let ctx = self.ctx.clone();
-                let state = self.stage.state.clone();
                 match crate::bench::FrameBench::start(
                     &self.gpu,
-                    state,
+                    &self.stage,
                     (w, h),
                     self.screen_format,
-                    frames,
+                    (frames, motion),
                     finish,
                     move || ctx.request_repaint(),
                 ) {
@@ -815,9 +814,10 @@ impl App {
     fn apply_shortcut(&mut self, shortcut: Shortcut) {
         let state = &mut self.stage.state;
         let result = match shortcut {
-            Shortcut::MoveLight(d) => {
-                state.apply("light", &crate::params::format_vec3(state.common.light + d * LIGHT_STEP))
-            }
+            Shortcut::MoveLight(d) => state.apply(
+                "light",
+                &crate::params::format_vec3(state.common.light + d * crate::params::LIGHT_STEP),
+            ),
             Shortcut::Resolution(factor) => {
                 let res = ((state.common.res as f32 * factor).round() as u32).max(state.desc().res.min);
                 state.apply("res", &res.min(state.res_cap).to_string())
@@ -836,9 +836,6 @@ impl App {
         }
     }
 }
-
-/// How far one arrow key press moves the light (world units).
-const LIGHT_STEP: f32 = 0.25;
 
 /// The keys for slides: arrows and PgUp/PgDn move the light, [ and ] halve and
 /// double the resolution, H hides the controls, R resets.

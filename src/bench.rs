@@ -7,8 +7,14 @@
 //! comes between them. The bench draws with its own [`Stage`] and targets, built
 //! from the page's state, so the page's own frame is left as it was.
 //!
+//! `?bench-moving=N` times the same frames with the light one arrow-key step away
+//! and back, every frame ([`Motion::MovingLight`]): each frame then redoes what a
+//! key press's frame redoes for the moved light (visibility, volumes, a step of a
+//! bake, under the page's budget for slow work).
+//!
 //! The page's whole frame (controls, compositing) is measured from outside by the
-//! benchmark's key presses (`web/bench.mjs`).
+//! benchmark's key presses (`web/bench.mjs`); against the moving bench, that leaves
+//! what the page's shell adds.
 
 use crate::gpu::{Gpu, GpuError, ImagePipeline, Target};
 use crate::lesson::State;
@@ -32,25 +38,39 @@ pub enum Finish {
     Queue,
 }
 
+/// What the benchmark's frames do between them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Motion {
+    /// The same state every frame (`?bench=N`): the frame the three.js peer's bench
+    /// times.
+    Still,
+    /// The light one arrow-key step (`params::LIGHT_STEP`) to the right, then back,
+    /// frame after frame (`?bench-moving=N`): the work of a key press's frame.
+    MovingLight,
+}
+
 /// A benchmark under way; its median, once done, from [`FrameBench::result`].
 pub struct FrameBench {
     result: Arc<Mutex<Option<f64>>>,
 }
 
 impl FrameBench {
-    /// Start timing `frames` frames of `state` at `width`×`height`, the image copied
-    /// into `format` (the screen's). `done` is called once the median is ready. In
-    /// the browser this runs beside the page's event loop; natively it blocks.
+    /// Start timing `frames` frames of the page's stage (its state, and its budget
+    /// for slow work) at `width`×`height`, the image copied into `format` (the
+    /// screen's). `done` is called once the median is ready. In the browser this runs
+    /// beside the page's event loop; natively it blocks.
     pub fn start(
         gpu: &Gpu,
-        state: State,
+        page: &Stage,
         (width, height): (u32, u32),
         format: wgpu::TextureFormat,
-        frames: usize,
+        (frames, motion): (usize, Motion),
         finish: Finish,
         done: impl FnOnce() + 'static,
     ) -> Result<Self, GpuError> {
-        let frame = BenchFrame::new(gpu, state, width, height, format)?;
+        let mut frame = BenchFrame::new(gpu, page.state.clone(), width, height, format)?;
+        frame.stage.budget = page.budget;
+        frame.motion = motion;
         let result = Arc::new(Mutex::new(None));
         let out = result.clone();
         let run = async move {
@@ -79,6 +99,7 @@ struct BenchFrame {
     copy: ImagePipeline,
     image: wgpu::BindGroup,
     screen: wgpu::TextureView,
+    motion: Motion,
 }
 
 impl BenchFrame {
@@ -107,14 +128,23 @@ impl BenchFrame {
             .create_view(&Default::default());
         let mut stage = Stage::with_state(gpu, state);
         stage.redraw = true;
-        Ok(Self { stage, gpu: gpu.clone(), target, copy, image, screen })
+        Ok(Self { stage, gpu: gpu.clone(), target, copy, image, screen, motion: Motion::Still })
     }
 
     /// The median of `frames` frames, after the warm-up.
     async fn time(mut self, frames: usize, finish: &Finish) -> f64 {
         let mut times = Vec::with_capacity(frames);
+        let light = self.stage.state.common.light;
         for i in 0..WARM_UP + frames {
             let start = Instant::now();
+            if self.motion == Motion::MovingLight {
+                // Through `apply`, as the key does, so what follows the light (a
+                // re-bake) follows it here too; the step is timed with the frame.
+                let moved = light + glam::Vec3::X * if i % 2 == 0 { crate::params::LIGHT_STEP } else { 0.0 };
+                if let Err(e) = self.stage.state.apply("light", &crate::params::format_vec3(moved)) {
+                    log::warn!("bench: cannot move the light: {e}");
+                }
+            }
             self.draw();
             match finish {
                 Finish::Call(f) => f(),

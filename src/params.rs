@@ -230,6 +230,10 @@ pub struct Common {
 }
 
 pub const DEFAULT_LIGHT: Vec3 = Vec3::new(2.5, 7.0, 3.0);
+
+/// How far one arrow key press moves the light (world units); `?bench-moving` steps it
+/// as far.
+pub const LIGHT_STEP: f32 = 0.25;
 /// The receiver passes through the origin (the lecture's C).
 pub const PLANE_POINT: Vec3 = Vec3::ZERO;
 

@@ -2,7 +2,7 @@
 //! from `web/static/shadowlab-page.js`. The page's URL carries the state (`?light=2,4,1&res=512`);
 //! the canvas element reports `data-backend`, `data-frame`, `data-state`, where things
 //! are (`data-view`, `data-controls`, `data-layout`, `data-toggle`, `data-slider`,
-//! `data-light`, `data-render-size`) and, after `?bench=N`, `data-bench-ms`; the element
+//! `data-light`, `data-render-size`) and, after `?bench=N` or `?bench-moving=N`, `data-bench-ms`; the element
 //! `<canvas id>-description` holds the state in words for screen readers.
 
 use crate::app::{backend_name, App, Host, Layout, Mode, Shortcut, Tab};
@@ -12,7 +12,7 @@ use crate::lessons;
 use wasm_bindgen::prelude::*;
 
 /// Keys of the URL that are about the page, not the lesson's state.
-const PAGE_KEYS: [&str; 7] = ["lesson", "lang", "embed", "bench", "scale", "controls", "tab"];
+const PAGE_KEYS: [&str; 8] = ["lesson", "lang", "embed", "bench", "bench-moving", "scale", "controls", "tab"];
 
 /// A link carries an edited shader in its fragment (`#shader=…`, percent-encoded)
 /// up to this many characters; longer edits stay in the browser that made them.
@@ -343,12 +343,24 @@ impl WebHandle {
         let page_value = |key: &str| query.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone());
         let settings: Vec<(String, String)> =
             query.iter().filter(|(k, _)| !PAGE_KEYS.contains(&k.as_str())).cloned().collect();
-        let bench =
-            page_value("bench").and_then(|v| v.parse::<usize>().ok()).filter(|n| (1..=10_000).contains(n));
-        let scale = page_value("scale")
-            .and_then(|v| v.parse::<f32>().ok())
-            .filter(|s| s.is_finite())
-            .map(|s| s.clamp(0.5, 3.0));
+        let frames = |key: &str| {
+            let value = page_value(key)?;
+            let frames = value.parse::<usize>().ok().filter(|n| (1..=10_000).contains(n));
+            if frames.is_none() {
+                warn(&format!("shadowlab: {key}={value} ignored: a number of frames from 1 to 10000"));
+            }
+            frames
+        };
+        let bench = frames("bench")
+            .map(|n| (n, crate::bench::Motion::Still))
+            .or_else(|| frames("bench-moving").map(|n| (n, crate::bench::Motion::MovingLight)));
+        let scale = page_value("scale").and_then(|v| {
+            let scale = v.parse::<f32>().ok().filter(|s| s.is_finite());
+            if scale.is_none() {
+                warn(&format!("shadowlab: scale={v} ignored: a number (0.5 to 3)"));
+            }
+            scale.map(|s| s.clamp(0.5, 3.0))
+        });
         // Slides are small: an embedded lesson starts with its controls folded away
         // (H or the button brings them back) unless the canvas is wide; a lesson page
         // folds them into a drawer on a narrow canvas (the app decides); `controls=`
@@ -400,8 +412,8 @@ impl WebHandle {
                     if let Some(tab) = tab {
                         app.set_tab(tab);
                     }
-                    if let Some(frames) = bench {
-                        app.start_bench(frames, bench_finish(&element, app.gpu()));
+                    if let Some((frames, motion)) = bench {
+                        app.start_bench(frames, motion, bench_finish(&element, app.gpu()));
                     }
                     // A lost device (driver reset, GPU process crash) restarts the lesson.
                     app.gpu().device.set_device_lost_callback(move |reason, message| {

@@ -15,7 +15,9 @@
 //               WebGL2 (see webgl2Floor);
 //   lesson ...  per lesson, the page as a student sees it (controls shown): its
 //               key-press frame (the whole page) against its bench frame (the lesson
-//               alone): what the page's shell adds.
+//               alone, the light still) and its moving bench frame (the lesson alone,
+//               the light stepped every frame as a key press steps it: the same work
+//               for the moved light, so key_to_moving is what the page's shell adds).
 // Needs a built dist/ (`cargo site build`).
 import fs from 'node:fs';
 import path from 'node:path';
@@ -48,6 +50,7 @@ const OURS = {
   name: 'ours',
   counter: '#lesson-canvas',
   bench: (lesson, q) => `${ours.base}/embed.html?lesson=${lesson}&${q}&bench=${frames}`,
+  moving: (lesson, q) => `${ours.base}/embed.html?lesson=${lesson}&${q}&bench-moving=${frames}`,
   live: (lesson, q) => `${ours.base}/embed.html?lesson=${lesson}&${q}`,
 };
 const THREE = {
@@ -218,8 +221,9 @@ for (const backend of ['webgpu', 'webgl2']) {
   }
   for (const lesson of lessons) {
     const bench = await pageBench(context, OURS.bench(lesson, ''), OURS.counter);
+    const moving = await pageBench(context, OURS.moving(lesson, ''), OURS.counter);
     const keys = await keyFrames(context, OURS.live(lesson, ''), OURS.counter);
-    console.log(`lesson backend=${backend} lesson=${lesson} bench_ms=${fmt(bench)} key_ms=${fmt(keys)} key_to_bench=${(keys / bench).toFixed(2)} size=1280x720`);
+    console.log(`lesson backend=${backend} lesson=${lesson} bench_ms=${fmt(bench)} moving_ms=${fmt(moving)} key_ms=${fmt(keys)} key_to_bench=${(keys / bench).toFixed(2)} key_to_moving=${(keys / moving).toFixed(2)} size=1280x720`);
   }
   await context.close();
   await browser.close();

@@ -140,6 +140,8 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.equal(s.pcf, '9', 'a huge kernel is clamped');
     assert.ok(warnings.some((w) => /light=abc ignored/.test(w)), warnings.join('\n'));
     assert.ok(warnings.some((w) => /normal must not be zero/.test(w)), warnings.join('\n'));
+    assert.ok(warnings.some((w) => /bench=x ignored/.test(w)), warnings.join('\n'));
+    assert.ok(warnings.some((w) => /scale=NaN ignored/.test(w)), warnings.join('\n'));
   });
 
   test(`${backend}: the embed page works inside an iframe`, async () => {
@@ -168,6 +170,18 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.deepEqual(problems, []);
     assert.ok(ms > 0 && ms < 10_000, `bench ${ms}`);
     assert.ok(shades.size > 8, `the page's picture after the bench, not a blank canvas (${shades.size} shades)`);
+  });
+
+  // The moving bench steps the light in its own stage: the page's light stays put.
+  test(`${backend}: ?bench-moving=N reports a median and leaves the page's light`, async () => {
+    const { page, problems } = await open(backend, '/en/vertex-shadows.html?bench-moving=6');
+    await page.waitForFunction(() => document.getElementById('lesson-canvas')?.dataset.benchMs, null, { timeout: 120_000 });
+    const ms = Number(await attr(page, 'data-bench-ms'));
+    const s = stateOf(await attr(page, 'data-state'));
+    await page.close();
+    assert.deepEqual(problems, []);
+    assert.ok(ms > 0 && ms < 10_000, `bench ${ms}`);
+    assert.equal(s.light, '2.5,7,3', "the page's light is where the URL left it");
   });
 
   // The panel's timings, mirrored in the DOM: GPU time per pass where the browser has
