@@ -15,7 +15,11 @@ use crate::ui::{controls_ui, Message};
 const TIMINGS_REFRESH: web_time::Duration = web_time::Duration::from_millis(250);
 
 /// CPU time a frame may give slow lesson work (bakes), so dragging stays smooth.
-const FRAME_BUDGET: web_time::Duration = web_time::Duration::from_millis(12);
+pub const FRAME_BUDGET: web_time::Duration = web_time::Duration::from_millis(12);
+
+/// The most CPU time a frame gives slow work that goes on for a state that has not
+/// changed since the last frame (see [`App::slow_work_budget`]).
+const SETTLING_BUDGET: web_time::Duration = web_time::Duration::from_millis(48);
 
 /// The most device pixels per CSS pixel the lesson's view is rendered at; the
 /// image is filtered up to the screen beyond it. 2 because a shaded scene at 2×
@@ -212,6 +216,9 @@ pub struct App {
     viewport: Option<Viewport>,
     /// What the texture currently shows; a frame is rendered only when this changes.
     shown: Option<(State, u32, u32)>,
+    /// The state whose slow work (a bake, the overview's truth) the last rendered
+    /// frame left unfinished, and when that frame began (see `slow_work_budget`).
+    settling: Option<(State, web_time::Instant)>,
     message: Message,
     mode: Mode,
     host: Box<dyn Host>,
@@ -282,6 +289,7 @@ impl App {
             lang,
             viewport: None,
             shown: None,
+            settling: None,
             message: Message::None,
             mode,
             host,
@@ -449,7 +457,7 @@ impl App {
                 let ctx = self.ctx.clone();
                 match crate::bench::FrameBench::start(
                     &self.gpu,
-                    &self.stage,
+                    self.stage.state.clone(),
                     (w, h),
                     self.screen_format,
                     (frames, motion),
@@ -504,6 +512,24 @@ impl App {
         });
     }
 
+    /// The CPU time this frame's slow work may take. [`FRAME_BUDGET`] when the state
+    /// has just changed (a drag, a key press: the new picture comes first). While the
+    /// same state's work goes on from frame to frame, as long as the rest of the last
+    /// frame took (showing it: the UI, the GPU, the wait for the browser), within
+    /// [`FRAME_BUDGET`]..[`SETTLING_BUDGET`]: where a frame costs tens of milliseconds
+    /// to show (a CPU rasteriser), 12 ms of work a frame spent most of the time on
+    /// showing the unfinished work again and again (the overview drew six frames,
+    /// 250 ms on SwiftShader, to score one light move).
+    fn slow_work_budget(&self, now: web_time::Instant) -> web_time::Duration {
+        match &self.settling {
+            Some((state, start)) if *state == self.stage.state => {
+                let frame = now.saturating_duration_since(*start);
+                frame.saturating_sub(self.stage.render_time()).clamp(FRAME_BUDGET, SETTLING_BUDGET)
+            }
+            _ => FRAME_BUDGET,
+        }
+    }
+
     /// The view's GPU times that have arrived (a frame or two after their frame), taken
     /// before the panel is drawn: the repaint their arrival asks for (`on_ready` in
     /// `viewport_ui`) then shows them, with no second repaint.
@@ -545,13 +571,15 @@ impl App {
         let Some(viewport) = &self.viewport else { return };
         let key = (self.stage.state.clone(), w, h);
         if self.shown.as_ref() != Some(&key) {
+            let start = web_time::Instant::now();
+            self.stage.budget = Some(self.slow_work_budget(start));
             self.stage.render(&self.gpu, &viewport.target);
             // Slow work (a bake) goes on over the next frames.
-            self.shown = if self.stage.progress().is_some() {
+            (self.shown, self.settling) = if self.stage.progress().is_some() {
                 ui.ctx().request_repaint();
-                None
+                (None, Some((key.0, start)))
             } else {
-                Some(key)
+                (Some(key), None)
             };
             self.frames += 1;
             self.host.rendered(self.frames, &self.stage.state);

@@ -55,21 +55,23 @@ pub struct FrameBench {
 }
 
 impl FrameBench {
-    /// Start timing `frames` frames of the page's stage (its state, and its budget
-    /// for slow work) at `width`×`height`, the image copied into `format` (the
-    /// screen's). `done` is called once the median is ready. In the browser this runs
-    /// beside the page's event loop; natively it blocks.
+    /// Start timing `frames` frames of `state` at `width`×`height`, the image copied
+    /// into `format` (the screen's). Slow work (a bake) is finished in the first,
+    /// warm-up frame of a still bench; a moving one gives it the page's budget for a
+    /// frame that follows a change ([`crate::app::FRAME_BUDGET`]). `done` is called
+    /// once the median is ready. In the browser this runs beside the page's event
+    /// loop; natively it blocks.
     pub fn start(
         gpu: &Gpu,
-        page: &Stage,
+        state: State,
         (width, height): (u32, u32),
         format: wgpu::TextureFormat,
         (frames, motion): (usize, Motion),
         finish: Finish,
         done: impl FnOnce() + 'static,
     ) -> Result<Self, GpuError> {
-        let mut frame = BenchFrame::new(gpu, page.state.clone(), width, height, format)?;
-        frame.stage.budget = page.budget;
+        let mut frame = BenchFrame::new(gpu, state, width, height, format)?;
+        frame.stage.budget = (motion == Motion::MovingLight).then_some(crate::app::FRAME_BUDGET);
         frame.motion = motion;
         let result = Arc::new(Mutex::new(None));
         let out = result.clone();

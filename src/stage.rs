@@ -150,6 +150,11 @@ impl Stage {
         FrameTimes { gpu, cpu_ms: self.cpu_ms }
     }
 
+    /// What the last [`Stage::render`] took on the CPU (its slow work included).
+    pub fn render_time(&self) -> web_time::Duration {
+        web_time::Duration::from_secs_f64(self.cpu_ms / 1e3)
+    }
+
     pub fn status(&self, lang: Lang) -> Vec<String> {
         self.lesson.status(lang)
     }

@@ -123,17 +123,16 @@ fn agreement(mask: &[u8], truth: &shadowlab::reference::Truth) -> f64 {
 
 /// The page's `?bench-moving=N` runs natively too (it blocks until its median is in):
 /// it steps the light in a stage of its own, each step a re-bake under the page's
-/// budget as after a key press. (In the browser, `site.test.mjs` checks that the
+/// budget for a frame after a key press. (In the browser, `site.test.mjs` checks that the
 /// page's own light stays put.)
 #[test]
 fn the_moving_bench_gives_a_median() {
     use shadowlab::bench::{Finish, FrameBench, Motion};
     let gpu = gpu();
-    let mut page = shadowlab::Stage::with_state(&gpu, state(&gpu, "light-maps", &[("res", "64")]));
-    page.budget = Some(web_time::Duration::from_millis(12));
+    let page = state(&gpu, "light-maps", &[("res", "64")]);
     let format = shadowlab::gpu::COLOR_FORMAT;
     let bench =
-        FrameBench::start(&gpu, &page, (64, 36), format, (4, Motion::MovingLight), Finish::Queue, || {})
+        FrameBench::start(&gpu, page, (64, 36), format, (4, Motion::MovingLight), Finish::Queue, || {})
             .expect("a 64×36 bench");
     let ms = bench.result().expect("natively the median is in when start returns");
     assert!(ms.is_finite() && ms > 0.0, "median {ms} ms");
