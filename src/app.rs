@@ -574,6 +574,8 @@ impl App {
             let start = web_time::Instant::now();
             self.stage.budget = Some(self.slow_work_budget(start));
             self.stage.render(&self.gpu, &viewport.target);
+            // The stage's other renders (the Shader tab's probe) keep the frame's budget.
+            self.stage.budget = Some(FRAME_BUDGET);
             // Slow work (a bake) goes on over the next frames.
             (self.shown, self.settling) = if self.stage.progress().is_some() {
                 ui.ctx().request_repaint();

@@ -70,9 +70,7 @@ impl FrameBench {
         finish: Finish,
         done: impl FnOnce() + 'static,
     ) -> Result<Self, GpuError> {
-        let mut frame = BenchFrame::new(gpu, state, width, height, format)?;
-        frame.stage.budget = (motion == Motion::MovingLight).then_some(crate::app::FRAME_BUDGET);
-        frame.motion = motion;
+        let frame = BenchFrame::new(gpu, state, (width, height), format, motion)?;
         let result = Arc::new(Mutex::new(None));
         let out = result.clone();
         let run = async move {
@@ -108,9 +106,9 @@ impl BenchFrame {
     fn new(
         gpu: &Gpu,
         state: State,
-        width: u32,
-        height: u32,
+        (width, height): (u32, u32),
         format: wgpu::TextureFormat,
+        motion: Motion,
     ) -> Result<Self, GpuError> {
         let target = Target::new(gpu, width, height)?;
         let copy = ImagePipeline::new(gpu, format, None, false);
@@ -130,7 +128,8 @@ impl BenchFrame {
             .create_view(&Default::default());
         let mut stage = Stage::with_state(gpu, state);
         stage.redraw = true;
-        Ok(Self { stage, gpu: gpu.clone(), target, copy, image, screen, motion: Motion::Still })
+        stage.budget = (motion == Motion::MovingLight).then_some(crate::app::FRAME_BUDGET);
+        Ok(Self { stage, gpu: gpu.clone(), target, copy, image, screen, motion })
     }
 
     /// The median of `frames` frames, after the warm-up.

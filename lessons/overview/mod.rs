@@ -351,13 +351,16 @@ impl Overview {
                 tile.shown = Some((tile.stage.state.clone(), false));
             }
             // A new state (once its slow work is done) gets its mask read back.
-            let key = (tile.stage.state.clone(), size.0, size.1);
-            if tile.measured.as_ref() != Some(&key) {
+            let measured = tile
+                .measured
+                .as_ref()
+                .is_some_and(|(state, w, h)| *state == tile.stage.state && (*w, *h) == size);
+            if !measured {
                 tile.mask = None;
                 tile.stats = None;
                 if truth_ready && tile.stage.progress().is_none() && tile.readback.is_none() {
                     tile.readback = Some(Readback::copy(gpu, encoder, &tile.target.mask));
-                    tile.measured = Some(key);
+                    tile.measured = Some((tile.stage.state.clone(), size.0, size.1));
                 }
             }
         }
