@@ -1,11 +1,15 @@
 // An image drawn into a viewport rectangle: the app's view of the lesson's
-// offscreen target and the shadow-maps lesson's inset of its depth map. Texels are
-// fetched, not sampled (no sampler, no blending): on a CPU rasteriser this pass is
-// about as cheap as a full-screen pass can be. The `smooth` entry points filter
-// bilinearly, for a view rendered at fewer pixels than the screen has (phones
-// whose pixel ratio is above the app's cap, see `RENDER_MAX_PPP` in app.rs).
+// offscreen target and the shadow-maps lesson's inset of its depth map, without
+// blending. Sampled, nearest, rather than fetched with `textureLoad`: on SwiftShader
+// (WebGL2) a sampled full-screen copy costs about 9 ms at 1280×720 where the fetch
+// and its texel arithmetic cost 13. The `smooth` entry points filter bilinearly,
+// for a view rendered at fewer pixels than the screen has (phones whose pixel ratio
+// is above the app's cap, see `RENDER_MAX_PPP` in app.rs).
 
 @group(0) @binding(0) var image: texture_2d<f32>;
+@group(0) @binding(1) var nearest: sampler;
+// Only in the layout of a pipeline built with its smooth variant.
+@group(0) @binding(2) var linear: sampler;
 
 struct ImageOut {
     @builtin(position) clip: vec4<f32>,
@@ -23,22 +27,11 @@ fn vs_image(@builtin(vertex_index) i: u32) -> ImageOut {
 }
 
 fn fetch(uv: vec2<f32>) -> vec4<f32> {
-    let size = textureDimensions(image);
-    let texel = min(vec2<u32>(uv * vec2<f32>(size)), size - 1u);
-    return textureLoad(image, texel, 0);
+    return textureSampleLevel(image, nearest, uv, 0.0);
 }
 
-// Bilinear between the four nearest texels (texel centres at half-integers).
 fn bilinear(uv: vec2<f32>) -> vec4<f32> {
-    let size = textureDimensions(image);
-    let p = max(uv * vec2<f32>(size) - 0.5, vec2<f32>(0.0));
-    let last = size - 1u;
-    let a = min(vec2<u32>(p), last);
-    let b = min(a + 1u, last);
-    let f = fract(p);
-    let top = mix(textureLoad(image, a, 0), textureLoad(image, vec2<u32>(b.x, a.y), 0), f.x);
-    let bottom = mix(textureLoad(image, vec2<u32>(a.x, b.y), 0), textureLoad(image, b, 0), f.x);
-    return mix(top, bottom, f.y);
+    return textureSampleLevel(image, linear, uv, 0.0);
 }
 
 fn to_linear(c: vec4<f32>) -> vec4<f32> {

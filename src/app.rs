@@ -551,7 +551,8 @@ impl App {
             return;
         }
         if self.viewport.as_ref().is_none_or(|v| (v.target.width, v.target.height) != (w, h)) {
-            let Ok(target) = Target::new(&self.gpu, w, h) else {
+            // The view shows the image alone; the mask is for what measures it.
+            let Ok(target) = Target::colour_only(&self.gpu, w, h) else {
                 ui.label(TOO_SMALL.get(self.lang));
                 return;
             };

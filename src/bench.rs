@@ -110,7 +110,8 @@ impl BenchFrame {
         format: wgpu::TextureFormat,
         motion: Motion,
     ) -> Result<Self, GpuError> {
-        let target = Target::new(gpu, width, height)?;
+        // Colour only, as the view's target.
+        let target = Target::colour_only(gpu, width, height)?;
         let copy = ImagePipeline::new(gpu, format, None, false);
         let image = copy.bind_group(gpu, &target.color_view);
         let screen = gpu

@@ -337,7 +337,7 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
     image::save_buffer(&args.out, &color, w, h, image::ColorType::Rgba8)
         .with_context(|| format!("writing {}", args.out.display()))?;
     if let Some(path) = &args.mask {
-        let mask = read_texture_rgba8(&gpu, &target.mask)?;
+        let mask = read_texture_rgba8(&gpu, target.mask()?)?;
         let la: Vec<u8> = mask.chunks_exact(4).flat_map(|p| [p[0], if p[3] > 0 { 255 } else { 0 }]).collect();
         image::save_buffer(path, &la, w, h, image::ColorType::La8)
             .with_context(|| format!("writing {}", path.display()))?;

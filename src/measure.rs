@@ -44,7 +44,7 @@ pub fn measure_stage(
     let target = Target::new(gpu, width, height)?;
     stage.render(gpu, &target);
     let color = read_texture_rgba8(gpu, &target.color)?;
-    let mask = read_texture_rgba8(gpu, &target.mask)?;
+    let mask = read_texture_rgba8(gpu, target.mask()?)?;
     let clip = stage.state.clip_from_world(width, height);
     let light = stage.state.common.light;
     let truth = Truth::compute(&TruthMesh::from_scene(stage.scene(gpu)), clip, light, width, height);

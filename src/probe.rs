@@ -114,10 +114,10 @@ impl Probe {
                 }
             }
         }
-        let Some(target) = &self.target else { return };
+        let Some((target, Ok(mask))) = self.target.as_ref().map(|t| (t, t.mask())) else { return };
         stage.render(gpu, target);
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        let mut readback = Readback::copy(gpu, &mut encoder, &target.mask);
+        let mut readback = Readback::copy(gpu, &mut encoder, mask);
         gpu.queue.submit([encoder.finish()]);
         readback.request();
         let state = &key.0;

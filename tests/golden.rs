@@ -34,6 +34,28 @@ fn default_states_match_their_golden_images() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// The app's view renders into a colour-only target (no mask; see
+/// `Target::colour_only`): every scene pipeline then uses its one-target variant and
+/// the passes that only feed the mask are skipped. What the student sees must not
+/// change by a single byte: the same device, the same fragment shaders.
+#[test]
+fn the_view_without_a_mask_draws_the_same_image() {
+    let gpu = gpu();
+    let (both, colour_only) = (Target::new(&gpu, W, H).unwrap(), Target::colour_only(&gpu, W, H).unwrap());
+    assert!(both.mask().is_ok());
+    assert_eq!(colour_only.mask().err(), Some(shadowlab::gpu::TargetError::NoMask));
+    for desc in LESSONS {
+        let image = |target: &Target| {
+            let mut stage = Stage::new(&gpu, desc);
+            stage.render(&gpu, target);
+            read_texture_rgba8(&gpu, &target.color).unwrap()
+        };
+        let (a, b) = (image(&both), image(&colour_only));
+        let differing = a.chunks_exact(4).zip(b.chunks_exact(4)).filter(|(p, q)| p != q).count();
+        assert_eq!(differing, 0, "{}: {differing} pixels differ without the mask", desc.id);
+    }
+}
+
 /// The landing page's thumbnails (`lessons/<id>/thumbnail.png`, written by
 /// `shadowlab thumbnails --out lessons`) are what the renderer draws for each card's
 /// state, with the same tolerance; a lesson without one fails.

@@ -102,8 +102,8 @@ async function keyFrames(context, url, counter) {
 // present_blit: wgpu's present, a Y-flipped blitFramebuffer of its offscreen
 // framebuffer into the canvas (wgpu-hal gles/web.rs `Surface::present`; three.js
 // draws into the canvas itself); view_copy: our view's texel-for-texel copy of the
-// lesson's picture in egui's pass (shaders/image.wgsl). Together they bound how close
-// a wgpu + egui page can come to three.js's frame on WebGL2.
+// lesson's picture in egui's pass (shaders/image.wgsl: sampled, nearest). Together
+// they bound how close a wgpu + egui page can come to three.js's frame on WebGL2.
 function webgl2Floor() {
   const W = 1280, H = 720, canvas = document.createElement('canvas');
   canvas.width = W; canvas.height = H;
@@ -113,6 +113,8 @@ function webgl2Floor() {
     const t = gl.createTexture();
     gl.bindTexture(gl.TEXTURE_2D, t);
     gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA8, W, H);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
     const f = gl.createFramebuffer();
     gl.bindFramebuffer(gl.FRAMEBUFFER, f);
     gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, t, 0);
@@ -129,7 +131,7 @@ function webgl2Floor() {
     void main() { vec2 xy = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2)) * 2.0 - 1.0; uv = xy * 0.5 + 0.5; gl_Position = vec4(xy, 0, 1); }`));
   gl.attachShader(copy, shader(gl.FRAGMENT_SHADER, `#version 300 es
     precision highp float; uniform highp sampler2D image; in vec2 uv; out vec4 color;
-    void main() { ivec2 size = textureSize(image, 0); color = texelFetch(image, min(ivec2(uv * vec2(size)), size - 1), 0); }`));
+    void main() { color = textureLod(image, uv, 0.0); }`));
   gl.linkProgram(copy);
   const pixel = new Uint8Array(4);
   const finish = () => { gl.bindFramebuffer(gl.FRAMEBUFFER, null); gl.finish(); gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel); };

@@ -11,7 +11,9 @@
 pub mod bake;
 
 use crate::exercise::{num, Check, Exercise};
-use crate::gpu::{scene_depth, scene_targets, uniform_entry, Gpu, PipelineSpec, SceneVertex, Target};
+use crate::gpu::{
+    scene_depth, scene_targets, uniform_entry, Gpu, PipelineSpec, ScenePipeline, SceneVertex, Target,
+};
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Action, Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::lights::{light_samples, Light, AREA_RADIUS, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION};
@@ -224,8 +226,8 @@ pub struct LightMaps {
     uniforms: wgpu::Buffer,
     layout: wgpu::BindGroupLayout,
     samplers: [wgpu::Sampler; 2],
-    receiver_pipeline: wgpu::RenderPipeline,
-    occluder_pipeline: wgpu::RenderPipeline,
+    receiver_pipeline: ScenePipeline,
+    occluder_pipeline: ScenePipeline,
     map: Option<MapTexture>,
     bake: Option<Bake>,
     occlusion: Option<(crate::scene::ReceiverDesc, Occlusion)>,
@@ -276,7 +278,7 @@ impl LightMaps {
             immediate_size: 0,
         });
         let pipeline = |entry: &str| {
-            gpu.pipeline(PipelineSpec {
+            gpu.scene_pipeline(PipelineSpec {
                 label: entry,
                 layout: &pipeline_layout,
                 module: &module,
@@ -392,11 +394,12 @@ impl Lesson for LightMaps {
             pass.set_bind_group(0, bind_group, &[]);
             frame.scene_gpu.bind(&mut pass);
             for mesh in &frame.scene_gpu.meshes {
-                pass.set_pipeline(if mesh.role == Role::Receiver {
+                let pipeline = if mesh.role == Role::Receiver {
                     &self.receiver_pipeline
                 } else {
                     &self.occluder_pipeline
-                });
+                };
+                pass.set_pipeline(pipeline.get(target));
                 pass.draw_indexed(mesh.indices.clone(), 0, 0..1);
             }
         }

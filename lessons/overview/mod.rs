@@ -339,7 +339,9 @@ impl Overview {
             if busy || frame.redraw || moved {
                 tile.stage.render(gpu, &tile.target);
                 let origin = self.grid.origin(k as u32, size);
-                for (from, to) in [(&tile.target.color, &target.color), (&tile.target.mask, &target.mask)] {
+                // The tiles' masks too, where the view keeps one (the tests and the CLI).
+                let masks = tile.target.mask().ok().zip(target.mask().ok());
+                for (from, to) in std::iter::once((&tile.target.color, &target.color)).chain(masks) {
                     let to = wgpu::TexelCopyTextureInfo {
                         texture: to,
                         mip_level: 0,
@@ -358,8 +360,11 @@ impl Overview {
             if !measured {
                 tile.mask = None;
                 tile.stats = None;
-                if truth_ready && tile.stage.progress().is_none() && tile.readback.is_none() {
-                    tile.readback = Some(Readback::copy(gpu, encoder, &tile.target.mask));
+                let mask = tile.target.mask();
+                if let (true, None, None, Ok(mask)) =
+                    (truth_ready, tile.stage.progress(), &tile.readback, mask)
+                {
+                    tile.readback = Some(Readback::copy(gpu, encoder, mask));
                     tile.measured = Some((tile.stage.state.clone(), size.0, size.1));
                 }
             }

@@ -14,7 +14,8 @@
 
 use crate::exercise::{num, Check, Exercise};
 use crate::gpu::{
-    color_target, mask_target, scene_depth, scene_targets, Gpu, PipelineSpec, SceneVertex, Target,
+    color_target, mask_target, scene_depth, scene_targets, Gpu, PipelineSpec, ScenePipeline, SceneVertex,
+    Target,
 };
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
@@ -228,7 +229,7 @@ type GeometryKey = (Vec3, Vec3, u32, u32, Formula);
 pub struct ProjectedShadows {
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    scene_pipeline: wgpu::RenderPipeline,
+    scene_pipeline: ScenePipeline,
     /// Redraws the scene's stencil marks (before the mask pass).
     stencil_pipeline: wgpu::RenderPipeline,
     /// Indexed by (clip, blend-once): onto the image, onto the mask.
@@ -270,7 +271,7 @@ impl ProjectedShadows {
         let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } =
             gpu.uniform_binding("projected-shadows", std::mem::size_of::<Uniforms>());
 
-        let scene_pipeline_with =
+        let scene_spec =
             |label, depth: wgpu::DepthStencilState, targets: &[Option<wgpu::ColorTargetState>]| {
                 gpu.pipeline(PipelineSpec {
                     label,
@@ -284,16 +285,21 @@ impl ProjectedShadows {
                 })
             };
         let mark = stencil(wgpu::CompareFunction::Always, wgpu::StencilOperation::Replace);
-        let scene_pipeline = scene_pipeline_with(
-            "projected scene",
-            wgpu::DepthStencilState {
+        let scene_pipeline = gpu.scene_pipeline(PipelineSpec {
+            label: "projected scene",
+            layout: &pipeline_layout,
+            module: &module,
+            vertex: "vs_scene",
+            buffers: &[Some(SceneVertex::LAYOUT)],
+            fragment: Some(("fs_scene", &scene_targets())),
+            depth: wgpu::DepthStencilState {
                 stencil: mark.clone(),
                 ..scene_depth(true, wgpu::CompareFunction::Less)
             },
-            &scene_targets(),
-        );
+            primitive: Default::default(),
+        });
         // The same marks again over the finished depth buffer: visible fragments pass.
-        let stencil_pipeline = scene_pipeline_with(
+        let stencil_pipeline = scene_spec(
             "projected stencil marks",
             wgpu::DepthStencilState { stencil: mark, ..scene_depth(false, wgpu::CompareFunction::LessEqual) },
             &mask_target(None, wgpu::ColorWrites::empty()),
@@ -430,7 +436,7 @@ impl Lesson for ProjectedShadows {
             // Step 1: the lit scene, marking the receiver in the stencil buffer.
             let mut pass =
                 target.scene_pass(&mut encoder, tr("scene, receiver marked", "сцена, пометка приёмника"));
-            pass.set_pipeline(&self.scene_pipeline);
+            pass.set_pipeline(self.scene_pipeline.get(target));
             pass.set_bind_group(0, &self.bind_group, &[]);
             mark_scene(&mut pass);
         }
@@ -441,17 +447,19 @@ impl Lesson for ProjectedShadows {
                     &mut encoder,
                     tr("shadows on the image", "тени на изображении"),
                     false,
-                    false,
                 );
                 draw_shadows(&mut pass, &self.shadow_color[clip as usize][once as usize], buffer);
             }
-            // The same again for the mask, from the same stencil marks.
-            let mut pass =
-                target.overlay_pass(&mut encoder, tr("shadows on the mask", "тени в маске"), true, true);
-            pass.set_pipeline(&self.stencil_pipeline);
-            pass.set_bind_group(0, &self.bind_group, &[]);
-            mark_scene(&mut pass);
-            draw_shadows(&mut pass, &self.shadow_mask[clip as usize][once as usize], buffer);
+            // The same again for the mask, from the same stencil marks (where the
+            // target has a mask: the view has none).
+            if let Some(mut pass) =
+                target.mask_pass(&mut encoder, tr("shadows on the mask", "тени в маске"), true)
+            {
+                pass.set_pipeline(&self.stencil_pipeline);
+                pass.set_bind_group(0, &self.bind_group, &[]);
+                mark_scene(&mut pass);
+                draw_shadows(&mut pass, &self.shadow_mask[clip as usize][once as usize], buffer);
+            }
         }
         gpu.queue.submit([encoder.finish()]);
     }

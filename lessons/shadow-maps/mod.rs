@@ -18,7 +18,7 @@ pub use frustum::{LightFrustum, MAX_FOV_DEGREES};
 use crate::exercise::{num, Check, Exercise};
 use crate::gpu::{
     scene_depth, scene_targets, uniform_entry, Gpu, ImagePipeline, LineRenderer, LineVertex, PipelineSpec,
-    SceneVertex, Target, COLOR_FORMAT,
+    ScenePipeline, SceneVertex, Target, COLOR_FORMAT,
 };
 use crate::i18n::{tr, Lang};
 use crate::lesson::{default_receiver, Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
@@ -211,7 +211,7 @@ pub struct ShadowMaps {
     linear: wgpu::Sampler,
     depth_pipeline: wgpu::RenderPipeline,
     depth_preview_pipeline: wgpu::RenderPipeline,
-    main_pipeline: wgpu::RenderPipeline,
+    main_pipeline: ScenePipeline,
     inset: ImagePipeline,
     lines: LineRenderer,
     map: Option<ShadowMap>,
@@ -299,7 +299,7 @@ impl ShadowMaps {
             Some(("fs_depth_preview", &preview_target)),
         );
         let main_layout = pipeline_layout("shadow-maps", &layout);
-        let main_pipeline = gpu.pipeline(PipelineSpec {
+        let main_pipeline = gpu.scene_pipeline(PipelineSpec {
             label: "shadow-maps camera",
             layout: &main_layout,
             module: &module,
@@ -457,7 +457,7 @@ impl ShadowMaps {
         target: &Target,
         s: &Settings,
     ) {
-        let mut pass = target.overlay_pass(encoder, tr("overlays", "наложения"), false, false);
+        let mut pass = target.overlay_pass(encoder, tr("overlays", "наложения"), false);
         if s.frustum {
             self.lines.draw(&mut pass);
         }
@@ -510,7 +510,7 @@ impl Lesson for ShadowMaps {
             let mut pass = target.scene_pass(&mut encoder, tr("camera, map lookup", "камера, чтение карты"));
             // The hardware 2×2 filter reads through the linear comparison sampler.
             let bind_group = &map.bind_groups[(s.filter == Filter::Hardware) as usize];
-            pass.set_pipeline(&self.main_pipeline);
+            pass.set_pipeline(self.main_pipeline.get(target));
             pass.set_bind_group(0, bind_group, &[]);
             frame.scene_gpu.draw_all(&mut pass);
         }

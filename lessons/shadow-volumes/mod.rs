@@ -14,8 +14,8 @@
 
 use crate::exercise::{text, Check, Exercise};
 use crate::gpu::{
-    color_target, scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, SceneVertex, Target,
-    COLOR_FORMAT, MASK_FORMAT,
+    color_target, scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, PipelineSpec, ScenePipeline,
+    SceneVertex, Target, COLOR_FORMAT, MASK_FORMAT,
 };
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
@@ -233,10 +233,10 @@ struct Volumes {
 pub struct ShadowVolumes {
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    ambient: wgpu::RenderPipeline,
-    lit: wgpu::RenderPipeline,
+    ambient: ScenePipeline,
+    lit: ScenePipeline,
     /// z-fail, z-pass.
-    stencil: [wgpu::RenderPipeline; 2],
+    stencil: [ScenePipeline; 2],
     volume_overlay: wgpu::RenderPipeline,
     stencil_overlay: wgpu::RenderPipeline,
     lines: LineRenderer,
@@ -244,6 +244,36 @@ pub struct ShadowVolumes {
     adjacency: Option<(crate::scene::ReceiverDesc, Vec<Result<Adjacency, String>>)>,
     volumes: Option<Volumes>,
     overdraw: f32,
+}
+
+/// What every pipeline of this lesson shares: its layout and its module. No culling:
+/// the stencil counts both faces of the volumes.
+struct Parts<'a> {
+    layout: &'a wgpu::PipelineLayout,
+    module: &'a wgpu::ShaderModule,
+}
+
+impl<'a> Parts<'a> {
+    fn spec(
+        &self,
+        label: &'a str,
+        vertex: &'a str,
+        fragment: &'a str,
+        buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
+        depth: wgpu::DepthStencilState,
+        targets: &'a [Option<wgpu::ColorTargetState>],
+    ) -> PipelineSpec<'a> {
+        PipelineSpec {
+            label,
+            layout: self.layout,
+            module: self.module,
+            vertex,
+            buffers,
+            fragment: Some((fragment, targets)),
+            depth,
+            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+        }
+    }
 }
 
 impl ShadowVolumes {
@@ -256,23 +286,14 @@ impl ShadowVolumes {
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &wgpu::vertex_attr_array![0 => Float32x4],
         };
-        let pipeline = |label: &str,
-                        vs: &str,
-                        fs: &str,
-                        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
-                        depth: wgpu::DepthStencilState,
-                        targets: &[Option<wgpu::ColorTargetState>]| {
-            // No culling: the stencil counts both faces of the volumes.
-            gpu.pipeline(crate::gpu::PipelineSpec {
-                label,
-                layout: &pipeline_layout,
-                module: &module,
-                vertex: vs,
-                buffers,
-                fragment: Some((fs, targets)),
-                depth,
-                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
-            })
+        let parts = Parts { layout: &pipeline_layout, module: &module };
+        // The scene pass's pipelines (both targets, or the colour alone) and the
+        // overlays' (the image only).
+        let scene = |label, vs, fs, buffers, depth, targets| {
+            gpu.scene_pipeline(parts.spec(label, vs, fs, buffers, depth, targets))
+        };
+        let pipeline = |label, vs, fs, buffers, depth, targets| {
+            gpu.pipeline(parts.spec(label, vs, fs, buffers, depth, targets))
         };
         use wgpu::{CompareFunction as C, StencilOperation as S};
         let face = |compare, depth_fail_op, pass_op| wgpu::StencilFaceState {
@@ -283,19 +304,20 @@ impl ShadowVolumes {
         };
         let stencil = |front, back| wgpu::StencilState { front, back, read_mask: 0xff, write_mask: 0xff };
         let scene_buffers = [Some(SceneVertex::LAYOUT)];
-        let ambient = pipeline(
+        let both = scene_targets();
+        let ambient = scene(
             "volumes: ambient",
             "vs_scene",
             "fs_ambient",
             &scene_buffers,
             scene_depth(true, C::Less),
-            &scene_targets(),
+            &both,
         );
         let lit_depth = wgpu::DepthStencilState {
             stencil: stencil(face(C::Equal, S::Keep, S::Keep), face(C::Equal, S::Keep, S::Keep)),
             ..scene_depth(false, C::Equal)
         };
-        let lit = pipeline("volumes: lit", "vs_scene", "fs_lit", &scene_buffers, lit_depth, &scene_targets());
+        let lit = scene("volumes: lit", "vs_scene", "fs_lit", &scene_buffers, lit_depth, &both);
         // Count into the stencil; no colour.
         let no_color = [
             Some(wgpu::ColorTargetState {
@@ -319,7 +341,7 @@ impl ShadowVolumes {
         let zpass =
             stencil(face(C::Always, S::Keep, S::IncrementWrap), face(C::Always, S::Keep, S::DecrementWrap));
         let count = |label, s| {
-            pipeline(
+            scene(
                 label,
                 "vs_volume",
                 "fs_volume",
@@ -440,21 +462,21 @@ impl Lesson for ShadowVolumes {
             );
             pass.set_bind_group(0, &self.bind_group, &[]);
             // Step 1: ambient only, with depth.
-            pass.set_pipeline(&self.ambient);
+            pass.set_pipeline(self.ambient.get(target));
             frame.scene_gpu.draw_all(&mut pass);
             // Step 2: the volumes into the stencil buffer.
             if let Some(buffer) = &volumes.buffer {
-                pass.set_pipeline(&self.stencil[(!zfail) as usize]);
+                pass.set_pipeline(self.stencil[(!zfail) as usize].get(target));
                 pass.set_vertex_buffer(0, buffer.slice(..));
                 pass.draw(0..volumes.triangles.len() as u32 * 3, 0..1);
             }
             // Step 3: the lit scene where the count is zero.
-            pass.set_pipeline(&self.lit);
+            pass.set_pipeline(self.lit.get(target));
             pass.set_stencil_reference(0);
             frame.scene_gpu.draw_all(&mut pass);
         }
         if show_volumes || show_stencil {
-            let mut pass = target.overlay_pass(&mut encoder, tr("overlays", "наложения"), false, false);
+            let mut pass = target.overlay_pass(&mut encoder, tr("overlays", "наложения"), false);
             pass.set_bind_group(0, &self.bind_group, &[]);
             if show_stencil {
                 pass.set_pipeline(&self.stencil_overlay);

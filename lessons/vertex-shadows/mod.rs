@@ -11,7 +11,8 @@
 
 use crate::exercise::{num, Check, Exercise};
 use crate::gpu::{
-    scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, PipelineSpec, SceneVertex, Target,
+    scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, PipelineSpec, ScenePipeline, SceneVertex,
+    Target,
 };
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
@@ -177,7 +178,7 @@ type Key = (ReceiverDesc, [Light; 2]);
 pub struct VertexShadows {
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    pipeline: wgpu::RenderPipeline,
+    pipeline: ScenePipeline,
     lines: LineRenderer,
     visibility: Option<wgpu::Buffer>,
     key: Option<Key>,
@@ -194,7 +195,7 @@ impl VertexShadows {
         let module = gpu.shader(SHADER);
         let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } =
             gpu.uniform_binding("vertex-shadows", std::mem::size_of::<Uniforms>());
-        let pipeline = gpu.pipeline(PipelineSpec {
+        let pipeline = gpu.scene_pipeline(PipelineSpec {
             label: "vertex-shadows",
             layout: &pipeline_layout,
             module: &module,
@@ -295,7 +296,7 @@ impl Lesson for VertexShadows {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("vertex-shadows") });
         {
             let mut pass = target.scene_pass(&mut encoder, tr("scene (Gouraud)", "сцена (Гуро)"));
-            pass.set_pipeline(&self.pipeline);
+            pass.set_pipeline(self.pipeline.get(target));
             pass.set_bind_group(0, &self.bind_group, &[]);
             if let Some(visibility) = &self.visibility {
                 pass.set_vertex_buffer(1, visibility.slice(..));
@@ -303,7 +304,7 @@ impl Lesson for VertexShadows {
             }
         }
         if wireframe {
-            let mut pass = target.overlay_pass(&mut encoder, tr("wireframe", "каркас"), false, false);
+            let mut pass = target.overlay_pass(&mut encoder, tr("wireframe", "каркас"), false);
             self.lines.draw(&mut pass);
         }
         gpu.queue.submit([encoder.finish()]);

@@ -2,11 +2,16 @@
 //! view of the lesson's target, drawn inside egui's pass by a paint callback, and
 //! the shadow-maps inset of its depth map. Nearest texel by default; bilinear
 //! ([`ImagePipeline::draw_smooth`]) where the image has fewer pixels than the view.
+//! Both sample (see the shader's header for why not `textureLoad`), clamped to the
+//! edge.
 
 use super::Gpu;
 
 pub struct ImagePipeline {
     layout: wgpu::BindGroupLayout,
+    nearest: wgpu::Sampler,
+    /// The smooth variant's sampler.
+    linear: Option<wgpu::Sampler>,
     pub pipeline: wgpu::RenderPipeline,
     /// The bilinear variant, when asked for.
     smooth: Option<wgpu::RenderPipeline>,
@@ -22,19 +27,47 @@ impl ImagePipeline {
         smooth: bool,
     ) -> Self {
         let device = &gpu.device;
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("image"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+        // Bilinear filtering needs a filterable image (the view's colour is); the
+        // nearest-only layout takes any float image.
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty,
+            count: None,
+        };
+        let sampler = wgpu::BindingType::Sampler(if smooth {
+            wgpu::SamplerBindingType::Filtering
+        } else {
+            wgpu::SamplerBindingType::NonFiltering
+        });
+        let mut entries = vec![
+            entry(
+                0,
+                wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: smooth },
                     view_dimension: wgpu::TextureViewDimension::D2,
                     multisampled: false,
                 },
-                count: None,
-            }],
+            ),
+            entry(1, sampler),
+        ];
+        if smooth {
+            entries.push(entry(2, sampler));
+        }
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("image"),
+            entries: &entries,
         });
+        let make_sampler = |filter| {
+            device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some("image"),
+                mag_filter: filter,
+                min_filter: filter,
+                ..Default::default()
+            })
+        };
+        let nearest = make_sampler(wgpu::FilterMode::Nearest);
+        let linear = smooth.then(|| make_sampler(wgpu::FilterMode::Linear));
         let module = gpu.shader(crate::shaders::IMAGE);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("image"),
@@ -74,18 +107,23 @@ impl ImagePipeline {
         };
         let pipeline = build("fs_image");
         let smooth = smooth.then(|| build("fs_image_smooth"));
-        Self { layout, pipeline, smooth }
+        Self { layout, nearest, linear, pipeline, smooth }
     }
 
     /// What one image is bound with.
     pub fn bind_group(&self, gpu: &Gpu, view: &wgpu::TextureView) -> wgpu::BindGroup {
+        let mut entries = vec![
+            wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(view) },
+            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&self.nearest) },
+        ];
+        if let Some(linear) = &self.linear {
+            entries
+                .push(wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(linear) });
+        }
         gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("image"),
             layout: &self.layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::TextureView(view),
-            }],
+            entries: &entries,
         })
     }
 

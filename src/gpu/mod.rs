@@ -128,6 +128,16 @@ impl Gpu {
         })
     }
 
+    /// A pipeline of the scene pass (or of any pass over both images) in its two
+    /// variants: `spec`'s targets are the image's and the mask's ([`scene_targets`]).
+    pub fn scene_pipeline(&self, spec: PipelineSpec<'_>) -> ScenePipeline {
+        let colour_only = PipelineSpec {
+            fragment: spec.fragment.map(|(entry, targets)| (entry, &targets[..1])),
+            ..spec.clone()
+        };
+        ScenePipeline { colour_only: self.pipeline(colour_only), both: self.pipeline(spec) }
+    }
+
     /// A uniform buffer of `size` bytes bound alone at group 0, binding 0, with the
     /// pipeline layout that has just that group (the lessons that need nothing else).
     pub fn uniform_binding(&self, label: &str, size: usize) -> UniformBinding {
@@ -189,6 +199,7 @@ pub struct UniformBinding {
 
 /// What differs between the lessons' render pipelines; the rest (one module for both
 /// stages, no multisampling, no multiview, no cache) is the same everywhere.
+#[derive(Clone)]
 pub struct PipelineSpec<'a> {
     pub label: &'a str,
     pub layout: &'a wgpu::PipelineLayout,
@@ -199,6 +210,25 @@ pub struct PipelineSpec<'a> {
     pub fragment: Option<(&'a str, &'a [Option<wgpu::ColorTargetState>])>,
     pub depth: wgpu::DepthStencilState,
     pub primitive: wgpu::PrimitiveState,
+}
+
+/// A scene pipeline for both kinds of [`Target`]: writing the image and the mask, or
+/// the image alone (a colour-only target: the app's view). The fragment shader is
+/// the same; where the target has no mask its mask output is dropped.
+pub struct ScenePipeline {
+    both: wgpu::RenderPipeline,
+    colour_only: wgpu::RenderPipeline,
+}
+
+impl ScenePipeline {
+    /// The variant whose attachments are `target`'s.
+    pub fn get(&self, target: &Target) -> &wgpu::RenderPipeline {
+        if target.has_mask() {
+            &self.both
+        } else {
+            &self.colour_only
+        }
+    }
 }
 
 /// The two colour targets every scene pipeline writes: the image and the mask, with
