@@ -56,6 +56,28 @@ fn the_view_without_a_mask_draws_the_same_image() {
     }
 }
 
+/// `SceneGpu` keeps the meshes in the scene's order but lays their indices out with
+/// the occluders first and the receiver last (front to back where it matters, see
+/// `SceneGpu::new`): the ranges still cover every index once.
+#[test]
+fn the_receiver_is_drawn_last() {
+    let gpu = gpu();
+    let scene = shadowlab::scene::Scene::demo(shadowlab::scene::ReceiverDesc::default());
+    let scene_gpu = shadowlab::gpu::SceneGpu::new(&gpu, &scene);
+    let names: Vec<_> = scene_gpu.meshes.iter().map(|m| m.name).collect();
+    assert_eq!(names, scene.meshes.iter().map(|m| m.name).collect::<Vec<_>>());
+    let mut ranges: Vec<_> = scene_gpu.meshes.iter().map(|m| (m.indices.clone(), m.role)).collect();
+    ranges.sort_by_key(|(r, _)| r.start);
+    assert_eq!(
+        ranges.last().map(|(r, role)| (r.end, *role)),
+        Some((scene_gpu.index_count, shadowlab::scene::Role::Receiver))
+    );
+    assert!(ranges.windows(2).all(|w| w[0].0.end == w[1].0.start) && ranges[0].0.start == 0);
+    for (mesh, range) in scene.meshes.iter().zip(&scene_gpu.meshes) {
+        assert_eq!(range.indices.len(), mesh.indices.len(), "{}", mesh.name);
+    }
+}
+
 /// The landing page's thumbnails (`lessons/<id>/thumbnail.png`, written by
 /// `shadowlab thumbnails --out lessons`) are what the renderer draws for each card's
 /// state, with the same tolerance; a lesson without one fails.

@@ -31,6 +31,7 @@ pub struct MeshRange {
 pub struct SceneGpu {
     pub vertices: wgpu::Buffer,
     pub indices: wgpu::Buffer,
+    /// In the scene's order (their ranges are not: see [`SceneGpu::new`]).
     pub meshes: Vec<MeshRange>,
     pub index_count: u32,
 }
@@ -38,19 +39,30 @@ pub struct SceneGpu {
 impl SceneGpu {
     pub fn new(gpu: &Gpu, scene: &Scene) -> Self {
         let mut vertices = Vec::new();
-        let mut indices = Vec::new();
-        let mut meshes = Vec::new();
+        let mut bases = Vec::new();
         for mesh in &scene.meshes {
-            let base = vertices.len() as u32;
-            let start = indices.len() as u32;
+            bases.push(vertices.len() as u32);
             vertices.extend(mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| SceneVertex {
                 position: p.to_array(),
                 normal: n.to_array(),
                 albedo: mesh.albedo.to_array(),
             }));
-            indices.extend(mesh.indices.iter().map(|i| i + base));
-            meshes.push(MeshRange { name: mesh.name, role: mesh.role, indices: start..indices.len() as u32 });
         }
+        // Indices: the occluders first, the receiver last, so that `draw_all` draws
+        // front to back where it matters: the receiver's pixels behind an occluder
+        // fail the depth test before they are shaded (three.js sorts its opaque
+        // objects for the same reason). The picture is the same in any order.
+        let mut order: Vec<usize> = (0..scene.meshes.len()).collect();
+        order.sort_by_key(|&i| scene.meshes[i].role == Role::Receiver);
+        let mut indices = Vec::new();
+        let mut meshes = vec![None; scene.meshes.len()];
+        for i in order {
+            let (mesh, start) = (&scene.meshes[i], indices.len() as u32);
+            indices.extend(mesh.indices.iter().map(|j| j + bases[i]));
+            meshes[i] =
+                Some(MeshRange { name: mesh.name, role: mesh.role, indices: start..indices.len() as u32 });
+        }
+        let meshes = meshes.into_iter().flatten().collect();
         let buffer = |label, contents: &[u8], usage| {
             gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
