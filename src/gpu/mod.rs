@@ -132,7 +132,7 @@ impl Gpu {
     /// variants: `spec`'s targets are the image's and the mask's ([`scene_targets`]).
     pub fn scene_pipeline(&self, spec: PipelineSpec<'_>) -> ScenePipeline {
         let colour_only = PipelineSpec {
-            fragment: spec.fragment.map(|(entry, targets)| (entry, &targets[..1])),
+            fragment: spec.fragment.map(|(entry, targets)| (entry, &targets[..targets.len().min(1)])),
             ..spec.clone()
         };
         ScenePipeline { colour_only: self.pipeline(colour_only), both: self.pipeline(spec) }
