@@ -360,12 +360,12 @@ impl Overview {
             if !measured {
                 tile.mask = None;
                 tile.stats = None;
-                let mask = tile.target.mask();
-                if let (true, None, None, Ok(mask)) =
-                    (truth_ready, tile.stage.progress(), &tile.readback, mask)
-                {
-                    tile.readback = Some(Readback::copy(gpu, encoder, mask));
-                    tile.measured = Some((tile.stage.state.clone(), size.0, size.1));
+                if truth_ready && tile.stage.progress().is_none() && tile.readback.is_none() {
+                    // Tiles are made with masks; the `if let` only spells that out.
+                    if let Ok(mask) = tile.target.mask() {
+                        tile.readback = Some(Readback::copy(gpu, encoder, mask));
+                        tile.measured = Some((tile.stage.state.clone(), size.0, size.1));
+                    }
                 }
             }
         }

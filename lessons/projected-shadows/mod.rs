@@ -271,39 +271,41 @@ impl ProjectedShadows {
         let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } =
             gpu.uniform_binding("projected-shadows", std::mem::size_of::<Uniforms>());
 
-        let scene_spec =
-            |label, depth: wgpu::DepthStencilState, targets: &[Option<wgpu::ColorTargetState>]| {
-                gpu.pipeline(PipelineSpec {
-                    label,
-                    layout: &pipeline_layout,
-                    module: &module,
-                    vertex: "vs_scene",
-                    buffers: &[Some(SceneVertex::LAYOUT)],
-                    fragment: Some(("fs_scene", targets)),
-                    depth,
-                    primitive: Default::default(),
-                })
-            };
-        let mark = stencil(wgpu::CompareFunction::Always, wgpu::StencilOperation::Replace);
-        let scene_pipeline = gpu.scene_pipeline(PipelineSpec {
-            label: "projected scene",
+        // The scene from `vs_scene`/`fs_scene`, with the targets each use adds.
+        let scene_spec = |label, depth| PipelineSpec {
+            label,
             layout: &pipeline_layout,
             module: &module,
             vertex: "vs_scene",
             buffers: &[Some(SceneVertex::LAYOUT)],
-            fragment: Some(("fs_scene", &scene_targets())),
-            depth: wgpu::DepthStencilState {
-                stencil: mark.clone(),
-                ..scene_depth(true, wgpu::CompareFunction::Less)
-            },
+            fragment: None,
+            depth,
             primitive: Default::default(),
+        };
+        let mark = stencil(wgpu::CompareFunction::Always, wgpu::StencilOperation::Replace);
+        let both = scene_targets();
+        let scene_pipeline = gpu.scene_pipeline(PipelineSpec {
+            fragment: Some(("fs_scene", &both)),
+            ..scene_spec(
+                "projected scene",
+                wgpu::DepthStencilState {
+                    stencil: mark.clone(),
+                    ..scene_depth(true, wgpu::CompareFunction::Less)
+                },
+            )
         });
         // The same marks again over the finished depth buffer: visible fragments pass.
-        let stencil_pipeline = scene_spec(
-            "projected stencil marks",
-            wgpu::DepthStencilState { stencil: mark, ..scene_depth(false, wgpu::CompareFunction::LessEqual) },
-            &mask_target(None, wgpu::ColorWrites::empty()),
-        );
+        let marks_only = mask_target(None, wgpu::ColorWrites::empty());
+        let stencil_pipeline = gpu.pipeline(PipelineSpec {
+            fragment: Some(("fs_scene", &marks_only)),
+            ..scene_spec(
+                "projected stencil marks",
+                wgpu::DepthStencilState {
+                    stencil: mark,
+                    ..scene_depth(false, wgpu::CompareFunction::LessEqual)
+                },
+            )
+        });
 
         // Image: black over what is there, alpha kept. Mask: visibility minus 1/N, alpha 1.
         let color_blend = wgpu::BlendState {
