@@ -21,6 +21,18 @@ pub const FRAME_BUDGET: web_time::Duration = web_time::Duration::from_millis(12)
 /// changed since the last frame (see [`App::slow_work_budget`]).
 const SETTLING_BUDGET: web_time::Duration = web_time::Duration::from_millis(48);
 
+/// For this long after the state last changed, the learner counts as still changing
+/// things (keys repeating, a drag going on): see [`settling_delay`].
+const INTERACTING: web_time::Duration = web_time::Duration::from_millis(300);
+
+/// While the learner is changing things, unfinished slow work waits this long before
+/// its next frame. A frame of unfinished work is a whole frame for the GPU to draw
+/// and show again (on SwiftShader 50 to 60 ms for light maps); drawn back to back,
+/// they queue ahead of the next key press's frame, which then waits for them (light
+/// maps: two such frames a press, 150 ms of GPU work a press, 190 ms from a key press
+/// to its frame; 130 ms with the pause).
+const SETTLING_PAUSE: web_time::Duration = web_time::Duration::from_millis(60);
+
 /// The most device pixels per CSS pixel the lesson's view is rendered at; the
 /// image is filtered up to the screen beyond it. 2 because a shaded scene at 2×
 /// and at 2.6× (a Pixel 7) look the same at arm's length, while 2.6× costs 1.7×
@@ -219,6 +231,8 @@ pub struct App {
     /// The state whose slow work (a bake, the overview's truth) the last rendered
     /// frame left unfinished, and when that frame began (see `slow_work_budget`).
     settling: Option<(State, web_time::Instant)>,
+    /// When the rendered state last changed (see [`INTERACTING`]).
+    changed_at: Option<web_time::Instant>,
     message: Message,
     mode: Mode,
     host: Box<dyn Host>,
@@ -290,6 +304,7 @@ impl App {
             viewport: None,
             shown: None,
             settling: None,
+            changed_at: None,
             message: Message::None,
             mode,
             host,
@@ -519,14 +534,17 @@ impl App {
     /// [`FRAME_BUDGET`]..[`SETTLING_BUDGET`]: where a frame costs tens of milliseconds
     /// to show (a CPU rasteriser), 12 ms of work a frame spent most of the time on
     /// showing the unfinished work again and again (the overview drew six frames,
-    /// 250 ms on SwiftShader, to score one light move).
-    fn slow_work_budget(&self, now: web_time::Instant) -> web_time::Duration {
+    /// 250 ms on SwiftShader, to score one light move). Notes when the state changed.
+    fn slow_work_budget(&mut self, now: web_time::Instant) -> web_time::Duration {
         match &self.settling {
             Some((state, start)) if *state == self.stage.state => {
                 let frame = now.saturating_duration_since(*start);
                 frame.saturating_sub(self.stage.render_time()).clamp(FRAME_BUDGET, SETTLING_BUDGET)
             }
-            _ => FRAME_BUDGET,
+            _ => {
+                self.changed_at = Some(now);
+                FRAME_BUDGET
+            }
         }
     }
 
@@ -569,17 +587,24 @@ impl App {
             self.viewport = Some(Viewport { target, image });
             self.shown = None;
         }
-        let Some(viewport) = &self.viewport else { return };
         let key = (self.stage.state.clone(), w, h);
-        if self.shown.as_ref() != Some(&key) {
-            let start = web_time::Instant::now();
-            self.stage.budget = Some(self.slow_work_budget(start));
+        let start = web_time::Instant::now();
+        let budget = (self.shown.as_ref() != Some(&key)).then(|| self.slow_work_budget(start));
+        let Some(viewport) = &self.viewport else { return };
+        if let Some(budget) = budget {
+            self.stage.budget = Some(budget);
             self.stage.render(&self.gpu, &viewport.target);
             // The stage's other renders (the Shader tab's probe) keep the frame's budget.
             self.stage.budget = Some(FRAME_BUDGET);
-            // Slow work (a bake) goes on over the next frames.
+            // Slow work (a bake) goes on over the next frames; while the learner is
+            // still changing things, after a pause.
             (self.shown, self.settling) = if self.stage.progress().is_some() {
-                ui.ctx().request_repaint();
+                let since_change =
+                    self.changed_at.map_or(INTERACTING, |at| start.saturating_duration_since(at));
+                match settling_delay(since_change) {
+                    web_time::Duration::ZERO => ui.ctx().request_repaint(),
+                    delay => ui.ctx().request_repaint_after(delay),
+                }
                 (None, Some((key.0, start)))
             } else {
                 (Some(key), None)
@@ -1004,6 +1029,18 @@ pub fn backend_name(gpu: &Gpu) -> &'static str {
     }
 }
 
+/// How long unfinished slow work waits before its next frame, `since_change` after
+/// the state last changed: [`SETTLING_PAUSE`] while the learner is still changing
+/// things ([`INTERACTING`]), so that the next change's frame finds the GPU free;
+/// none once they have stopped, so that the work finishes as soon as it can.
+fn settling_delay(since_change: web_time::Duration) -> web_time::Duration {
+    if since_change < INTERACTING {
+        SETTLING_PAUSE
+    } else {
+        web_time::Duration::ZERO
+    }
+}
+
 /// A side panel's frame without its fill: the panels' colour is the colour the frame
 /// is cleared to ([`App::clear_color`]), so their backgrounds cost nothing to draw.
 /// (egui draws every pixel of a fill through its sampling, gamma-converting shader; on
@@ -1170,4 +1207,25 @@ pub fn run_native(lesson: Option<&str>, lang: Lang) -> anyhow::Result<()> {
         }),
     )
     .map_err(|e| anyhow::anyhow!("cannot open the window: {e}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use web_time::Duration;
+
+    const MS: Duration = Duration::from_millis(1);
+
+    #[test]
+    fn unfinished_work_pauses_while_the_learner_is_changing_things() {
+        // Just after a change and while keys still repeat: a pause before the next
+        // frame of unfinished work, so that the next key's frame finds the GPU free.
+        assert_eq!(settling_delay(Duration::ZERO), SETTLING_PAUSE);
+        assert_eq!(settling_delay(INTERACTING - MS), SETTLING_PAUSE);
+        // Once the learner has stopped: at once.
+        assert_eq!(settling_delay(INTERACTING), Duration::ZERO);
+        assert_eq!(settling_delay(Duration::MAX), Duration::ZERO);
+        // The pause is shorter than the window, or it would outlast it.
+        assert!(SETTLING_PAUSE < INTERACTING);
+    }
 }
