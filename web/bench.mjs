@@ -13,11 +13,16 @@
 //               presses, measured from outside the page, ours with its controls shown;
 //   floor ...   on WebGL2, what wgpu's surface and our view's copy cost per frame in raw
 //               WebGL2 (see webgl2Floor);
+//   keyfloor ...  the same key-press measurement on a blank page that only clears
+//               its canvas per press (WebGPU or WebGL2, no wgpu): the browser's own
+//               time from a key press to a frame on screen, which every page pays;
 //   lesson ...  per lesson, the page as a student sees it (controls shown): its
 //               key-press frame (the whole page) against its bench frame (the lesson
 //               alone, the light still) and its moving bench frame (the lesson alone,
 //               the light stepped every frame as a key press steps it: the same work
-//               for the moved light, so key_to_moving is what the page's shell adds).
+//               for the moved light, so key_to_moving is what the page's shell adds);
+//               shell_to_moving is the same with the blank page's time taken off the
+//               key press: (key − keyfloor) / moving, the page's own part of it.
 // Needs a built dist/ (`cargo site build`).
 import fs from 'node:fs';
 import path from 'node:path';
@@ -41,7 +46,30 @@ for (const [build, dir] of [['webgpu', 'pkg'], ['webgl2', 'pkg-webgl2']]) {
   console.log(`site build=${build} wasm_bytes=${fs.statSync(wasm).size} wasm_gzip_bytes=${fs.statSync(wasm + '.gz').size} wasm_brotli_bytes=${fs.statSync(wasm + '.br').size}`);
 }
 
-const ours = await serve(dist);
+// The blank page for `keyfloor`: a 1280×720 canvas cleared to another colour in the
+// animation frame after each key press, its frame counter where ours has it.
+const BLANK = `<!doctype html><html><body style="margin:0"><canvas id="lesson-canvas" width="1280" height="720" style="display:block;width:1280px;height:720px"></canvas><script type="module">
+const canvas = document.getElementById('lesson-canvas');
+let clear;
+if (new URL(location).searchParams.get('backend') === 'webgpu') {
+  const device = await (await navigator.gpu.requestAdapter()).requestDevice();
+  const context = canvas.getContext('webgpu');
+  context.configure({ device, format: navigator.gpu.getPreferredCanvasFormat() });
+  clear = (x) => {
+    const encoder = device.createCommandEncoder();
+    encoder.beginRenderPass({ colorAttachments: [{ view: context.getCurrentTexture().createView(), loadOp: 'clear', storeOp: 'store', clearValue: [x, 0.2, 0.3, 1] }] }).end();
+    device.queue.submit([encoder.finish()]);
+  };
+} else {
+  const gl = canvas.getContext('webgl2', { antialias: false });
+  clear = (x) => { gl.clearColor(x, 0.2, 0.3, 1); gl.clear(gl.COLOR_BUFFER_BIT); };
+}
+let frame = 1;
+clear(0);
+canvas.dataset.frame = String(frame);
+addEventListener('keydown', () => requestAnimationFrame(() => { frame++; clear((frame % 10) / 10); canvas.dataset.frame = String(frame); }));
+</script></body></html>`;
+const ours = await serve(dist, { '/bench-blank.html': BLANK });
 const peer = peerDir && fs.existsSync(path.join(peerDir, 'three.webgpu.js')) ? await serve(peerDir) : null;
 if (!peer) console.log(`peer skipped: no three.js peer page in PEER_DIR=${peerDir || '(unset)'} (.ci/bench lays it out from ../shared/peers/three-shadows/)`);
 
@@ -221,11 +249,14 @@ for (const backend of ['webgpu', 'webgl2']) {
       console.log(`peer backend=${backend} measure=${measure} ours_ms=${fmt(ours)} three_ms=${fmt(three)} ratio=${(ours / three).toFixed(2)}${best} ${n} rounds=${rounds} size=1280x720 map=2048`);
     }
   }
+  const blank = await keyFrames(context, `${ours.base}/bench-blank.html?backend=${backend}`, OURS.counter);
+  console.log(`keyfloor backend=${backend} key_ms=${fmt(blank)} presses=${presses} size=1280x720`);
   for (const lesson of lessons) {
     const bench = await pageBench(context, OURS.bench(lesson, ''), OURS.counter);
     const moving = await pageBench(context, OURS.moving(lesson, ''), OURS.counter);
     const keys = await keyFrames(context, OURS.live(lesson, ''), OURS.counter);
-    console.log(`lesson backend=${backend} lesson=${lesson} bench_ms=${fmt(bench)} moving_ms=${fmt(moving)} key_ms=${fmt(keys)} key_to_bench=${(keys / bench).toFixed(2)} key_to_moving=${(keys / moving).toFixed(2)} size=1280x720`);
+    const shell = Math.max(keys - blank, 0) / moving;
+    console.log(`lesson backend=${backend} lesson=${lesson} bench_ms=${fmt(bench)} moving_ms=${fmt(moving)} key_ms=${fmt(keys)} key_to_bench=${(keys / bench).toFixed(2)} key_to_moving=${(keys / moving).toFixed(2)} shell_to_moving=${shell.toFixed(2)} size=1280x720`);
   }
   await context.close();
   await browser.close();
