@@ -9,8 +9,10 @@
 //               frame median (`?bench=N`): for both pages the scene's frame alone,
 //               finished on the GPU (ours: the lesson's passes and the copy to the
 //               screen, with the controls folded away so that the view has three.js's
-//               1280×720 pixels; see src/bench.rs); (b) end-to-end frames driven by key
-//               presses, measured from outside the page, ours with its controls shown;
+//               1280×720 pixels; see src/bench.rs), and ours again without the lesson's
+//               depth-map inset (`bench_no_inset`: the same picture as three.js's);
+//               (b) end-to-end frames driven by key presses, measured from outside
+//               the page, ours with its controls shown;
 //   floor ...   on WebGL2, what wgpu's surface and our view's copy cost per frame in raw
 //               WebGL2 (see webgl2Floor);
 //   keyfloor ...  the same key-press measurement on a blank page that only clears
@@ -235,14 +237,18 @@ for (const backend of ['webgpu', 'webgl2']) {
     // Ours and theirs taken in turns, `rounds` times, so that the machine's load
     // drifts over both alike; the medians of the rounds are compared.
     const q = 'res=2048';
-    const a = [[], []], b = [[], []];
+    const a = [[], []], b = [[], []], c = [[], []];
     for (let r = 0; r < rounds; r++) {
       a[0].push(await pageBench(context, OURS.bench('shadow-maps', `${q}&controls=0`), OURS.counter));
       a[1].push(await pageBench(context, THREE.bench(backend), THREE.counter));
+      // The same picture as three.js's: without the lesson's depth-map inset.
+      c[0].push(await pageBench(context, OURS.bench('shadow-maps', `${q}&controls=0&inset=0`), OURS.counter));
+      c[1] = a[1];
       b[0].push(await keyFrames(context, OURS.live('shadow-maps', q), OURS.counter));
       b[1].push(await keyFrames(context, THREE.live(backend), THREE.counter));
     }
-    for (const [measure, [ours, three], n] of [['bench', a.map(median), `frames=${frames}`], ['keys', b.map(median), `presses=${presses}`]]) {
+    const measures = [['bench', a, `frames=${frames}`], ['bench_no_inset', c, `frames=${frames}`], ['keys', b, `presses=${presses}`]];
+    for (const [measure, [ours, three], n] of measures.map(([m, xs, n]) => [m, xs.map(median), n])) {
       // On WebGL2 a wgpu page's key-press frame has at least three.js's frame plus
       // wgpu's present blit: the best ratio it can reach, whatever the lesson does.
       const best = floor && measure === 'keys' ? ` wgpu_floor_ratio=${((three + floor.present_blit) / three).toFixed(2)}` : '';
