@@ -237,17 +237,16 @@ for (const backend of ['webgpu', 'webgl2']) {
     // Ours and theirs taken in turns, `rounds` times, so that the machine's load
     // drifts over both alike; the medians of the rounds are compared.
     const q = 'res=2048';
-    const a = [[], []], b = [[], []], c = [[], []];
+    const a = [[], []], b = [[], []], noInset = [];
     for (let r = 0; r < rounds; r++) {
       a[0].push(await pageBench(context, OURS.bench('shadow-maps', `${q}&controls=0`), OURS.counter));
       a[1].push(await pageBench(context, THREE.bench(backend), THREE.counter));
       // The same picture as three.js's: without the lesson's depth-map inset.
-      c[0].push(await pageBench(context, OURS.bench('shadow-maps', `${q}&controls=0&inset=0`), OURS.counter));
-      c[1] = a[1];
+      noInset.push(await pageBench(context, OURS.bench('shadow-maps', `${q}&controls=0&inset=0`), OURS.counter));
       b[0].push(await keyFrames(context, OURS.live('shadow-maps', q), OURS.counter));
       b[1].push(await keyFrames(context, THREE.live(backend), THREE.counter));
     }
-    const measures = [['bench', a, `frames=${frames}`], ['bench_no_inset', c, `frames=${frames}`], ['keys', b, `presses=${presses}`]];
+    const measures = [['bench', a, `frames=${frames}`], ['bench_no_inset', [noInset, a[1]], `frames=${frames}`], ['keys', b, `presses=${presses}`]];
     for (const [measure, [ours, three], n] of measures.map(([m, xs, n]) => [m, xs.map(median), n])) {
       // On WebGL2 a wgpu page's key-press frame has at least three.js's frame plus
       // wgpu's present blit: the best ratio it can reach, whatever the lesson does.
