@@ -114,7 +114,9 @@ impl Probe {
                 }
             }
         }
-        let Some((target, Ok(mask))) = self.target.as_ref().map(|t| (t, t.mask())) else { return };
+        let Some(target) = &self.target else { return };
+        // Made by `Target::new`, so it has its mask; the `else` only spells that out.
+        let Ok(mask) = target.mask() else { return };
         stage.render(gpu, target);
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         let mut readback = Readback::copy(gpu, &mut encoder, mask);
