@@ -54,9 +54,19 @@ fn face_normal(position: vec3<f32>, eye: vec3<f32>) -> vec3<f32> {
 }
 
 // Linear to sRGB-encoded (IEC 61966-2-1): the colour target stores display values.
+// The curve's power segment, 1.055 c^(1/2.4) - 0.055, is taken from c and its square
+// roots c^(1/2), c^(1/4), c^(1/8), with coefficients fitted to it: within 0.012 of
+// one 8-bit level (the target keeps 8 bits; tests/srgb.rs checks it on the GPU).
+// Square roots are one instruction where `pow` is a logarithm and an exponential;
+// on a software rasteriser (SwiftShader, WebGL2 without a GPU) `pow` was an eighth
+// of the shadow-maps camera pass.
 fn encode_srgb(linear: vec3<f32>) -> vec3<f32> {
     let c = clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0));
-    return select(1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055, c * 12.92, c <= vec3<f32>(0.0031308));
+    let s1 = sqrt(c);
+    let s2 = sqrt(s1);
+    let s3 = sqrt(s2);
+    let curve = -0.0175627763 * c + 0.642364987 * s1 + 0.712111105 * s2 - 0.336870191 * s3;
+    return select(min(curve, vec3<f32>(1.0)), c * 12.92, c <= vec3<f32>(0.0031308));
 }
 
 fn scene_out(linear_color: vec3<f32>, visibility: f32) -> SceneOut {

@@ -28,8 +28,9 @@ use crate::shaders::Shader;
 use glam::Vec3;
 
 crate::choice! {
-    /// How the camera pass reads the map. The shader has the same numbers
-    /// (`FILTER_*` in shadow-maps.wgsl).
+    /// How the camera pass reads the map: through the nearest or the linear
+    /// comparison sampler, and with PCF built into the pipeline or not
+    /// ([`PCF_OVERRIDE`]).
     pub enum Filter {
         None = ("none", tr("none (one sample)", "нет (одна выборка)")),
         Hardware = ("hardware", tr("hardware 2×2 comparison", "аппаратное сравнение 2×2")),
@@ -51,6 +52,10 @@ crate::settings! {
 }
 
 pub const SHADER: Shader = Shader { file: "shadow-maps.wgsl", source: include_str!("shadow-maps.wgsl") };
+
+/// The shader's pipeline-overridable constant that turns PCF on: the camera pass has
+/// one pipeline with it, one without, so no fragment carries the other filter's code.
+pub const PCF_OVERRIDE: &str = "PCF";
 
 const CARD: Card = Card {
     thumbnail: "res=64&filter=none&inset=0&camera=2.6,3.2,4.2",
@@ -180,12 +185,12 @@ struct Uniforms {
     light_axis: [f32; 4],
     constant_bias: f32,
     slope_bias: f32,
-    filter_mode: u32,
     pcf_size: u32,
     light_near: f32,
     light_far: f32,
     tan_half_fov: f32,
     map_size: f32,
+    _pad: f32,
 }
 
 // 208 bytes, as the WGSL struct: two matrices, three vec4s, two blocks of four scalars.
@@ -211,7 +216,8 @@ pub struct ShadowMaps {
     linear: wgpu::Sampler,
     depth_pipeline: wgpu::RenderPipeline,
     depth_preview_pipeline: wgpu::RenderPipeline,
-    main_pipeline: ScenePipeline,
+    /// The camera pass without PCF and with it (see [`PCF_OVERRIDE`]).
+    main_pipelines: [ScenePipeline; 2],
     inset: ImagePipeline,
     lines: LineRenderer,
     map: Option<ShadowMap>,
@@ -299,7 +305,7 @@ impl ShadowMaps {
             Some(("fs_depth_preview", &preview_target)),
         );
         let main_layout = pipeline_layout("shadow-maps", &layout);
-        let main_pipeline = gpu.scene_pipeline(PipelineSpec {
+        let camera_spec = PipelineSpec {
             label: "shadow-maps camera",
             layout: &main_layout,
             module: &module,
@@ -308,6 +314,9 @@ impl ShadowMaps {
             fragment: Some(("fs_main", &scene_targets())),
             depth: scene_depth(true, wgpu::CompareFunction::Less),
             primitive: Default::default(),
+        };
+        let main_pipelines = [false, true].map(|pcf| {
+            gpu.specialised_scene_pipeline(camera_spec.clone(), &[(PCF_OVERRIDE, f64::from(u8::from(pcf)))])
         });
         // The inset is drawn in the overlay pass, which has the target's depth.
         let inset = ImagePipeline::new(
@@ -324,7 +333,7 @@ impl ShadowMaps {
             nearest,
             linear,
             depth_pipeline,
-            main_pipeline,
+            main_pipelines,
             inset,
             lines: LineRenderer::new(gpu),
             map: None,
@@ -485,12 +494,12 @@ impl Lesson for ShadowMaps {
             light_axis: frustum.axis.extend(0.0).to_array(),
             constant_bias: s.bias,
             slope_bias: s.slope,
-            filter_mode: s.filter as u32,
             pcf_size: s.pcf.max(1),
             light_near: frustum.near,
             light_far: frustum.far,
             tan_half_fov: (frustum.fov_y * 0.5).tan(),
             map_size: state.common.res as f32,
+            _pad: 0.0,
         };
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         if s.frustum {
@@ -510,7 +519,7 @@ impl Lesson for ShadowMaps {
             let mut pass = target.scene_pass(&mut encoder, tr("camera, map lookup", "камера, чтение карты"));
             // The hardware 2×2 filter reads through the linear comparison sampler.
             let bind_group = &map.bind_groups[(s.filter == Filter::Hardware) as usize];
-            pass.set_pipeline(self.main_pipeline.get(target));
+            pass.set_pipeline(self.main_pipelines[(s.filter == Filter::Pcf) as usize].get(target));
             pass.set_bind_group(0, bind_group, &[]);
             frame.scene_gpu.draw_all(&mut pass);
         }
@@ -576,13 +585,10 @@ pub fn light_frustum(scene: &crate::scene::Scene, light: Vec3) -> LightFrustum {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::settings::Choice;
 
     #[test]
-    fn the_shader_numbers_the_filters_as_the_enum() {
-        for (filter, (key, _)) in Filter::ALL.iter().zip(Filter::OPTIONS) {
-            let line = format!("const FILTER_{}: u32 = {}u;", key.to_uppercase(), *filter as u32);
-            assert!(SHADER.source.contains(&line), "shadow-maps.wgsl lacks `{line}`");
-        }
+    fn the_shader_declares_the_pcf_override_the_pipelines_set() {
+        let line = format!("override {PCF_OVERRIDE}: bool = false;");
+        assert!(SHADER.source.contains(&line), "shadow-maps.wgsl lacks `{line}`");
     }
 }

@@ -3,10 +3,14 @@
 // (2) render from the camera and project the map onto the objects: a point is lit
 // when its depth seen from the light is not behind the depth stored in the map.
 
-// The filter modes, numbered as the lesson's `Filter` enum (its test checks).
-const FILTER_NONE: u32 = 0u;
-const FILTER_HARDWARE: u32 = 1u;
-const FILTER_PCF: u32 = 2u;
+// The filter is built into the camera pass's pipeline, not read from a uniform: PCF
+// is a pipeline-overridable constant, and the lesson builds one pipeline with it on,
+// one with it off ("none" and "hardware" differ only in the sampler they read the
+// map through). A branch on a uniform would keep the PCF loop in every fragment's
+// code, and a software rasteriser (SwiftShader: WebGL2 without a GPU) pays for it
+// even where it is not taken: a fifth of the camera pass. Engines do the same with
+// shader variants, one per option.
+override PCF: bool = false;
 
 struct Uniforms {
     clip_from_world: mat4x4<f32>,
@@ -20,13 +24,13 @@ struct Uniforms {
     // ... plus this many map texels' footprint times tan(angle between normal and
     // light): slope-scaled, so it follows the map resolution.
     slope_bias: f32,
-    // 0: one nearest sample; 1: hardware 2×2 comparison (bilinear PCF); 2: PCF N×N.
-    filter_mode: u32,
+    // PCF's N (when the pipeline has PCF on).
     pcf_size: u32,
     light_near: f32,
     light_far: f32,
     tan_half_fov: f32,
     map_size: f32,
+    _pad: f32,
 };
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
@@ -107,11 +111,12 @@ fn visibility(world: vec3<f32>, face: vec3<f32>) -> f32 {
         return 1.0;
     }
     let ndc = clip.xyz / clip.w;
-    if abs(ndc.x) > 1.0 || abs(ndc.y) > 1.0 || ndc.z < 0.0 || ndc.z > 1.0 {
+    // `|`, not `||`: all four tests at once, without a branch for each.
+    if any(abs(ndc.xy) > vec2<f32>(1.0)) | (ndc.z < 0.0) | (ndc.z > 1.0) {
         return 1.0; // outside the light's frustum: the map knows nothing, call it lit
     }
     let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
-    if u.filter_mode == FILTER_PCF {
+    if PCF {
         return pcf(uv, ndc.z, u.pcf_size);
     }
     // One comparison: a single texel (nearest) or the hardware's 2×2 blend (linear).

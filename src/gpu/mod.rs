@@ -105,13 +105,24 @@ impl Gpu {
 
     /// A render pipeline from the parts that differ between the lessons' passes.
     pub fn pipeline(&self, spec: PipelineSpec<'_>) -> wgpu::RenderPipeline {
+        self.specialised_pipeline(spec, &[])
+    }
+
+    /// The same, with values for the module's pipeline-overridable constants
+    /// (WGSL `override`s): a shader variant, compiled with those values folded in.
+    pub fn specialised_pipeline(
+        &self,
+        spec: PipelineSpec<'_>,
+        constants: &[(&str, f64)],
+    ) -> wgpu::RenderPipeline {
+        let compilation_options = || wgpu::PipelineCompilationOptions { constants, ..Default::default() };
         self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(spec.label),
             layout: Some(spec.layout),
             vertex: wgpu::VertexState {
                 module: spec.module,
                 entry_point: Some(spec.vertex),
-                compilation_options: Default::default(),
+                compilation_options: compilation_options(),
                 buffers: spec.buffers,
             },
             primitive: spec.primitive,
@@ -120,7 +131,7 @@ impl Gpu {
             fragment: spec.fragment.map(|(entry, targets)| wgpu::FragmentState {
                 module: spec.module,
                 entry_point: Some(entry),
-                compilation_options: Default::default(),
+                compilation_options: compilation_options(),
                 targets,
             }),
             multiview_mask: None,
@@ -131,11 +142,24 @@ impl Gpu {
     /// A pipeline of the scene pass (or of any pass over both images) in its two
     /// variants: `spec`'s targets are the image's and the mask's ([`scene_targets`]).
     pub fn scene_pipeline(&self, spec: PipelineSpec<'_>) -> ScenePipeline {
+        self.specialised_scene_pipeline(spec, &[])
+    }
+
+    /// [`Gpu::scene_pipeline`] with values for the module's overridable constants
+    /// (see [`Gpu::specialised_pipeline`]).
+    pub fn specialised_scene_pipeline(
+        &self,
+        spec: PipelineSpec<'_>,
+        constants: &[(&str, f64)],
+    ) -> ScenePipeline {
         let colour_only = PipelineSpec {
             fragment: spec.fragment.map(|(entry, targets)| (entry, &targets[..targets.len().min(1)])),
             ..spec.clone()
         };
-        ScenePipeline { colour_only: self.pipeline(colour_only), both: self.pipeline(spec) }
+        ScenePipeline {
+            colour_only: self.specialised_pipeline(colour_only, constants),
+            both: self.specialised_pipeline(spec, constants),
+        }
     }
 
     /// A uniform buffer of `size` bytes bound alone at group 0, binding 0, with the
