@@ -316,7 +316,10 @@ impl ShadowMaps {
             primitive: Default::default(),
         };
         let main_pipelines = [false, true].map(|pcf| {
-            gpu.specialised_scene_pipeline(camera_spec.clone(), &[(PCF_OVERRIDE, f64::from(u8::from(pcf)))])
+            gpu.specialised_scene_pipeline(
+                camera_spec.clone(),
+                &[(PCF_OVERRIDE, if pcf { 1.0 } else { 0.0 })],
+            )
         });
         // The inset is drawn in the overlay pass, which has the target's depth.
         let inset = ImagePipeline::new(
