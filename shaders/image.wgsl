@@ -1,6 +1,6 @@
 // An image drawn into a viewport rectangle: the app's view of the lesson's
 // offscreen target and the shadow-maps lesson's inset of its depth map, without
-// blending. Sampled, nearest, rather than fetched with `textureLoad`: on SwiftShader
+// blending; and a plain fill (the view's background on the screen). Sampled, nearest, rather than fetched with `textureLoad`: on SwiftShader
 // (WebGL2) a sampled full-screen copy costs about 9 ms at 1280×720 where the fetch
 // and its texel arithmetic cost 13. The `smooth` entry points filter bilinearly,
 // for a view rendered at fewer pixels than the screen has (phones whose pixel ratio
@@ -38,6 +38,17 @@ fn to_linear(c: vec4<f32>) -> vec4<f32> {
     let rgb = clamp(c.rgb, vec3<f32>(0.0), vec3<f32>(1.0));
     let linear = select(pow((rgb + 0.055) / 1.055, vec3<f32>(2.4)), rgb / 12.92, rgb <= vec3<f32>(0.04045));
     return vec4<f32>(linear, c.a);
+}
+
+// The view's background in the screen's pass (src/gpu/screen.rs): one colour,
+// sRGB-encoded as a target's clear colour is, set by the pipeline.
+override FILL_R: f32 = 0.0;
+override FILL_G: f32 = 0.0;
+override FILL_B: f32 = 0.0;
+
+@fragment
+fn fs_fill() -> @location(0) vec4<f32> {
+    return vec4<f32>(FILL_R, FILL_G, FILL_B, 1.0);
 }
 
 // Into a target that stores what it is given (the images are sRGB-encoded bytes).

@@ -158,6 +158,9 @@ pub struct Layout {
     /// The shader editor's text area and its Reset button, while shown.
     pub editor: Option<egui::Rect>,
     pub reset: Option<egui::Rect>,
+    /// The last frame was drawn straight into the screen's pass, not into the view's
+    /// target (see `gpu/screen.rs`).
+    pub on_screen: bool,
 }
 
 impl Default for Layout {
@@ -174,6 +177,7 @@ impl Default for Layout {
             tab: Tab::Controls,
             editor: None,
             reset: None,
+            on_screen: false,
         }
     }
 }
@@ -214,6 +218,26 @@ impl egui_wgpu::CallbackTrait for ViewportPaint {
     }
 }
 
+/// Draws the lesson's frame inside egui's pass, on the surface itself: the view's
+/// background, then the lesson's draws ([`Stage::render_on_screen`]).
+struct ScreenPaint {
+    background: std::sync::Arc<crate::gpu::screen::Background>,
+    draws: crate::gpu::screen::ScreenDraws,
+}
+
+impl egui_wgpu::CallbackTrait for ScreenPaint {
+    fn paint(
+        &self,
+        info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        _resources: &egui_wgpu::CallbackResources,
+    ) {
+        let px = info.viewport_in_pixels();
+        self.background.draw(pass);
+        (self.draws)(pass, [px.left_px as f32, px.top_px as f32, px.width_px as f32, px.height_px as f32]);
+    }
+}
+
 /// The Shader tab's report: status, problems, agreement.
 type ShaderReport = (String, Vec<String>, Option<f64>);
 /// What the host was last told: the layout, the description, the Shader tab's
@@ -226,8 +250,14 @@ pub struct App {
     stage: Stage,
     lang: Lang,
     viewport: Option<Viewport>,
-    /// What the texture currently shows; a frame is rendered only when this changes.
+    /// What the view currently shows; a frame is rendered only when this changes.
     shown: Option<(State, u32, u32)>,
+    /// The frame of `shown` was drawn on the screen, not into the view's target, which
+    /// the next repaint of the same state fills first (see [`App::viewport_ui`]).
+    target_stale: bool,
+    /// Whether eframe's pass has the depth buffer the screen's draws need
+    /// ([`App::draw_on_screen`]), and the view's background for them.
+    screen: Option<std::sync::Arc<crate::gpu::screen::Background>>,
     /// The state whose slow work (a bake, the overview's truth) the last rendered
     /// frame left unfinished, and when that frame began (see `slow_work_budget`).
     settling: Option<(State, web_time::Instant)>,
@@ -303,6 +333,8 @@ impl App {
             lang,
             viewport: None,
             shown: None,
+            target_stale: false,
+            screen: None,
             settling: None,
             changed_at: None,
             message: Message::None,
@@ -366,6 +398,33 @@ impl App {
         if let Some(text) = editor.take_to_store() {
             self.host.store_shader(self.stage.desc().id, text.as_deref());
         }
+    }
+
+    /// eframe's pass has the screen's depth buffer (`gpu::screen`): the lesson may draw
+    /// its frames straight into it where its passes are not timed on the GPU.
+    /// Call before the first frame: the view's copy is rebuilt for that pass too.
+    pub fn draw_on_screen(&mut self) {
+        use crate::gpu::screen::{screen_depth, Background};
+        let copy = screen_depth(false, wgpu::CompareFunction::Always);
+        let pipeline = ImagePipeline::new(&self.gpu, self.screen_format, Some(copy), true);
+        self.renderer.write().callback_resources.insert(pipeline);
+        self.viewport = None;
+        self.screen = Some(std::sync::Arc::new(Background::new(&self.gpu, self.screen_format)));
+    }
+
+    /// Whether this frame of `w`×`h` pixels (`smooth`: filtered up to the screen) can
+    /// be drawn on the screen: the lesson can, eframe's pass has the depth, passes
+    /// are not timed (the screen's pass is egui's, with no timestamps of ours), and
+    /// nothing else draws with the lesson before egui's pass is submitted (an
+    /// exercise's check, the Shader tab's probe: they would overwrite the uniforms
+    /// the screen's draws read).
+    fn on_screen(&self, viewport: &Viewport, smooth: bool) -> bool {
+        self.screen.is_some()
+            && self.stage.desc().on_screen
+            && !smooth
+            && viewport.target.timer.is_none()
+            && !self.exercises.busy()
+            && !(self.tab == Tab::Shader && self.show_controls && self.editor.is_some())
     }
 
     pub fn gpu(&self) -> &Gpu {
@@ -590,10 +649,19 @@ impl App {
         let key = (self.stage.state.clone(), w, h);
         let start = web_time::Instant::now();
         let budget = (self.shown.as_ref() != Some(&key)).then(|| self.slow_work_budget(start));
+        // Filtered where the view has fewer pixels than the screen (RENDER_MAX_PPP).
+        let smooth = (w as f32) < (size.x * ui.ctx().pixels_per_point()).round() - 0.5;
         let Some(viewport) = &self.viewport else { return };
+        let mut on_screen = None;
         if let Some(budget) = budget {
             self.stage.budget = Some(budget);
-            self.stage.render(&self.gpu, &viewport.target);
+            if self.on_screen(viewport, smooth) {
+                on_screen = self.stage.render_on_screen(&self.gpu, self.screen_format, (w, h));
+            }
+            if on_screen.is_none() {
+                self.stage.render(&self.gpu, &viewport.target);
+            }
+            self.target_stale = on_screen.is_some();
             // The stage's other renders (the Shader tab's probe) keep the frame's budget.
             self.stage.budget = Some(FRAME_BUDGET);
             // Slow work (a bake) goes on over the next frames; while the learner is
@@ -612,6 +680,13 @@ impl App {
             self.frames += 1;
             self.host.rendered(self.frames, &self.stage.state);
             self.host.timings(&self.stage.frame_times(&viewport.target));
+        } else if self.target_stale {
+            // A repaint of a frame drawn on the screen (the pointer moved over the
+            // controls, say): the frame goes into the view's target once, which this
+            // and later repaints copy; drawing it on the screen again would cost its
+            // whole camera pass each time.
+            self.stage.render(&self.gpu, &viewport.target);
+            self.target_stale = false;
         }
         // GPU times arrive a frame or two after their frame (see `on_ready` above);
         // `poll_timings` takes them at the start of the frame that wakes.
@@ -641,12 +716,17 @@ impl App {
             }
         }
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
-        // Filtered where the view has fewer pixels than the screen (RENDER_MAX_PPP).
-        let smooth = (w as f32) < (size.x * ui.ctx().pixels_per_point()).round() - 0.5;
-        ui.painter().add(egui_wgpu::Callback::new_paint_callback(
-            rect,
-            ViewportPaint { image: viewport.image.clone(), smooth },
-        ));
+        let painter = ui.painter();
+        match (on_screen, &self.screen) {
+            (Some(draws), Some(background)) => painter.add(egui_wgpu::Callback::new_paint_callback(
+                rect,
+                ScreenPaint { background: background.clone(), draws },
+            )),
+            _ => painter.add(egui_wgpu::Callback::new_paint_callback(
+                rect,
+                ViewportPaint { image: viewport.image.clone(), smooth },
+            )),
+        };
         let response = response.on_hover_text(DRAG_HINT.get(self.lang));
         // Captions the lesson asks for (the overview's tile names), over the image.
         for ([x, y], text) in self.stage.labels(self.lang) {
@@ -961,6 +1041,7 @@ impl App {
                 .ctx
                 .data(|d| d.get_temp::<egui::Rect>(egui::Id::unique(crate::shader_editor::RESET_BUTTON)))
                 .filter(|_| shader_shown),
+            on_screen: self.target_stale,
         };
         if layout != self.reported.0 {
             self.host.layout(&layout);

@@ -1,7 +1,10 @@
 //! The page's `?bench=N`: the lesson's frame timed alone, as the three.js peer
-//! times its `render()`. A frame is the lesson's passes into its target and the
-//! copy of that picture into a screen-sized image (what the page's paint callback
-//! draws), finished on the GPU as three.js finishes its frames: on WebGL2 the
+//! times its `render()`. A frame is what the page draws for a changed state: the
+//! lesson's passes into its target and the copy of that picture into a screen-sized
+//! image (what the page's paint callback draws), or, where the page draws the lesson
+//! straight on the screen (`gpu/screen.rs`: a lesson that can, passes not timed),
+//! its light passes and its draws into that image with the screen's depth buffer;
+//! finished on the GPU as three.js finishes its frames: on WebGL2 the
 //! context's `finish()` and a 1-pixel `readPixels` (`finish()` alone is a flush in
 //! Chromium), on WebGPU the queue's `onSubmittedWorkDone`. Frames follow each other at once; no UI frame and no animation frame
 //! comes between them. The bench draws with its own [`Stage`] and targets, built
@@ -16,6 +19,7 @@
 //! benchmark's key presses (`web/bench.mjs`); against the moving bench, that leaves
 //! what the page's shell adds.
 
+use crate::gpu::screen::{self, Background};
 use crate::gpu::{Gpu, GpuError, ImagePipeline, Target};
 use crate::lesson::State;
 use crate::stage::Stage;
@@ -99,6 +103,10 @@ struct BenchFrame {
     copy: ImagePipeline,
     image: wgpu::BindGroup,
     screen: wgpu::TextureView,
+    format: wgpu::TextureFormat,
+    /// The screen's depth and the view's background, where the lesson draws on the
+    /// screen as the page would.
+    on_screen: Option<(wgpu::TextureView, Background)>,
     motion: Motion,
 }
 
@@ -114,23 +122,20 @@ impl BenchFrame {
         let target = Target::colour_only(gpu, width, height)?;
         let copy = ImagePipeline::new(gpu, format, None, false);
         let image = copy.bind_group(gpu, &target.color_view);
-        let screen = gpu
-            .device
-            .create_texture(&wgpu::TextureDescriptor {
-                label: Some("bench screen"),
-                size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                view_formats: &[],
-            })
-            .create_view(&Default::default());
+        let texture = |label, format| {
+            let usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
+            gpu.texture_2d(label, (width, height), format, usage).create_view(&Default::default())
+        };
+        let screen = texture("bench screen", format);
+        // As the page decides (`App::on_screen`), less what only the page has.
+        let on_screen = (state.desc().on_screen && target.timer.is_none() && screen::can_draw_into(format))
+            .then(|| {
+                (texture("bench screen depth", screen::SCREEN_DEPTH_FORMAT), Background::new(gpu, format))
+            });
         let mut stage = Stage::with_state(gpu, state);
         stage.redraw = true;
         stage.budget = (motion == Motion::MovingLight).then_some(crate::app::FRAME_BUDGET);
-        Ok(Self { stage, gpu: gpu.clone(), target, copy, image, screen, motion })
+        Ok(Self { stage, gpu: gpu.clone(), target, copy, image, screen, format, on_screen, motion })
     }
 
     /// The median of `frames` frames, after the warm-up.
@@ -160,11 +165,29 @@ impl BenchFrame {
     }
 
     fn draw(&mut self) {
-        self.stage.render(&self.gpu, &self.target);
+        let size = (self.target.width, self.target.height);
+        let draws = match &self.on_screen {
+            Some(_) => self.stage.render_on_screen(&self.gpu, self.format, size),
+            None => None,
+        };
+        if draws.is_none() {
+            self.stage.render(&self.gpu, &self.target);
+        }
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
         {
+            let depth = self.on_screen.as_ref().filter(|_| draws.is_some()).map(|(depth, _)| {
+                // As eframe's pass: cleared to far, not kept.
+                wgpu::RenderPassDepthStencilAttachment {
+                    view: depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }
+            });
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("bench copy to the screen"),
+                label: Some("bench screen"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                     view: &self.screen,
                     depth_slice: None,
@@ -174,9 +197,16 @@ impl BenchFrame {
                         store: wgpu::StoreOp::Store,
                     },
                 })],
+                depth_stencil_attachment: depth,
                 ..Default::default()
             });
-            self.copy.draw(&mut pass, &self.image);
+            match (&draws, &self.on_screen) {
+                (Some(draws), Some((_, background))) => {
+                    background.draw(&mut pass);
+                    draws(&mut pass, [0.0, 0.0, size.0 as f32, size.1 as f32]);
+                }
+                _ => self.copy.draw(&mut pass, &self.image),
+            }
         }
         self.gpu.queue.submit([encoder.finish()]);
     }

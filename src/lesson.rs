@@ -3,6 +3,7 @@
 //! sets. A lesson is one folder, `lessons/<id>/` (its code, shaders and texts),
 //! and one row of [`crate::lessons::LESSONS`].
 
+use crate::gpu::screen::ScreenDraws;
 use crate::gpu::{Gpu, SceneGpu, Target};
 use crate::i18n::{Lang, Tr};
 use crate::params::{format_vec3, parse_vec3, Common, InputError, ResKnob, Spec, Value};
@@ -15,6 +16,20 @@ use glam::Mat4;
 pub trait Lesson {
     /// Render `frame` into `target`'s colour and mask attachments, and submit.
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target);
+
+    /// The same frame's picture drawn straight into the screen's pass, of colour
+    /// format `screen` (see [`crate::gpu::screen`]): the work before that pass
+    /// (uniforms, passes into the lesson's own textures) submitted now, the pass's
+    /// draws returned. `None` (the default): the lesson draws into targets only
+    /// (its passes need stencil, or draw over their own picture).
+    fn render_on_screen(
+        &mut self,
+        _gpu: &Gpu,
+        _frame: &Frame<'_>,
+        _screen: wgpu::TextureFormat,
+    ) -> Option<ScreenDraws> {
+        None
+    }
 
     /// Short read-only facts for the controls panel (what the current state means).
     fn status(&self, _lang: Lang) -> Vec<String> {
@@ -107,6 +122,9 @@ pub struct LessonDesc {
     pub bench_res: &'static [u32],
     /// The lesson's WGSL files, each compiled after the shared prelude.
     pub shaders: &'static [Shader],
+    /// Whether [`Lesson::render_on_screen`] draws its view (the page then asks
+    /// eframe for the depth buffer those draws need).
+    pub on_screen: bool,
     pub text_en: &'static str,
     pub text_ru: &'static str,
     /// How the technique appears as a tile of the overview; `None`: it does not.

@@ -1,6 +1,7 @@
 //! A lesson on stage: its state, its GPU object and the scene built from the state.
 //! The app, the CLI, the benchmark and the tests all render through this.
 
+use crate::gpu::screen::ScreenDraws;
 use crate::gpu::{Gpu, SceneGpu, Target};
 use crate::i18n::Lang;
 use crate::lesson::{Frame, Lesson, LessonDesc, State};
@@ -137,6 +138,34 @@ impl Stage {
             timer.end(gpu);
         }
         self.cpu_ms = start.elapsed().as_secs_f64() * 1e3;
+    }
+
+    /// A frame of `width`×`height` pixels drawn straight into the screen's pass (see
+    /// [`crate::gpu::screen`]), when the lesson can: its draws, for that pass. The
+    /// passes are not timed on the GPU (the screen's pass is egui's); the CPU time
+    /// of recording them is ([`Stage::frame_times`]).
+    pub fn render_on_screen(
+        &mut self,
+        gpu: &Gpu,
+        screen: wgpu::TextureFormat,
+        (width, height): (u32, u32),
+    ) -> Option<ScreenDraws> {
+        if !crate::gpu::screen::can_draw_into(screen) {
+            return None;
+        }
+        let start = web_time::Instant::now();
+        self.scene(gpu);
+        let frame = Frame {
+            state: &self.state,
+            scene: &self.scene,
+            scene_gpu: &self.scene_gpu,
+            clip_from_world: self.state.clip_from_world(width, height),
+            budget: self.budget,
+            redraw: self.redraw,
+        };
+        let draws = self.lesson.render_on_screen(gpu, &frame, screen)?;
+        self.cpu_ms = start.elapsed().as_secs_f64() * 1e3;
+        Some(draws)
     }
 
     /// What the last frames cost: the GPU time of each pass where the device can

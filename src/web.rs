@@ -187,6 +187,7 @@ impl Host for PageHost {
         set_attribute(&canvas, "data-tab", tab);
         set_attribute(&canvas, "data-editor", &layout.editor.map(rect).unwrap_or_default());
         set_attribute(&canvas, "data-reset", &layout.reset.map(rect).unwrap_or_default());
+        set_attribute(&canvas, "data-drawn", if layout.on_screen { "screen" } else { "target" });
     }
 
     fn describe(&mut self, text: &str) {
@@ -387,6 +388,12 @@ impl WebHandle {
                 {
                     let mut options = eframe::WebOptions::default();
                     crate::app::request_pass_timing(&mut options.wgpu_options);
+                    // The depth buffer of the lesson's draws in egui's pass, for a
+                    // lesson that can draw there (`gpu/screen.rs`); the others would
+                    // only pay for its clear.
+                    if desc.on_screen {
+                        options.depth_buffer = crate::gpu::screen::SCREEN_DEPTH_BITS;
+                    }
                     options
                 },
                 Box::new(move |cc| {
@@ -397,6 +404,9 @@ impl WebHandle {
                     cc.egui_ctx.all_styles_mut(|style| crate::app::page_style(style, touch, reduced_motion));
                     let host = PageHost { canvas_id: canvas_id.clone() };
                     let mut app = App::with(cc, Some(desc.id), lang, mode, Box::new(host))?;
+                    if desc.on_screen {
+                        app.draw_on_screen();
+                    }
                     for problem in app.apply_settings(&settings) {
                         warn(&format!("shadowlab: {problem}"));
                     }

@@ -54,6 +54,7 @@ static DESC: LessonDesc = LessonDesc {
     actions: &[],
     bench_res: &[],
     shaders: &[SHADER],
+    on_screen: false,
     text_en: "# No shadows",
     text_ru: "# Без теней",
     exercises: &[],

@@ -128,6 +128,7 @@ pub static DESC: LessonDesc = LessonDesc {
     actions: &[Action { label: tr("Re-bake now", "Пересчитать сейчас"), apply: rebake }],
     bench_res: &[128, 256, 512, 1024],
     shaders: &[SHADER],
+    on_screen: false,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
     card: CARD,

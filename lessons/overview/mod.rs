@@ -59,6 +59,7 @@ pub static DESC: LessonDesc = LessonDesc {
     }],
     bench_res: &[],
     shaders: &[],
+    on_screen: false,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
     card: CARD,

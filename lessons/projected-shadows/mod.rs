@@ -132,6 +132,7 @@ pub static DESC: LessonDesc = LessonDesc {
     actions: &[],
     bench_res: &[],
     shaders: &[SHADER],
+    on_screen: false,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
     card: CARD,

@@ -16,6 +16,7 @@ mod frustum;
 pub use frustum::{LightFrustum, MAX_FOV_DEGREES};
 
 use crate::exercise::{num, Check, Exercise};
+use crate::gpu::screen::{screen_depth, ScreenDraws, SCREEN_DEPTH_FORMAT};
 use crate::gpu::{
     scene_depth, scene_targets, uniform_entry, Gpu, ImagePipeline, LineRenderer, LineVertex, PipelineSpec,
     ScenePipeline, SceneVertex, Target, COLOR_FORMAT,
@@ -154,6 +155,7 @@ pub static DESC: LessonDesc = LessonDesc {
     actions: &[],
     bench_res: &[],
     shaders: &[SHADER],
+    on_screen: true,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
     card: CARD,
@@ -218,10 +220,25 @@ pub struct ShadowMaps {
     depth_preview_pipeline: wgpu::RenderPipeline,
     /// The camera pass without PCF and with it (see [`PCF_OVERRIDE`]).
     main_pipelines: [ScenePipeline; 2],
+    /// What the camera pass's pipelines are built from, for the screen's variants.
+    module: wgpu::ShaderModule,
+    main_layout: wgpu::PipelineLayout,
     inset: ImagePipeline,
     lines: LineRenderer,
     map: Option<ShadowMap>,
     frustum: Option<LightFrustum>,
+    /// The camera pass's pipelines for the screen's pass, once asked for.
+    screen: Option<ScreenPipelines>,
+}
+
+/// The camera pass and the overlays in the screen's pass (see
+/// [`crate::gpu::screen`]): its colour format, no mask, depth without stencil.
+struct ScreenPipelines {
+    format: wgpu::TextureFormat,
+    /// Without PCF and with it, as [`ShadowMaps::main_pipelines`].
+    main: [wgpu::RenderPipeline; 2],
+    inset: wgpu::RenderPipeline,
+    lines: wgpu::RenderPipeline,
 }
 
 impl ShadowMaps {
@@ -315,12 +332,8 @@ impl ShadowMaps {
             depth: scene_depth(true, wgpu::CompareFunction::Less),
             primitive: Default::default(),
         };
-        let main_pipelines = [false, true].map(|pcf| {
-            gpu.specialised_scene_pipeline(
-                camera_spec.clone(),
-                &[(PCF_OVERRIDE, if pcf { 1.0 } else { 0.0 })],
-            )
-        });
+        let main_pipelines =
+            [false, true].map(|pcf| gpu.specialised_scene_pipeline(camera_spec.clone(), &pcf_constant(pcf)));
         // The inset is drawn in the overlay pass, which has the target's depth.
         let inset = ImagePipeline::new(
             gpu,
@@ -337,11 +350,43 @@ impl ShadowMaps {
             linear,
             depth_pipeline,
             main_pipelines,
+            module,
+            main_layout,
             inset,
             lines: LineRenderer::new(gpu),
             map: None,
             frustum: None,
+            screen: None,
         }
+    }
+
+    /// The screen's pipelines for colour format `format`, built the first time.
+    fn screen_pipelines(&mut self, gpu: &Gpu, format: wgpu::TextureFormat) -> &ScreenPipelines {
+        if self.screen.as_ref().is_none_or(|p| p.format != format) {
+            let target =
+                [Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })];
+            let spec = PipelineSpec {
+                label: "shadow-maps camera, on the screen",
+                layout: &self.main_layout,
+                module: &self.module,
+                vertex: "vs_main",
+                buffers: &[Some(SceneVertex::LAYOUT)],
+                fragment: Some(("fs_main", &target)),
+                depth: screen_depth(true, wgpu::CompareFunction::Less),
+                primitive: Default::default(),
+            };
+            self.screen = Some(ScreenPipelines {
+                format,
+                main: [false, true].map(|pcf| gpu.specialised_pipeline(spec.clone(), &pcf_constant(pcf))),
+                inset: self.inset.variant(
+                    gpu,
+                    format,
+                    Some(screen_depth(false, wgpu::CompareFunction::Always)),
+                ),
+                lines: self.lines.variant(gpu, format, SCREEN_DEPTH_FORMAT),
+            });
+        }
+        self.screen.as_ref().expect("built above")
     }
 
     /// (Re)create the map when its size changes.
@@ -424,7 +469,7 @@ impl ShadowMaps {
         encoder: &mut wgpu::CommandEncoder,
         map: &ShadowMap,
         frame: &Frame<'_>,
-        target: &Target,
+        target: Option<&Target>,
         picture: bool,
     ) {
         let preview = [Some(wgpu::RenderPassColorAttachment {
@@ -453,7 +498,7 @@ impl ShadowMaps {
                 }),
                 stencil_ops: None,
             }),
-            timestamp_writes: target.timestamps(label),
+            timestamp_writes: target.and_then(|t| t.timestamps(label)),
             ..Default::default()
         });
         pass.set_pipeline(pipeline);
@@ -474,16 +519,15 @@ impl ShadowMaps {
             self.lines.draw(&mut pass);
         }
         if s.inset {
-            let side = (target.width.min(target.height) as f32 * 0.3).floor().max(1.0);
-            let margin = (side * 0.04).floor();
-            pass.set_viewport(target.width as f32 - side - margin, margin, side, side, 0.0, 1.0);
+            let [x, y, side, _] = inset_viewport([0.0, 0.0, target.width as f32, target.height as f32]);
+            pass.set_viewport(x, y, side, side, 0.0, 1.0);
             self.inset.draw(&mut pass, &map.inset_bind_group);
         }
     }
-}
 
-impl Lesson for ShadowMaps {
-    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+    /// Everything a frame needs before its camera pass, for either path: the
+    /// uniforms, the frustum's lines, the map at the state's size.
+    fn prepare(&mut self, gpu: &Gpu, frame: &Frame<'_>) -> Settings {
         let state = frame.state;
         let s: Settings = state.settings();
         let light = state.common.light;
@@ -509,13 +553,33 @@ impl Lesson for ShadowMaps {
             self.lines.set(gpu, frame.clip_from_world, &frustum_lines(&frustum, light));
         }
         self.update_map(gpu, state.common.res);
+        s
+    }
+}
+
+/// The inset's square (`[x, y, side, side]`, pixels) in the top right corner of
+/// the view `[x, y, width, height]`: a third of its shorter side, a small margin.
+fn inset_viewport([x, y, width, height]: [f32; 4]) -> [f32; 4] {
+    let side = (width.min(height) * 0.3).floor().max(1.0);
+    let margin = (side * 0.04).floor();
+    [x + width - side - margin, y + margin, side, side]
+}
+
+/// The value of [`PCF_OVERRIDE`] for a pipeline with PCF or without.
+fn pcf_constant(pcf: bool) -> [(&'static str, f64); 1] {
+    [(PCF_OVERRIDE, if pcf { 1.0 } else { 0.0 })]
+}
+
+impl Lesson for ShadowMaps {
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+        let s = self.prepare(gpu, frame);
         let Some(map) = &self.map else { return };
 
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-maps") });
-        self.light_pass(&mut encoder, map, frame, target, false);
+        self.light_pass(&mut encoder, map, frame, Some(target), false);
         if s.inset {
-            self.light_pass(&mut encoder, map, frame, target, true);
+            self.light_pass(&mut encoder, map, frame, Some(target), true);
         }
         {
             // Step 2: the camera pass compares against the map.
@@ -530,6 +594,46 @@ impl Lesson for ShadowMaps {
             self.overlay_pass(&mut encoder, map, target, &s);
         }
         gpu.queue.submit([encoder.finish()]);
+    }
+
+    /// Step 1 submitted now; step 2 and the overlays as draws for the screen's pass,
+    /// the same draws as [`ShadowMaps::render`]'s camera and overlay passes.
+    fn render_on_screen(
+        &mut self,
+        gpu: &Gpu,
+        frame: &Frame<'_>,
+        screen: wgpu::TextureFormat,
+    ) -> Option<ScreenDraws> {
+        let s = self.prepare(gpu, frame);
+        self.screen_pipelines(gpu, screen);
+        let (map, pipelines) = (self.map.as_ref()?, self.screen.as_ref()?);
+        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("shadow-maps, light passes"),
+        });
+        self.light_pass(&mut encoder, map, frame, None, false);
+        if s.inset {
+            self.light_pass(&mut encoder, map, frame, None, true);
+        }
+        gpu.queue.submit([encoder.finish()]);
+
+        let camera = pipelines.main[(s.filter == Filter::Pcf) as usize].clone();
+        let bind_group = map.bind_groups[(s.filter == Filter::Hardware) as usize].clone();
+        let scene = frame.scene_gpu.clone();
+        let inset = s.inset.then(|| (pipelines.inset.clone(), map.inset_bind_group.clone()));
+        let lines = s.frustum.then(|| (pipelines.lines.clone(), self.lines.clone()));
+        Some(std::sync::Arc::new(move |pass: &mut wgpu::RenderPass<'_>, view: [f32; 4]| {
+            pass.set_pipeline(&camera);
+            pass.set_bind_group(0, &bind_group, &[]);
+            scene.draw_all(pass);
+            if let Some((pipeline, lines)) = &lines {
+                lines.draw_with(pipeline, pass);
+            }
+            if let Some((pipeline, image)) = &inset {
+                let [x, y, side, _] = inset_viewport(view);
+                pass.set_viewport(x, y, side, side, 0.0, 1.0);
+                ImagePipeline::draw_with(pipeline, pass, image);
+            }
+        }))
     }
 
     fn status(&self, lang: Lang) -> Vec<String> {

@@ -9,6 +9,8 @@ use super::Gpu;
 
 pub struct ImagePipeline {
     layout: wgpu::BindGroupLayout,
+    pipeline_layout: wgpu::PipelineLayout,
+    module: wgpu::ShaderModule,
     nearest: wgpu::Sampler,
     /// The smooth variant's sampler.
     linear: Option<wgpu::Sampler>,
@@ -74,40 +76,32 @@ impl ImagePipeline {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let build = |fragment: &str| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("image"),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_image"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: Default::default(),
-                depth_stencil: depth.clone(),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(&if format.is_srgb() {
-                        format!("{fragment}_to_srgb")
-                    } else {
-                        fragment.to_string()
-                    }),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        let pipeline = build("fs_image");
-        let smooth = smooth.then(|| build("fs_image_smooth"));
-        Self { layout, nearest, linear, pipeline, smooth }
+        let pipeline = build(device, &pipeline_layout, &module, "fs_image", format, depth.clone());
+        let smooth =
+            smooth.then(|| build(device, &pipeline_layout, &module, "fs_image_smooth", format, depth));
+        Self { layout, pipeline_layout, module, nearest, linear, pipeline, smooth }
+    }
+
+    /// The nearest-texel pipeline for another pass (the screen's, see
+    /// [`super::screen`]), drawing the same bind groups.
+    pub fn variant(
+        &self,
+        gpu: &Gpu,
+        format: wgpu::TextureFormat,
+        depth: Option<wgpu::DepthStencilState>,
+    ) -> wgpu::RenderPipeline {
+        build(&gpu.device, &self.pipeline_layout, &self.module, "fs_image", format, depth)
+    }
+
+    /// Draw the image with `pipeline` (this one's or a [`ImagePipeline::variant`]).
+    pub fn draw_with(
+        pipeline: &wgpu::RenderPipeline,
+        pass: &mut wgpu::RenderPass<'_>,
+        image: &wgpu::BindGroup,
+    ) {
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, image, &[]);
+        pass.draw(0..3, 0..1);
     }
 
     /// What one image is bound with.
@@ -129,9 +123,7 @@ impl ImagePipeline {
 
     /// Draw the image over the pass's current viewport, nearest texel.
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, image: &wgpu::BindGroup) {
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, image, &[]);
-        pass.draw(0..3, 0..1);
+        Self::draw_with(&self.pipeline, pass, image);
     }
 
     /// Draw it filtered bilinearly (nearest where the variant was not built).
@@ -140,4 +132,45 @@ impl ImagePipeline {
         pass.set_bind_group(0, image, &[]);
         pass.draw(0..3, 0..1);
     }
+}
+
+/// An image pipeline into `format` with fragment entry `fragment` (its `_to_srgb`
+/// form into an sRGB format).
+fn build(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    fragment: &str,
+    format: wgpu::TextureFormat,
+    depth: Option<wgpu::DepthStencilState>,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("image"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_image"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: Default::default(),
+        depth_stencil: depth,
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(&if format.is_srgb() {
+                format!("{fragment}_to_srgb")
+            } else {
+                fragment.to_string()
+            }),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }

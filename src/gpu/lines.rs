@@ -17,8 +17,11 @@ impl LineVertex {
 
 /// Draws world-space line lists over the scene, depth-tested, in an overlay pass on
 /// the image only (the mask is left alone: a wireframe is a teaching overlay).
+#[derive(Clone)]
 pub struct LineRenderer {
     pipeline: wgpu::RenderPipeline,
+    pipeline_layout: wgpu::PipelineLayout,
+    module: wgpu::ShaderModule,
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     vertices: Option<wgpu::Buffer>,
@@ -31,24 +34,23 @@ impl LineRenderer {
         // The camera: one matrix.
         let super::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } =
             gpu.uniform_binding("lines", 64);
-        let pipeline = gpu.pipeline(PipelineSpec {
-            label: "lines",
-            layout: &pipeline_layout,
-            module: &module,
-            vertex: "vs_main",
-            buffers: &[Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<LineVertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-            })],
-            fragment: Some(("fs_main", &color_target(None))),
-            depth: scene_depth(false, wgpu::CompareFunction::LessEqual),
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::LineList,
-                ..Default::default()
-            },
-        });
-        Self { pipeline, uniforms, bind_group, vertices: None, count: 0 }
+        let pipeline =
+            build(gpu, &pipeline_layout, &module, color_target(None), scene_depth(false, DEPTH_TEST));
+        Self { pipeline, pipeline_layout, module, uniforms, bind_group, vertices: None, count: 0 }
+    }
+
+    /// The pipeline for another pass (the screen's, see [`super::screen`]):
+    /// into `format`, depth-tested against `depth`'s format.
+    pub fn variant(
+        &self,
+        gpu: &Gpu,
+        format: wgpu::TextureFormat,
+        depth: wgpu::TextureFormat,
+    ) -> wgpu::RenderPipeline {
+        let target =
+            [Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })];
+        let depth = wgpu::DepthStencilState { format: depth, ..scene_depth(false, DEPTH_TEST) };
+        build(gpu, &self.pipeline_layout, &self.module, target, depth)
     }
 
     /// Replace the lines (pairs of vertices) and the camera.
@@ -66,11 +68,42 @@ impl LineRenderer {
     }
 
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.draw_with(&self.pipeline, pass);
+    }
+
+    /// Draw the lines with `pipeline` (this renderer's or a [`LineRenderer::variant`]).
+    pub fn draw_with(&self, pipeline: &wgpu::RenderPipeline, pass: &mut wgpu::RenderPass<'_>) {
         if let Some(vertices) = &self.vertices {
-            pass.set_pipeline(&self.pipeline);
+            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
             pass.set_vertex_buffer(0, vertices.slice(..));
             pass.draw(0..self.count, 0..1);
         }
     }
+}
+
+/// Lines are drawn where they are not behind the scene.
+const DEPTH_TEST: wgpu::CompareFunction = wgpu::CompareFunction::LessEqual;
+
+fn build(
+    gpu: &Gpu,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    target: [Option<wgpu::ColorTargetState>; 1],
+    depth: wgpu::DepthStencilState,
+) -> wgpu::RenderPipeline {
+    gpu.pipeline(PipelineSpec {
+        label: "lines",
+        layout,
+        module,
+        vertex: "vs_main",
+        buffers: &[Some(wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<LineVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+        })],
+        fragment: Some(("fs_main", &target)),
+        depth,
+        primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
+    })
 }

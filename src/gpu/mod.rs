@@ -1,10 +1,11 @@
 //! The GPU parts every lesson shares: the device, the offscreen target, the scene's
-//! buffers, a line renderer and read-back.
+//! buffers, a line renderer, read-back, and drawing straight into the screen's pass.
 
 mod image;
 mod lines;
 mod readback;
 mod scene_gpu;
+pub mod screen;
 mod target;
 mod timer;
 
@@ -201,6 +202,26 @@ impl Gpu {
                 wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(view) },
                 wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(sampler) },
             ],
+        })
+    }
+
+    /// A 2D texture of one mip level and one sample (every image the lessons draw into).
+    pub fn texture_2d(
+        &self,
+        label: &str,
+        (width, height): (u32, u32),
+        format: wgpu::TextureFormat,
+        usage: wgpu::TextureUsages,
+    ) -> wgpu::Texture {
+        self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage,
+            view_formats: &[],
         })
     }
 

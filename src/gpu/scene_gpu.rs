@@ -27,7 +27,9 @@ pub struct MeshRange {
     pub indices: std::ops::Range<u32>,
 }
 
-/// The scene's meshes in one vertex and one index buffer.
+/// The scene's meshes in one vertex and one index buffer (cloned as handles: the
+/// screen's draws keep one, see `screen.rs`).
+#[derive(Clone)]
 pub struct SceneGpu {
     pub vertices: wgpu::Buffer,
     pub indices: wgpu::Buffer,

@@ -61,18 +61,7 @@ impl Target {
         if width > max || height > max {
             return Err(TargetError::TooLarge(width, height, max));
         }
-        let make = |label, format, usage| {
-            gpu.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
+        let make = |label, format, usage| gpu.texture_2d(label, (width, height), format, usage);
         use wgpu::TextureUsages as U;
         // COPY_DST: the overview composes its tiles into one target by copies.
         let color = make(

@@ -55,6 +55,33 @@ async function open(backend, url, viewport = { width: 1280, height: 900 }) {
 
 const attr = (frame, name) => frame.evaluate((n) => document.getElementById('lesson-canvas').getAttribute(n), name);
 
+/// The canvas's picture `shot` against the native render of `state` at its size: the
+/// same picture, and the shadowed receiver darker than the lit one.
+function compareWithNative(backend, id, shot, state, name = id) {
+  const native = path.join(out, `native-${name}.png`), mask = path.join(out, `native-${name}-mask.png`);
+  const sets = Object.entries(state).filter(([k]) => !['light', 'normal', 'res', 'camera'].includes(k)).flatMap(([k, v]) => ['--set', `${k}=${v}`]);
+  execFileSync(bin, ['render', '--lesson', id, '--out', native, '--mask', mask, '--size', `${shot.width}x${shot.height}`, '--light', state.light, '--plane-normal', state.normal, '--res', state.res, '--camera', state.camera, ...sets], { stdio: 'pipe' });
+  const img = decodePng(fs.readFileSync(native)), m = decodePng(fs.readFileSync(mask));
+  assert.equal(img.width, shot.width);
+  let diff = 0, n = 0, lit = [0, 0], dark = [0, 0];
+  for (let y = 0; y < shot.height; y++) {
+    for (let x = 0; x < shot.width; x++) {
+      if (x < 200 && y < 60) continue; // the "show controls" button
+      const i = (y * shot.width + x) * 4;
+      const lum = (shot.rgba[i] + shot.rgba[i + 1] + shot.rgba[i + 2]) / 765;
+      diff += Math.abs(lum - (img.rgba[i] + img.rgba[i + 1] + img.rgba[i + 2]) / 765);
+      n++;
+      if (m.rgba[i + 3] === 255 && m.rgba[i] > 230) { lit[0] += lum; lit[1]++; }
+      if (m.rgba[i + 3] === 255 && m.rgba[i] < 20) { dark[0] += lum; dark[1]++; }
+    }
+  }
+  const meanDiff = diff / n, litMean = lit[0] / lit[1], darkMean = dark[0] / dark[1];
+  console.log(`${backend} ${id}: mean |browser − native| ${meanDiff.toFixed(4)}, lit ${litMean.toFixed(3)}, shadow ${darkMean.toFixed(3)}`);
+  assert.ok(dark[1] > 1000 && lit[1] > 10000, 'the native mask has shadow and light');
+  assert.ok(darkMean < litMean - 0.15, `shadow ${darkMean} must be darker than light ${litMean}`);
+  assert.ok(meanDiff < 0.03, `the browser's picture differs from the native one by ${meanDiff}`);
+}
+
 for (const backend of ['webgpu', 'webgl2']) {
   for (const lang of ['en', 'ru']) {
     for (const id of lessons) {
@@ -90,28 +117,7 @@ for (const backend of ['webgpu', 'webgl2']) {
       const state = stateOf(await attr(page, 'data-state'));
       await page.close();
       assert.deepEqual(problems, []);
-      const native = path.join(out, `native-${id}.png`), mask = path.join(out, `native-${id}-mask.png`);
-      const sets = Object.entries(state).filter(([k]) => !['light', 'normal', 'res', 'camera'].includes(k)).flatMap(([k, v]) => ['--set', `${k}=${v}`]);
-      execFileSync(bin, ['render', '--lesson', id, '--out', native, '--mask', mask, '--size', `${shot.width}x${shot.height}`, '--light', state.light, '--plane-normal', state.normal, '--res', state.res, '--camera', state.camera, ...sets], { stdio: 'pipe' });
-      const img = decodePng(fs.readFileSync(native)), m = decodePng(fs.readFileSync(mask));
-      assert.equal(img.width, shot.width);
-      let diff = 0, n = 0, lit = [0, 0], dark = [0, 0];
-      for (let y = 0; y < shot.height; y++) {
-        for (let x = 0; x < shot.width; x++) {
-          if (x < 200 && y < 60) continue; // the "show controls" button
-          const i = (y * shot.width + x) * 4;
-          const lum = (shot.rgba[i] + shot.rgba[i + 1] + shot.rgba[i + 2]) / 765;
-          diff += Math.abs(lum - (img.rgba[i] + img.rgba[i + 1] + img.rgba[i + 2]) / 765);
-          n++;
-          if (m.rgba[i + 3] === 255 && m.rgba[i] > 230) { lit[0] += lum; lit[1]++; }
-          if (m.rgba[i + 3] === 255 && m.rgba[i] < 20) { dark[0] += lum; dark[1]++; }
-        }
-      }
-      const meanDiff = diff / n, litMean = lit[0] / lit[1], darkMean = dark[0] / dark[1];
-      console.log(`${backend} ${id}: mean |browser − native| ${meanDiff.toFixed(4)}, lit ${litMean.toFixed(3)}, shadow ${darkMean.toFixed(3)}`);
-      assert.ok(dark[1] > 1000 && lit[1] > 10000, 'the native mask has shadow and light');
-      assert.ok(darkMean < litMean - 0.15, `shadow ${darkMean} must be darker than light ${litMean}`);
-      assert.ok(meanDiff < 0.03, `the browser's picture differs from the native one by ${meanDiff}`);
+      compareWithNative(backend, id, shot, state);
     });
   }
 
@@ -299,6 +305,27 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.ok(seconds < 3, `${seconds} s to draw again`);
     await page.close();
     assert.deepEqual(problems, []);
+  });
+
+  // Where passes are not timed (WebGL2), a changed shadow-maps frame is drawn
+  // straight into egui's pass on the canvas (src/gpu/screen.rs), not copied there
+  // from a texture; on WebGPU the passes are timed, so it stays in its target.
+  test(`${backend}: a changed shadow-maps frame is drawn on the screen where passes are not timed`, async () => {
+    const { page, problems } = await open(backend, '/embed.html?lesson=shadow-maps&controls=0&inset=0&light=2.5,7,3', { width: 1000, height: 900 });
+    await firstFrame(page);
+    await page.waitForTimeout(300);
+    await page.focus('#lesson-canvas'); // keys without a click: no pointer over the view
+    await page.keyboard.press('ArrowRight');
+    await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.state.includes('light=2.75,7,3&'), null, { timeout: 20_000 });
+    const want = backend === 'webgl2' ? 'screen' : 'target';
+    assert.equal(await attr(page, 'data-drawn'), want);
+    const shot = decodePng(await page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-shadow-maps-on-screen.png`) }));
+    // No repaint came between: the picture is the frame drawn on the screen.
+    assert.equal(await attr(page, 'data-drawn'), want);
+    const state = stateOf(await attr(page, 'data-state'));
+    await page.close();
+    assert.deepEqual(problems, []);
+    compareWithNative(backend, 'shadow-maps', shot, state, 'shadow-maps-on-screen');
   });
 
   test(`${backend}: the shortcut keys move the light, one press one step`, async () => {

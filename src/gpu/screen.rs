@@ -1,0 +1,87 @@
+//! Drawing a lesson straight into the screen's pass: the pass eframe begins on the
+//! surface for egui, which draws the lesson's view through a paint callback.
+//!
+//! The usual path renders the lesson into its own [`super::Target`] and copies that
+//! picture into egui's pass ([`super::ImagePipeline`]): a full-screen copy each
+//! frame, which on WebGL2's CPU rasteriser (SwiftShader) costs 7 to 10 ms at
+//! 1280×720, a quarter of the shadow-maps frame. A lesson whose camera pass needs
+//! nothing the screen's pass lacks (no stencil, no mask, no second pass over its own
+//! picture) can instead return its pass's draws ([`ScreenDraws`]), which the
+//! callback replays inside egui's pass, on the surface itself.
+//!
+//! The screen's pass has the surface's colour format and a depth buffer without
+//! stencil ([`SCREEN_DEPTH_FORMAT`], eframe's `depth_buffer: 24`), both cleared:
+//! colour to the panels' colour, depth to far. [`Background`] paints the view's
+//! rectangle first.
+
+use super::Gpu;
+
+/// eframe's depth buffer for the screen's pass: 24 bits, no stencil
+/// (`egui_wgpu::depth_format_from_bits(24, 0)`).
+pub const SCREEN_DEPTH_BITS: u8 = 24;
+pub const SCREEN_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
+
+/// One frame's draws inside the screen's pass. The pass's viewport is the view's
+/// rectangle when they are called; the argument is that rectangle in pixels
+/// (`[x, y, width, height]`), for draws placed inside it (an inset). They can be
+/// called again for the same frame (a repaint) while nothing else has drawn with
+/// the lesson.
+pub type ScreenDraws = std::sync::Arc<dyn Fn(&mut wgpu::RenderPass<'_>, [f32; 4]) + Send + Sync>;
+
+/// Whether a lesson can draw into a screen of this colour format: the lessons'
+/// shaders write sRGB-encoded values (`encode_srgb`), which an sRGB format would
+/// encode again.
+pub fn can_draw_into(format: wgpu::TextureFormat) -> bool {
+    !format.is_srgb()
+}
+
+/// The depth state of a pipeline in the screen's pass.
+pub fn screen_depth(write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState { format: SCREEN_DEPTH_FORMAT, ..super::scene_depth(write, compare) }
+}
+
+/// The view's background ([`super::target::BACKGROUND`]) over the pass's viewport:
+/// what a target's scene pass clears to, drawn as one triangle that neither tests
+/// nor writes depth.
+pub struct Background {
+    pipeline: wgpu::RenderPipeline,
+}
+
+impl Background {
+    pub fn new(gpu: &Gpu, format: wgpu::TextureFormat) -> Self {
+        let module = gpu.shader(crate::shaders::IMAGE);
+        let layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("background"),
+            bind_group_layouts: &[],
+            immediate_size: 0,
+        });
+        let bg = super::target::BACKGROUND;
+        let constants = [("FILL_R", bg.r), ("FILL_G", bg.g), ("FILL_B", bg.b)];
+        let pipeline = gpu.specialised_pipeline(
+            super::PipelineSpec {
+                label: "background",
+                layout: &layout,
+                module: &module,
+                vertex: "vs_image",
+                buffers: &[],
+                fragment: Some((
+                    "fs_fill",
+                    &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                )),
+                depth: screen_depth(false, wgpu::CompareFunction::Always),
+                primitive: Default::default(),
+            },
+            &constants,
+        );
+        Self { pipeline }
+    }
+
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        pass.set_pipeline(&self.pipeline);
+        pass.draw(0..3, 0..1);
+    }
+}

@@ -1,0 +1,167 @@
+//! Drawing straight into the screen's pass (src/gpu/screen.rs) against the usual
+//! path: the lesson rendered into its own target, on lavapipe. The page draws the
+//! shadow-maps view this way where the device does not time passes (WebGL2), so the
+//! picture must be the target's, pixel for pixel: the same shaders and the same
+//! rasterisation, into another pass. The screen here is larger than the view, which
+//! sits inside it off the origin as the view sits beside the controls, so a draw
+//! placed against the pass rather than the view (the inset) would show.
+
+mod common;
+
+use common::{gpu, out_dir, state};
+use shadowlab::gpu::screen::{Background, SCREEN_DEPTH_FORMAT};
+use shadowlab::gpu::{read_texture_rgba8, Gpu, Target};
+use shadowlab::stage::Stage;
+
+const W: u32 = 320;
+const H: u32 = 200;
+/// Where the view starts on the screen, and the screen's size.
+const AT: (u32, u32) = (48, 12);
+const SCREEN: (u32, u32) = (W + 64, H + 20);
+/// The screen's clear colour (the panels'), left alone outside the view.
+const PANEL: [u8; 4] = [27, 27, 27, 255];
+
+fn target_picture(gpu: &Gpu, stage: &mut Stage) -> Vec<u8> {
+    let target = Target::colour_only(gpu, W, H).unwrap();
+    stage.render(gpu, &target);
+    read_texture_rgba8(gpu, &target.color).unwrap()
+}
+
+/// The screen after one frame of the lesson's screen draws, RGBA whatever the format.
+fn screen_picture(gpu: &Gpu, stage: &mut Stage, format: wgpu::TextureFormat) -> Vec<u8> {
+    let draws = stage.render_on_screen(gpu, format, (W, H)).expect("the lesson draws on the screen");
+    let texture = |format, usage| gpu.texture_2d("test screen", SCREEN, format, usage);
+    use wgpu::TextureUsages as U;
+    let color = texture(format, U::RENDER_ATTACHMENT | U::COPY_SRC);
+    let depth = texture(SCREEN_DEPTH_FORMAT, U::RENDER_ATTACHMENT);
+    let (color_view, depth_view) =
+        (color.create_view(&Default::default()), depth.create_view(&Default::default()));
+    let background = Background::new(gpu, format);
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    {
+        let c = |v: u8| v as f64 / 255.0;
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("test screen"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &color_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color {
+                        r: c(PANEL[0]),
+                        g: c(PANEL[1]),
+                        b: c(PANEL[2]),
+                        a: 1.0,
+                    }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            ..Default::default()
+        });
+        let view = [AT.0 as f32, AT.1 as f32, W as f32, H as f32];
+        pass.set_viewport(view[0], view[1], view[2], view[3], 0.0, 1.0);
+        background.draw(&mut pass);
+        draws(&mut pass, view);
+    }
+    gpu.queue.submit([encoder.finish()]);
+    let mut pixels = read_texture_rgba8(gpu, &color).unwrap();
+    if format == wgpu::TextureFormat::Bgra8Unorm {
+        pixels.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
+    }
+    pixels
+}
+
+fn check(pairs: &[(&str, &str)], format: wgpu::TextureFormat) {
+    let gpu = gpu();
+    let mut stage = Stage::with_state(&gpu, state(&gpu, "shadow-maps", pairs));
+    let expected = target_picture(&gpu, &mut stage);
+    let screen = screen_picture(&gpu, &mut stage, format);
+    let name =
+        format!("screen-{}-{format:?}", pairs.iter().map(|(k, v)| format!("{k}{v}")).collect::<String>());
+    image::save_buffer(
+        out_dir().join(format!("{name}.png")),
+        &screen,
+        SCREEN.0,
+        SCREEN.1,
+        image::ColorType::Rgba8,
+    )
+    .unwrap();
+    // The inset's square (the lesson's `inset_viewport`: a third of the shorter side,
+    // top right). Its picture is the map's preview sampled nearest at a ratio of 256
+    // texels to 60 pixels, so a sample that lands on a texel's edge may take either
+    // neighbour where the view's origin moved: measured 27 of its 3 600 pixels here.
+    let side = (H as f32 * 0.3).floor() as u32;
+    let margin = (side as f32 * 0.04).floor() as u32;
+    let inset_shown = !pairs.contains(&("inset", "0"));
+    let in_inset = |x: u32, y: u32| {
+        inset_shown && x >= W - side - margin && x < W - margin && y >= margin && y < margin + side
+    };
+    let (mut differing, mut inset_differing) = (0, 0);
+    let mut worst = 0;
+    for y in 0..SCREEN.1 {
+        for x in 0..SCREEN.0 {
+            let i = ((y * SCREEN.0 + x) * 4) as usize;
+            let got = &screen[i..i + 4];
+            let inside = (AT.0..AT.0 + W).contains(&x) && (AT.1..AT.1 + H).contains(&y);
+            if !inside {
+                assert_eq!(got, PANEL, "{name}: drawn outside the view at {x},{y}");
+                continue;
+            }
+            let j = (((y - AT.1) * W + (x - AT.0)) * 4) as usize;
+            let d = got.iter().zip(&expected[j..j + 4]).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+            if in_inset(x - AT.0, y - AT.1) {
+                inset_differing += (d > 0) as usize;
+                continue;
+            }
+            worst = worst.max(d);
+            differing += (d > 0) as usize;
+            if d > 1 && std::env::var("SCREEN_DEBUG").is_ok() {
+                eprintln!("{name}: {x},{y}: {got:?} vs {:?}", &expected[j..j + 4]);
+            }
+        }
+    }
+    // Not a blank view: the scene's many shades are there.
+    let shades: std::collections::HashSet<&[u8]> = expected.chunks_exact(4).collect();
+    assert!(shades.len() > 200, "{name}: the target's picture has only {} colours", shades.len());
+    // Measured: identical (0 pixels differ). One level would be a rounding of the
+    // format; more, or more than a few pixels, a different picture.
+    assert!(
+        worst <= 1 && differing <= (W * H / 1000) as usize,
+        "{name}: {differing} pixels differ, worst by {worst}"
+    );
+    assert!(
+        inset_differing <= (side * side / 50) as usize,
+        "{name}: {inset_differing} pixels of the inset differ"
+    );
+}
+
+#[test]
+fn the_screens_picture_is_the_targets() {
+    check(&[], wgpu::TextureFormat::Bgra8Unorm);
+    check(
+        &[("inset", "1"), ("frustum", "1"), ("filter", "pcf"), ("res", "256")],
+        wgpu::TextureFormat::Rgba8Unorm,
+    );
+    check(&[("inset", "0"), ("filter", "none"), ("res", "64")], wgpu::TextureFormat::Bgra8Unorm);
+}
+
+#[test]
+fn the_registry_says_which_lessons_draw_on_the_screen() {
+    let gpu = gpu();
+    for desc in shadowlab::lessons::LESSONS {
+        let mut stage = Stage::with_state(&gpu, state(&gpu, desc.id, &[]));
+        let draws = stage.render_on_screen(&gpu, wgpu::TextureFormat::Bgra8Unorm, (W, H)).is_some();
+        assert_eq!(draws, desc.on_screen, "{}: `on_screen` in its registry row", desc.id);
+    }
+    // An sRGB screen would encode the lessons' encoded colours again.
+    let mut stage = Stage::with_state(&gpu, state(&gpu, "shadow-maps", &[]));
+    assert!(stage.render_on_screen(&gpu, wgpu::TextureFormat::Bgra8UnormSrgb, (W, H)).is_none());
+}
