@@ -394,6 +394,11 @@ impl WebHandle {
                     if desc.on_screen {
                         options.depth_buffer = crate::gpu::screen::SCREEN_DEPTH_BITS;
                     }
+                    // No dithering of egui's pixels: the panel is flat colours and text,
+                    // with no gradient to band, and on a CPU rasteriser (SwiftShader,
+                    // where a browser has no GPU) its noise is a fifth of the panel's
+                    // cost (16.5 → 12.9 ms a frame at 1280×720, WebGL2).
+                    options.dithering = false;
                     options
                 },
                 Box::new(move |cc| {
