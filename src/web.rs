@@ -397,7 +397,7 @@ impl WebHandle {
                     // No dithering of egui's pixels: the panel is flat colours and text,
                     // with no gradient to band, and on a CPU rasteriser (SwiftShader,
                     // where a browser has no GPU) its noise is a fifth of the panel's
-                    // cost (16.5 → 12.9 ms a frame at 1280×720, WebGL2).
+                    // cost (16.5 ms a frame down to 12.9 at 1280×720, WebGL2).
                     options.dithering = false;
                     options
                 },
