@@ -3,7 +3,7 @@
 //! lesson's passes into its target and the copy of that picture into a screen-sized
 //! image (what the page's paint callback draws), or, where the page draws the lesson
 //! straight on the screen (`gpu/screen.rs`: a lesson that can, passes not timed),
-//! its light passes and its draws into that image with the screen's depth buffer;
+//! its passes into its own textures and its draws into that image with the screen's depth buffer;
 //! finished on the GPU as three.js finishes its frames: on WebGL2 the
 //! context's `finish()` and a 1-pixel `readPixels` (`finish()` alone is a flush in
 //! Chromium), on WebGPU the queue's `onSubmittedWorkDone`. Frames follow each other at once; no UI frame and no animation frame

@@ -1,8 +1,9 @@
 //! Drawing straight into the screen's pass (src/gpu/screen.rs) against the usual
 //! path: the lesson rendered into its own target, on lavapipe. The page draws the
-//! shadow-maps view this way where the device does not time passes (WebGL2), so the
-//! picture must be the target's, pixel for pixel: the same shaders and the same
-//! rasterisation, into another pass. The screen here is larger than the view, which
+//! views of the lessons that can (shadow maps, vertex shadows, light maps) this way
+//! where the device does not time passes (WebGL2), so the picture must be the
+//! target's, pixel for pixel: the same shaders and the same rasterisation, into
+//! another pass. The screen here is larger than the view, which
 //! sits inside it off the origin as the view sits beside the controls, so a draw
 //! placed against the pass rather than the view (the inset) would show.
 
@@ -79,13 +80,13 @@ fn screen_picture(gpu: &Gpu, stage: &mut Stage, format: wgpu::TextureFormat) -> 
     pixels
 }
 
-fn check(pairs: &[(&str, &str)], format: wgpu::TextureFormat) {
+fn check(lesson: &str, pairs: &[(&str, &str)], format: wgpu::TextureFormat) {
     let gpu = gpu();
-    let mut stage = Stage::with_state(&gpu, state(&gpu, "shadow-maps", pairs));
+    let mut stage = Stage::with_state(&gpu, state(&gpu, lesson, pairs));
     let expected = target_picture(&gpu, &mut stage);
     let screen = screen_picture(&gpu, &mut stage, format);
-    let name =
-        format!("screen-{}-{format:?}", pairs.iter().map(|(k, v)| format!("{k}{v}")).collect::<String>());
+    let settings: String = pairs.iter().map(|(k, v)| format!("-{k}{v}")).collect();
+    let name = format!("screen-{lesson}{settings}-{format:?}");
     image::save_buffer(
         out_dir().join(format!("{name}.png")),
         &screen,
@@ -100,7 +101,7 @@ fn check(pairs: &[(&str, &str)], format: wgpu::TextureFormat) {
     // neighbour where the view's origin moved: measured 27 of its 3 600 pixels here.
     let side = (H as f32 * 0.3).floor() as u32;
     let margin = (side as f32 * 0.04).floor() as u32;
-    let inset_shown = !pairs.contains(&("inset", "0"));
+    let inset_shown = lesson == "shadow-maps" && !pairs.contains(&("inset", "0"));
     let in_inset = |x: u32, y: u32| {
         inset_shown && x >= W - side - margin && x < W - margin && y >= margin && y < margin + side
     };
@@ -131,12 +132,14 @@ fn check(pairs: &[(&str, &str)], format: wgpu::TextureFormat) {
     // Not a blank view: the scene's many shades are there.
     let shades: std::collections::HashSet<&[u8]> = expected.chunks_exact(4).collect();
     assert!(shades.len() > 200, "{name}: the target's picture has only {} colours", shades.len());
-    // Measured: identical (0 pixels differ). One level would be a rounding of the
-    // format; more, or more than a few pixels, a different picture.
-    assert!(
-        worst <= 1 && differing <= (W * H / 1000) as usize,
-        "{name}: {differing} pixels differ, worst by {worst}"
-    );
+    // Measured: the shaded scene identical, pixel for pixel. A wireframe's edge
+    // pixels may fall either way (11 of the vertex-shadows grid's here): a line's
+    // coverage depends on where it crosses a pixel, which the view's origin moves by
+    // a rounding, and its depth test against a lifted plane on the depth format
+    // (the screen's has no stencil). At most 0.1% of the view may differ; a shifted,
+    // missing or differently shaded object changes thousands of pixels.
+    eprintln!("{name}: {differing} pixels differ (worst by {worst}), {inset_differing} of the inset");
+    assert!(differing <= (W * H / 1000) as usize, "{name}: {differing} pixels differ, worst by {worst}");
     assert!(
         inset_differing <= (side * side / 50) as usize,
         "{name}: {inset_differing} pixels of the inset differ"
@@ -145,12 +148,15 @@ fn check(pairs: &[(&str, &str)], format: wgpu::TextureFormat) {
 
 #[test]
 fn the_screens_picture_is_the_targets() {
-    check(&[], wgpu::TextureFormat::Bgra8Unorm);
-    check(
-        &[("inset", "1"), ("frustum", "1"), ("filter", "pcf"), ("res", "256")],
-        wgpu::TextureFormat::Rgba8Unorm,
-    );
-    check(&[("inset", "0"), ("filter", "none"), ("res", "64")], wgpu::TextureFormat::Bgra8Unorm);
+    use wgpu::TextureFormat::{Bgra8Unorm, Rgba8Unorm};
+    check("shadow-maps", &[], Bgra8Unorm);
+    check("shadow-maps", &[("inset", "1"), ("frustum", "1"), ("filter", "pcf"), ("res", "256")], Rgba8Unorm);
+    check("shadow-maps", &[("inset", "0"), ("filter", "none"), ("res", "64")], Bgra8Unorm);
+    // The wireframe on (the default) and off, one light and two.
+    check("vertex-shadows", &[], Bgra8Unorm);
+    check("vertex-shadows", &[("wireframe", "0"), ("light2-on", "0"), ("res", "64")], Rgba8Unorm);
+    check("light-maps", &[], Bgra8Unorm);
+    check("light-maps", &[("filter", "nearest"), ("res", "32"), ("light2-on", "1")], Rgba8Unorm);
 }
 
 #[test]

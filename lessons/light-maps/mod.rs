@@ -11,6 +11,7 @@
 pub mod bake;
 
 use crate::exercise::{num, Check, Exercise};
+use crate::gpu::screen::{self, ScreenDraws};
 use crate::gpu::{
     scene_depth, scene_targets, uniform_entry, Gpu, PipelineSpec, ScenePipeline, SceneVertex, Target,
 };
@@ -128,7 +129,7 @@ pub static DESC: LessonDesc = LessonDesc {
     actions: &[Action { label: tr("Re-bake now", "Пересчитать сейчас"), apply: rebake }],
     bench_res: &[128, 256, 512, 1024],
     shaders: &[SHADER],
-    on_screen: false,
+    on_screen: true,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
     card: CARD,
@@ -325,6 +326,27 @@ impl LightMaps {
 
     /// Start a bake when its input changed, advance it within the budget, upload the
     /// rows it finished.
+    /// Everything a frame needs before its pass, for either path: a step of the
+    /// bake and the uniforms.
+    fn prepare(&mut self, gpu: &Gpu, frame: &Frame<'_>) -> Settings {
+        self.advance_bake(gpu, frame);
+        let state = frame.state;
+        let s: Settings = state.settings();
+        let plane = frame.scene.receiver.plane;
+        let (tu, tv) = plane.tangents();
+        let uniforms = Uniforms {
+            clip_from_world: frame.clip_from_world.to_cols_array(),
+            light1: Light { position: state.common.light, on: s.light1_on }.to_uniform(),
+            light2: Light { position: s.light2, on: s.light2_on }.to_uniform(),
+            eye_position: state.common.camera.eye().extend(1.0).to_array(),
+            plane_point: plane.point.extend(1.0).to_array(),
+            tangent_u: tu.extend(frame.scene.receiver.size).to_array(),
+            tangent_v: tv.extend(0.0).to_array(),
+        };
+        gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        s
+    }
+
     fn advance_bake(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
         let input = bake_input(frame.state, frame.scene.receiver);
         if self.bake.as_ref().is_none_or(|b| b.input != input) {
@@ -370,21 +392,7 @@ impl LightMaps {
 
 impl Lesson for LightMaps {
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
-        self.advance_bake(gpu, frame);
-        let state = frame.state;
-        let s: Settings = state.settings();
-        let plane = frame.scene.receiver.plane;
-        let (tu, tv) = plane.tangents();
-        let uniforms = Uniforms {
-            clip_from_world: frame.clip_from_world.to_cols_array(),
-            light1: Light { position: state.common.light, on: s.light1_on }.to_uniform(),
-            light2: Light { position: s.light2, on: s.light2_on }.to_uniform(),
-            eye_position: state.common.camera.eye().extend(1.0).to_array(),
-            plane_point: plane.point.extend(1.0).to_array(),
-            tangent_u: tu.extend(frame.scene.receiver.size).to_array(),
-            tangent_v: tv.extend(0.0).to_array(),
-        };
-        gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let s = self.prepare(gpu, frame);
         let Some(map) = &self.map else { return };
         let bind_group = &map.bind_groups[s.filter as usize];
         let mut encoder =
@@ -405,6 +413,28 @@ impl Lesson for LightMaps {
             }
         }
         gpu.queue.submit([encoder.finish()]);
+    }
+
+    /// The same scene pass as draws for the screen's pass.
+    fn render_on_screen(
+        &mut self,
+        gpu: &Gpu,
+        frame: &Frame<'_>,
+        screen: wgpu::TextureFormat,
+    ) -> Option<ScreenDraws> {
+        let s = self.prepare(gpu, frame);
+        let bind_group = self.map.as_ref()?.bind_groups[s.filter as usize].clone();
+        let [receiver, occluder] =
+            [&self.receiver_pipeline, &self.occluder_pipeline].map(|p| p.on_screen(gpu, screen));
+        let scene = frame.scene_gpu.clone();
+        Some(screen::draws(move |pass, _view| {
+            pass.set_bind_group(0, &bind_group, &[]);
+            scene.bind(pass);
+            for mesh in &scene.meshes {
+                pass.set_pipeline(if mesh.role == Role::Receiver { &receiver } else { &occluder });
+                pass.draw_indexed(mesh.indices.clone(), 0, 0..1);
+            }
+        }))
     }
 
     fn progress(&self) -> Option<f32> {

@@ -16,7 +16,7 @@ mod frustum;
 pub use frustum::{LightFrustum, MAX_FOV_DEGREES};
 
 use crate::exercise::{num, Check, Exercise};
-use crate::gpu::screen::{screen_depth, ScreenDraws, SCREEN_DEPTH_FORMAT};
+use crate::gpu::screen::{self, ScreenDraws};
 use crate::gpu::{
     scene_depth, scene_targets, uniform_entry, Gpu, ImagePipeline, LineRenderer, LineVertex, PipelineSpec,
     ScenePipeline, SceneVertex, Target, COLOR_FORMAT,
@@ -220,25 +220,10 @@ pub struct ShadowMaps {
     depth_preview_pipeline: wgpu::RenderPipeline,
     /// The camera pass without PCF and with it (see [`PCF_OVERRIDE`]).
     main_pipelines: [ScenePipeline; 2],
-    /// What the camera pass's pipelines are built from, for the screen's variants.
-    module: wgpu::ShaderModule,
-    main_layout: wgpu::PipelineLayout,
     inset: ImagePipeline,
     lines: LineRenderer,
     map: Option<ShadowMap>,
     frustum: Option<LightFrustum>,
-    /// The camera pass's pipelines for the screen's pass, once asked for.
-    screen: Option<ScreenPipelines>,
-}
-
-/// The camera pass and the overlays in the screen's pass (see
-/// [`crate::gpu::screen`]): its colour format, no mask, depth without stencil.
-struct ScreenPipelines {
-    format: wgpu::TextureFormat,
-    /// Without PCF and with it, as [`ShadowMaps::main_pipelines`].
-    main: [wgpu::RenderPipeline; 2],
-    inset: wgpu::RenderPipeline,
-    lines: wgpu::RenderPipeline,
 }
 
 impl ShadowMaps {
@@ -350,43 +335,11 @@ impl ShadowMaps {
             linear,
             depth_pipeline,
             main_pipelines,
-            module,
-            main_layout,
             inset,
             lines: LineRenderer::new(gpu),
             map: None,
             frustum: None,
-            screen: None,
         }
-    }
-
-    /// The screen's pipelines for colour format `format`, built the first time.
-    fn screen_pipelines(&mut self, gpu: &Gpu, format: wgpu::TextureFormat) -> &ScreenPipelines {
-        if self.screen.as_ref().is_none_or(|p| p.format != format) {
-            let target =
-                [Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })];
-            let spec = PipelineSpec {
-                label: "shadow-maps camera, on the screen",
-                layout: &self.main_layout,
-                module: &self.module,
-                vertex: "vs_main",
-                buffers: &[Some(SceneVertex::LAYOUT)],
-                fragment: Some(("fs_main", &target)),
-                depth: screen_depth(true, wgpu::CompareFunction::Less),
-                primitive: Default::default(),
-            };
-            self.screen = Some(ScreenPipelines {
-                format,
-                main: [false, true].map(|pcf| gpu.specialised_pipeline(spec.clone(), &pcf_constant(pcf))),
-                inset: self.inset.variant(
-                    gpu,
-                    format,
-                    Some(screen_depth(false, wgpu::CompareFunction::Always)),
-                ),
-                lines: self.lines.variant(gpu, format, SCREEN_DEPTH_FORMAT),
-            });
-        }
-        self.screen.as_ref().expect("built above")
     }
 
     /// (Re)create the map when its size changes.
@@ -605,8 +558,7 @@ impl Lesson for ShadowMaps {
         screen: wgpu::TextureFormat,
     ) -> Option<ScreenDraws> {
         let s = self.prepare(gpu, frame);
-        self.screen_pipelines(gpu, screen);
-        let (map, pipelines) = (self.map.as_ref()?, self.screen.as_ref()?);
+        let map = self.map.as_ref()?;
         let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("shadow-maps, light passes"),
         });
@@ -616,12 +568,12 @@ impl Lesson for ShadowMaps {
         }
         gpu.queue.submit([encoder.finish()]);
 
-        let camera = pipelines.main[(s.filter == Filter::Pcf) as usize].clone();
+        let camera = self.main_pipelines[(s.filter == Filter::Pcf) as usize].on_screen(gpu, screen);
         let bind_group = map.bind_groups[(s.filter == Filter::Hardware) as usize].clone();
         let scene = frame.scene_gpu.clone();
-        let inset = s.inset.then(|| (pipelines.inset.clone(), map.inset_bind_group.clone()));
-        let lines = s.frustum.then(|| (pipelines.lines.clone(), self.lines.clone()));
-        Some(std::sync::Arc::new(move |pass: &mut wgpu::RenderPass<'_>, view: [f32; 4]| {
+        let inset = s.inset.then(|| (self.inset.on_screen(gpu, screen), map.inset_bind_group.clone()));
+        let lines = s.frustum.then(|| (self.lines.on_screen(gpu, screen), self.lines.clone()));
+        Some(screen::draws(move |pass, view| {
             pass.set_pipeline(&camera);
             pass.set_bind_group(0, &bind_group, &[]);
             scene.draw_all(pass);

@@ -10,6 +10,7 @@
 //! other not, the surface is half lit.
 
 use crate::exercise::{num, Check, Exercise};
+use crate::gpu::screen::{self, ScreenDraws};
 use crate::gpu::{
     scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, PipelineSpec, ScenePipeline, SceneVertex,
     Target,
@@ -128,7 +129,7 @@ pub static DESC: LessonDesc = LessonDesc {
     actions: &[],
     bench_res: &[],
     shaders: &[SHADER],
-    on_screen: false,
+    on_screen: true,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
     card: CARD,
@@ -228,6 +229,25 @@ impl VertexShadows {
         }
     }
 
+    /// Everything a frame needs before its passes, for either path: the visibility,
+    /// the wireframe (returns whether it is shown) and the uniforms.
+    fn prepare(&mut self, gpu: &Gpu, frame: &Frame<'_>) -> bool {
+        self.update_visibility(gpu, frame);
+        let wireframe = frame.state.settings::<Settings>().wireframe;
+        if wireframe {
+            self.update_wireframe(gpu, frame);
+        }
+        let [light1, light2] = lights(frame.state);
+        let uniforms = Uniforms {
+            clip_from_world: frame.clip_from_world.to_cols_array(),
+            light1: light1.to_uniform(),
+            light2: light2.to_uniform(),
+            eye_position: frame.state.common.camera.eye().extend(1.0).to_array(),
+        };
+        gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        wireframe
+    }
+
     /// Recompute the per-vertex visibility when a light or the geometry changed.
     fn update_visibility(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
         let lights = lights(frame.state);
@@ -279,19 +299,7 @@ impl VertexShadows {
 
 impl Lesson for VertexShadows {
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
-        self.update_visibility(gpu, frame);
-        let wireframe = frame.state.settings::<Settings>().wireframe;
-        if wireframe {
-            self.update_wireframe(gpu, frame);
-        }
-        let [light1, light2] = lights(frame.state);
-        let uniforms = Uniforms {
-            clip_from_world: frame.clip_from_world.to_cols_array(),
-            light1: light1.to_uniform(),
-            light2: light2.to_uniform(),
-            eye_position: frame.state.common.camera.eye().extend(1.0).to_array(),
-        };
-        gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let wireframe = self.prepare(gpu, frame);
         let mut encoder = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("vertex-shadows") });
@@ -309,6 +317,32 @@ impl Lesson for VertexShadows {
             self.lines.draw(&mut pass);
         }
         gpu.queue.submit([encoder.finish()]);
+    }
+
+    /// The same scene pass and wireframe as draws for the screen's pass.
+    fn render_on_screen(
+        &mut self,
+        gpu: &Gpu,
+        frame: &Frame<'_>,
+        screen: wgpu::TextureFormat,
+    ) -> Option<ScreenDraws> {
+        let wireframe = self.prepare(gpu, frame);
+        let pipeline = self.pipeline.on_screen(gpu, screen);
+        let bind_group = self.bind_group.clone();
+        let visibility = self.visibility.clone();
+        let scene = frame.scene_gpu.clone();
+        let lines = wireframe.then(|| (self.lines.on_screen(gpu, screen), self.lines.clone()));
+        Some(screen::draws(move |pass, _view| {
+            if let Some(visibility) = &visibility {
+                pass.set_pipeline(&pipeline);
+                pass.set_bind_group(0, &bind_group, &[]);
+                pass.set_vertex_buffer(1, visibility.slice(..));
+                scene.draw_all(pass);
+            }
+            if let Some((pipeline, lines)) = &lines {
+                lines.draw_with(pipeline, pass);
+            }
+        }))
     }
 
     fn status(&self, lang: Lang) -> Vec<String> {

@@ -17,6 +17,8 @@ pub struct ImagePipeline {
     pub pipeline: wgpu::RenderPipeline,
     /// The bilinear variant, when asked for.
     smooth: Option<wgpu::RenderPipeline>,
+    /// The nearest variant for the screen's pass, once asked for.
+    screen: super::screen::Variant,
 }
 
 impl ImagePipeline {
@@ -79,21 +81,28 @@ impl ImagePipeline {
         let pipeline = build(device, &pipeline_layout, &module, "fs_image", format, depth.clone());
         let smooth =
             smooth.then(|| build(device, &pipeline_layout, &module, "fs_image_smooth", format, depth));
-        Self { layout, pipeline_layout, module, nearest, linear, pipeline, smooth }
+        Self {
+            layout,
+            pipeline_layout,
+            module,
+            nearest,
+            linear,
+            pipeline,
+            smooth,
+            screen: Default::default(),
+        }
     }
 
-    /// The nearest-texel pipeline for another pass (the screen's, see
-    /// [`super::screen`]), drawing the same bind groups.
-    pub fn variant(
-        &self,
-        gpu: &Gpu,
-        format: wgpu::TextureFormat,
-        depth: Option<wgpu::DepthStencilState>,
-    ) -> wgpu::RenderPipeline {
-        build(&gpu.device, &self.pipeline_layout, &self.module, "fs_image", format, depth)
+    /// The nearest-texel pipeline for the screen's pass (see [`super::screen`]),
+    /// drawing the same bind groups; it neither tests nor writes the screen's depth.
+    pub fn on_screen(&self, gpu: &Gpu, format: wgpu::TextureFormat) -> wgpu::RenderPipeline {
+        let depth = super::screen::screen_depth(false, wgpu::CompareFunction::Always);
+        self.screen.get(format, || {
+            build(&gpu.device, &self.pipeline_layout, &self.module, "fs_image", format, Some(depth))
+        })
     }
 
-    /// Draw the image with `pipeline` (this one's or a [`ImagePipeline::variant`]).
+    /// Draw the image with `pipeline` (this one's or [`ImagePipeline::on_screen`]).
     pub fn draw_with(
         pipeline: &wgpu::RenderPipeline,
         pass: &mut wgpu::RenderPass<'_>,

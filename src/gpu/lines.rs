@@ -26,6 +26,8 @@ pub struct LineRenderer {
     bind_group: wgpu::BindGroup,
     vertices: Option<wgpu::Buffer>,
     count: u32,
+    /// The variant for the screen's pass, once asked for.
+    screen: super::screen::Variant,
 }
 
 impl LineRenderer {
@@ -36,21 +38,32 @@ impl LineRenderer {
             gpu.uniform_binding("lines", 64);
         let pipeline =
             build(gpu, &pipeline_layout, &module, color_target(None), scene_depth(false, DEPTH_TEST));
-        Self { pipeline, pipeline_layout, module, uniforms, bind_group, vertices: None, count: 0 }
+        Self {
+            pipeline,
+            pipeline_layout,
+            module,
+            uniforms,
+            bind_group,
+            vertices: None,
+            count: 0,
+            screen: Default::default(),
+        }
     }
 
-    /// The pipeline for another pass (the screen's, see [`super::screen`]):
-    /// into `format`, depth-tested against `depth`'s format.
-    pub fn variant(
-        &self,
-        gpu: &Gpu,
-        format: wgpu::TextureFormat,
-        depth: wgpu::TextureFormat,
-    ) -> wgpu::RenderPipeline {
-        let target =
-            [Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })];
-        let depth = wgpu::DepthStencilState { format: depth, ..scene_depth(false, DEPTH_TEST) };
-        build(gpu, &self.pipeline_layout, &self.module, target, depth)
+    /// The pipeline for the screen's pass (see [`super::screen`]): into `format`,
+    /// depth-tested against the screen's depth.
+    pub fn on_screen(&self, gpu: &Gpu, format: wgpu::TextureFormat) -> wgpu::RenderPipeline {
+        self.screen.get(format, || {
+            let target =
+                [Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })];
+            build(
+                gpu,
+                &self.pipeline_layout,
+                &self.module,
+                target,
+                super::screen::screen_depth(false, DEPTH_TEST),
+            )
+        })
     }
 
     /// Replace the lines (pairs of vertices) and the camera.
@@ -71,7 +84,7 @@ impl LineRenderer {
         self.draw_with(&self.pipeline, pass);
     }
 
-    /// Draw the lines with `pipeline` (this renderer's or a [`LineRenderer::variant`]).
+    /// Draw the lines with `pipeline` (this renderer's or [`LineRenderer::on_screen`]).
     pub fn draw_with(&self, pipeline: &wgpu::RenderPipeline, pass: &mut wgpu::RenderPass<'_>) {
         if let Some(vertices) = &self.vertices {
             pass.set_pipeline(pipeline);

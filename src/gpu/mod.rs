@@ -159,7 +159,9 @@ impl Gpu {
         };
         ScenePipeline {
             colour_only: self.specialised_pipeline(colour_only, constants),
-            both: self.specialised_pipeline(spec, constants),
+            both: self.specialised_pipeline(spec.clone(), constants),
+            recipe: std::sync::Arc::new(Recipe::of(&spec, constants)),
+            screen: Default::default(),
         }
     }
 
@@ -259,10 +261,14 @@ pub struct PipelineSpec<'a> {
 
 /// A scene pipeline for both kinds of [`Target`]: writing the image and the mask, or
 /// the image alone (a colour-only target: the app's view). The fragment shader is
-/// the same; where the target has no mask its mask output is dropped.
+/// the same; where the target has no mask its mask output is dropped. A third
+/// variant, for the screen's pass ([`ScenePipeline::on_screen`]), is built when a
+/// lesson first draws there.
 pub struct ScenePipeline {
     both: wgpu::RenderPipeline,
     colour_only: wgpu::RenderPipeline,
+    recipe: std::sync::Arc<Recipe>,
+    screen: screen::Variant,
 }
 
 impl ScenePipeline {
@@ -273,6 +279,83 @@ impl ScenePipeline {
         } else {
             &self.colour_only
         }
+    }
+
+    /// The variant for the screen's pass (see [`screen`]): the image alone, into the
+    /// screen's colour `format`, with the same depth test against the screen's depth.
+    pub fn on_screen(&self, gpu: &Gpu, format: wgpu::TextureFormat) -> wgpu::RenderPipeline {
+        self.screen.get(format, || self.recipe.build_for_screen(gpu, format))
+    }
+}
+
+/// What a [`ScenePipeline`] keeps of its spec, to build its screen variant later.
+struct Recipe {
+    label: String,
+    layout: wgpu::PipelineLayout,
+    module: wgpu::ShaderModule,
+    vertex: String,
+    /// (stride, step, attributes) of each vertex buffer.
+    buffers: Vec<(u64, wgpu::VertexStepMode, Vec<wgpu::VertexAttribute>)>,
+    /// The fragment entry point and the image's target (its format replaced).
+    fragment: Option<(String, Option<wgpu::ColorTargetState>)>,
+    depth: wgpu::DepthStencilState,
+    primitive: wgpu::PrimitiveState,
+    constants: Vec<(String, f64)>,
+}
+
+impl Recipe {
+    fn of(spec: &PipelineSpec<'_>, constants: &[(&str, f64)]) -> Self {
+        Self {
+            label: spec.label.to_string(),
+            layout: spec.layout.clone(),
+            module: spec.module.clone(),
+            vertex: spec.vertex.to_string(),
+            buffers: spec
+                .buffers
+                .iter()
+                .flatten()
+                .map(|b| (b.array_stride, b.step_mode, b.attributes.to_vec()))
+                .collect(),
+            fragment: spec
+                .fragment
+                .map(|(entry, targets)| (entry.to_string(), targets.first().cloned().flatten())),
+            depth: spec.depth.clone(),
+            primitive: spec.primitive,
+            constants: constants.iter().map(|(k, v)| (k.to_string(), *v)).collect(),
+        }
+    }
+
+    fn build_for_screen(&self, gpu: &Gpu, format: wgpu::TextureFormat) -> wgpu::RenderPipeline {
+        let buffers: Vec<_> = self
+            .buffers
+            .iter()
+            .map(|(stride, step, attributes)| {
+                Some(wgpu::VertexBufferLayout { array_stride: *stride, step_mode: *step, attributes })
+            })
+            .collect();
+        let targets = self
+            .fragment
+            .as_ref()
+            .map(|(_, target)| [target.clone().map(|t| wgpu::ColorTargetState { format, ..t })]);
+        let constants: Vec<(&str, f64)> = self.constants.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+        let label = format!("{}, on the screen", self.label);
+        gpu.specialised_pipeline(
+            PipelineSpec {
+                label: &label,
+                layout: &self.layout,
+                module: &self.module,
+                vertex: &self.vertex,
+                buffers: &buffers,
+                fragment: self
+                    .fragment
+                    .as_ref()
+                    .zip(targets.as_ref())
+                    .map(|((entry, _), t)| (entry.as_str(), &t[..])),
+                depth: wgpu::DepthStencilState { format: screen::SCREEN_DEPTH_FORMAT, ..self.depth.clone() },
+                primitive: self.primitive,
+            },
+            &constants,
+        )
     }
 }
 

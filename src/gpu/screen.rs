@@ -28,11 +28,40 @@ pub const SCREEN_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth2
 /// the lesson.
 pub type ScreenDraws = std::sync::Arc<dyn Fn(&mut wgpu::RenderPass<'_>, [f32; 4]) + Send + Sync>;
 
+/// A lesson's draws as [`ScreenDraws`].
+pub fn draws(f: impl Fn(&mut wgpu::RenderPass<'_>, [f32; 4]) + Send + Sync + 'static) -> ScreenDraws {
+    std::sync::Arc::new(f)
+}
+
 /// Whether a lesson can draw into a screen of this colour format: the lessons'
 /// shaders write sRGB-encoded values (`encode_srgb`), which an sRGB format would
 /// encode again.
 pub fn can_draw_into(format: wgpu::TextureFormat) -> bool {
     !format.is_srgb()
+}
+
+/// A pipeline's variant for the screen's pass (see [`super::ScenePipeline::on_screen`]),
+/// built the first time it is asked for. Shared by its clones.
+#[derive(Clone, Default)]
+pub struct Variant(std::sync::Arc<std::sync::Mutex<Option<(wgpu::TextureFormat, wgpu::RenderPipeline)>>>);
+
+impl Variant {
+    /// The variant for `format`, built by `build` unless it was for that format.
+    pub fn get(
+        &self,
+        format: wgpu::TextureFormat,
+        build: impl FnOnce() -> wgpu::RenderPipeline,
+    ) -> wgpu::RenderPipeline {
+        let mut slot = self.0.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        match &*slot {
+            Some((built, pipeline)) if *built == format => pipeline.clone(),
+            _ => {
+                let pipeline = build();
+                *slot = Some((format, pipeline.clone()));
+                pipeline
+            }
+        }
+    }
 }
 
 /// The depth state of a pipeline in the screen's pass.

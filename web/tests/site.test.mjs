@@ -307,26 +307,30 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.deepEqual(problems, []);
   });
 
-  // Where passes are not timed (WebGL2), a changed shadow-maps frame is drawn
-  // straight into egui's pass on the canvas (src/gpu/screen.rs), not copied there
-  // from a texture; on WebGPU the passes are timed, so it stays in its target.
-  test(`${backend}: a changed shadow-maps frame is drawn on the screen where passes are not timed`, async () => {
-    const { page, problems } = await open(backend, '/embed.html?lesson=shadow-maps&controls=0&inset=0&light=2.5,7,3', { width: 1000, height: 900 });
-    await firstFrame(page);
-    await page.waitForTimeout(300);
-    await page.focus('#lesson-canvas'); // keys without a click: no pointer over the view
-    await page.keyboard.press('ArrowRight');
-    await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.state.includes('light=2.75,7,3&'), null, { timeout: 20_000 });
-    const want = backend === 'webgl2' ? 'screen' : 'target';
-    assert.equal(await attr(page, 'data-drawn'), want);
-    const shot = decodePng(await page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-shadow-maps-on-screen.png`) }));
-    // No repaint came between: the picture is the frame drawn on the screen.
-    assert.equal(await attr(page, 'data-drawn'), want);
-    const state = stateOf(await attr(page, 'data-state'));
-    await page.close();
-    assert.deepEqual(problems, []);
-    compareWithNative(backend, 'shadow-maps', shot, state, 'shadow-maps-on-screen');
-  });
+  // Where passes are not timed (WebGL2), a changed frame of a lesson that can is
+  // drawn straight into egui's pass on the canvas (src/gpu/screen.rs), not copied
+  // there from a texture; on WebGPU the passes are timed, so it stays in its target.
+  // (Light maps can too; a moved light re-bakes over many frames, so its picture is
+  // compared natively, in tests/screen.rs.)
+  for (const id of ['shadow-maps', 'vertex-shadows']) {
+    test(`${backend}: a changed ${id} frame is drawn on the screen where passes are not timed`, async () => {
+      const { page, problems } = await open(backend, `/embed.html?lesson=${id}&controls=0&inset=0&light=2.5,7,3`, { width: 1000, height: 900 });
+      await firstFrame(page);
+      await page.waitForTimeout(300);
+      await page.focus('#lesson-canvas'); // keys without a click: no pointer over the view
+      await page.keyboard.press('ArrowRight');
+      await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.state.includes('light=2.75,7,3&'), null, { timeout: 20_000 });
+      const want = backend === 'webgl2' ? 'screen' : 'target';
+      assert.equal(await attr(page, 'data-drawn'), want);
+      const shot = decodePng(await page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-${id}-on-screen.png`) }));
+      // No repaint came between: the picture is the frame drawn on the screen.
+      assert.equal(await attr(page, 'data-drawn'), want);
+      const state = stateOf(await attr(page, 'data-state'));
+      await page.close();
+      assert.deepEqual(problems, []);
+      compareWithNative(backend, id, shot, state, `${id}-on-screen`);
+    });
+  }
 
   test(`${backend}: the shortcut keys move the light, one press one step`, async () => {
     const { page, problems } = await open(backend, '/embed.html?lesson=shadow-maps&light=1,6,1&controls=0');
