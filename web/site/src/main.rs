@@ -82,8 +82,9 @@ fn build(root: &Path, dist: &Path, base_url: Option<&str>) -> Result<()> {
     if dist.exists() {
         std::fs::remove_dir_all(dist).with_context(|| format!("clearing {}", dist.display()))?;
     }
+    let toolchain = wasm::Toolchain::pick();
     for build in wasm::Build::ALL {
-        let wasm = wasm::compile(root, build)?;
+        let wasm = wasm::compile(root, build, toolchain)?;
         wasm::bindgen(&wasm, &dist.join(build.dir()))?;
     }
     pages::write_all(root, dist, base_url)?;

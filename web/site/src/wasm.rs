@@ -6,6 +6,74 @@ use std::process::Command;
 
 const TARGET: &str = "wasm32-unknown-unknown";
 
+/// The toolchain the site's wasm is built with where rustup can install it: a pinned
+/// nightly, for three unstable options that together take 5% off the brotli wasm
+/// (measured on the WebGL2 build: 73 KB of 1.45 MB before wasm-bindgen), what
+/// brings a first visit on WebGL2 under 1.3 MB: std rebuilt with the crate
+/// (`-Zbuild-std`), so that LTO sees into it; panics that abort at once, with no
+/// formatting of a message nobody on the page reads (`-Cpanic=immediate-abort`:
+/// a panic is a wasm trap, which the page reports like any other error); and no
+/// file:line of each panic site (`-Zlocation-detail=none`). Without rustup, or
+/// where the toolchain cannot be installed, or with `SHADOWLAB_STABLE_WASM=1`, the
+/// active (stable) toolchain builds it, 5% larger, with panic messages.
+const NIGHTLY: &str = "nightly-2026-05-20";
+/// Added to `.cargo/config.toml`'s wasm flags (cargo joins the two lists).
+const NIGHTLY_FLAGS: &str = r#"target.wasm32-unknown-unknown.rustflags=["-Zlocation-detail=none", "-Zunstable-options", "-Cpanic=immediate-abort"]"#;
+
+/// Which toolchain builds the wasm (see [`NIGHTLY`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Toolchain {
+    Nightly,
+    Stable,
+}
+
+impl Toolchain {
+    /// The pinned nightly, installed with its std sources and the wasm target when
+    /// missing; the active toolchain where that cannot be done.
+    pub fn pick() -> Self {
+        if std::env::var_os("SHADOWLAB_STABLE_WASM").is_some_and(|v| v == "1") {
+            return Toolchain::Stable;
+        }
+        // `rustup +TOOLCHAIN … list --installed` names `want`.
+        let has = |what: &[&str], want: &str| {
+            let out = Command::new("rustup")
+                .arg(format!("+{NIGHTLY}"))
+                .args(what)
+                .args(["list", "--installed"])
+                .output();
+            out.is_ok_and(|o| {
+                o.status.success() && String::from_utf8_lossy(&o.stdout).lines().any(|l| l.trim() == want)
+            })
+        };
+        let ready = || has(&["target"], TARGET) && has(&["component"], "rust-src");
+        if Command::new("rustup").arg("--version").output().is_err() {
+            return Toolchain::Stable;
+        }
+        if !ready() {
+            eprintln!("site: installing {NIGHTLY} with rust-src and {TARGET} (the wasm's toolchain, see web/site/src/wasm.rs)");
+            let installed = Command::new("rustup")
+                .args([
+                    "toolchain",
+                    "install",
+                    NIGHTLY,
+                    "--profile",
+                    "minimal",
+                    "--component",
+                    "rust-src",
+                    "--target",
+                    TARGET,
+                ])
+                .status()
+                .is_ok_and(|s| s.success());
+            if !installed || !ready() {
+                eprintln!("site: warning: {NIGHTLY} could not be installed; building the wasm with the active toolchain (about 5% larger)");
+                return Toolchain::Stable;
+            }
+        }
+        Toolchain::Nightly
+    }
+}
+
 /// Install the wasm target with rustup when it is missing.
 fn ensure_target() -> Result<()> {
     let installed = Command::new("rustup").args(["target", "list", "--installed"]).output();
@@ -57,19 +125,34 @@ impl Build {
 }
 
 /// `cargo build --lib --target wasm32-unknown-unknown --profile web` with the
-/// build's features; returns the .wasm (the next build overwrites it: bind it first).
-pub fn compile(root: &Path, build: Build) -> Result<PathBuf> {
-    ensure_target()?;
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+/// build's features, on `toolchain`; returns the .wasm (the next build overwrites
+/// it: bind it first).
+pub fn compile(root: &Path, build: Build, toolchain: Toolchain) -> Result<PathBuf> {
+    let mut command = match toolchain {
+        Toolchain::Stable => {
+            ensure_target()?;
+            Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+        }
+        Toolchain::Nightly => {
+            // rustup's `cargo` (not `$CARGO`, the active toolchain's own binary).
+            let mut command = Command::new("cargo");
+            command.arg(format!("+{NIGHTLY}"));
+            command
+        }
+    };
     eprintln!(
-        "site: compiling the lessons to wasm, {build:?} (profile `web`; the first build takes minutes)"
+        "site: compiling the lessons to wasm, {build:?} (profile `web`, {toolchain:?}; the first build takes minutes)"
     );
-    let status = Command::new(cargo)
+    command
         .current_dir(root)
         .args(["build", "--lib", "--locked", "-p", "shadowlab", "--target", TARGET, "--profile", "web"])
-        .args(build.features())
-        .status()
-        .context("running cargo")?;
+        .args(build.features());
+    if toolchain == Toolchain::Nightly {
+        command.args(["-Zbuild-std=std,panic_abort", "--config", NIGHTLY_FLAGS]);
+        // The outer `cargo run` names its own toolchain's tools; this build has its own.
+        command.env_remove("RUSTC").env_remove("RUSTDOC").env_remove("RUSTUP_TOOLCHAIN");
+    }
+    let status = command.status().context("running cargo")?;
     if !status.success() {
         bail!("the wasm build failed");
     }
