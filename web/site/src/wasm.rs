@@ -12,7 +12,8 @@ const TARGET: &str = "wasm32-unknown-unknown";
 /// brings a first visit on WebGL2 under 1.3 MB: std rebuilt with the crate
 /// (`-Zbuild-std`), so that LTO sees into it; panics that abort at once, with no
 /// formatting of a message nobody on the page reads (`-Cpanic=immediate-abort`:
-/// a panic is a wasm trap, which the page reports like any other error); and no
+/// a panic, a bug the browser tests fail on, is a wasm trap, `RuntimeError:
+/// unreachable` in the console); and no
 /// file:line of each panic site (`-Zlocation-detail=none`). Without rustup, or
 /// where the toolchain cannot be installed, or with `SHADOWLAB_STABLE_WASM=1`, the
 /// active (stable) toolchain builds it, 5% larger, with panic messages.
