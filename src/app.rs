@@ -412,8 +412,9 @@ impl App {
         self.screen = Some(std::sync::Arc::new(Background::new(&self.gpu, self.screen_format)));
     }
 
-    /// Whether this frame of `w`×`h` pixels (`smooth`: filtered up to the screen) can
-    /// be drawn on the screen: the lesson can, eframe's pass has the depth, passes
+    /// Whether this frame (`smooth`: the view's picture has fewer pixels than the
+    /// screen and is filtered up to it) can be drawn on the screen, at the screen's
+    /// own pixels: the lesson can, eframe's pass has the depth, passes
     /// are not timed (the screen's pass is egui's, with no timestamps of ours), and
     /// nothing else draws with the lesson before egui's pass is submitted (an
     /// exercise's check, the Shader tab's probe: they would overwrite the uniforms
