@@ -525,7 +525,8 @@ impl App {
     }
 
     /// Start a wanted benchmark at the view's size; report a finished one.
-    fn bench_ui(&mut self, (w, h): (u32, u32)) {
+    /// `smooth`: the view is filtered up to the screen (it is then not drawn on it).
+    fn bench_ui(&mut self, (w, h): (u32, u32), smooth: bool) {
         match std::mem::replace(&mut self.bench, Bench::Idle) {
             Bench::Idle => {}
             Bench::Wanted(frames, motion, finish) => {
@@ -534,7 +535,7 @@ impl App {
                     &self.gpu,
                     self.stage.state.clone(),
                     (w, h),
-                    self.screen_format,
+                    (self.screen_format, self.screen.is_some() && !smooth),
                     (frames, motion),
                     finish,
                     move || ctx.request_repaint(),
@@ -744,7 +745,7 @@ impl App {
         }
         self.view_input_ui(ui, rect, &response);
         if self.shown.is_some() {
-            self.bench_ui((w, h));
+            self.bench_ui((w, h), smooth);
         }
     }
 

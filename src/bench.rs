@@ -60,7 +60,8 @@ pub struct FrameBench {
 
 impl FrameBench {
     /// Start timing `frames` frames of `state` at `width`×`height`, the image copied
-    /// into `format` (the screen's). Slow work (a bake) is finished in the first,
+    /// into `format` (the screen's), or drawn straight into it where `on_screen` (the
+    /// page would draw the lesson there, see `App::on_screen`) and the lesson can. Slow work (a bake) is finished in the first,
     /// warm-up frame of a still bench; a moving one gives it the page's budget for a
     /// frame that follows a change ([`crate::app::FRAME_BUDGET`]). `done` is called
     /// once the median is ready. In the browser this runs beside the page's event
@@ -69,12 +70,12 @@ impl FrameBench {
         gpu: &Gpu,
         state: State,
         (width, height): (u32, u32),
-        format: wgpu::TextureFormat,
+        (format, on_screen): (wgpu::TextureFormat, bool),
         (frames, motion): (usize, Motion),
         finish: Finish,
         done: impl FnOnce() + 'static,
     ) -> Result<Self, GpuError> {
-        let frame = BenchFrame::new(gpu, state, (width, height), format, motion)?;
+        let frame = BenchFrame::new(gpu, state, (width, height), (format, on_screen), motion)?;
         let result = Arc::new(Mutex::new(None));
         let out = result.clone();
         let run = async move {
@@ -115,7 +116,7 @@ impl BenchFrame {
         gpu: &Gpu,
         state: State,
         (width, height): (u32, u32),
-        format: wgpu::TextureFormat,
+        (format, on_screen): (wgpu::TextureFormat, bool),
         motion: Motion,
     ) -> Result<Self, GpuError> {
         // Colour only, as the view's target.
@@ -127,11 +128,12 @@ impl BenchFrame {
             gpu.texture_2d(label, (width, height), format, usage).create_view(&Default::default())
         };
         let screen = texture("bench screen", format);
-        // As the page decides (`App::on_screen`), less what only the page has.
-        let on_screen = (state.desc().on_screen && target.timer.is_none() && screen::can_draw_into(format))
-            .then(|| {
-                (texture("bench screen depth", screen::SCREEN_DEPTH_FORMAT), Background::new(gpu, format))
-            });
+        // As the page decides (`App::on_screen`).
+        let on_screen = (on_screen
+            && state.desc().on_screen
+            && target.timer.is_none()
+            && screen::can_draw_into(format))
+        .then(|| (texture("bench screen depth", screen::SCREEN_DEPTH_FORMAT), Background::new(gpu, format)));
         let mut stage = Stage::with_state(gpu, state);
         stage.redraw = true;
         stage.budget = (motion == Motion::MovingLight).then_some(crate::app::FRAME_BUDGET);

@@ -84,7 +84,10 @@ fn check(lesson: &str, pairs: &[(&str, &str)], format: wgpu::TextureFormat) {
     let gpu = gpu();
     let mut stage = Stage::with_state(&gpu, state(&gpu, lesson, pairs));
     let expected = target_picture(&gpu, &mut stage);
-    let screen = screen_picture(&gpu, &mut stage, format);
+    // A stage of its own: the screen's draws must prepare all they read themselves
+    // (the shadow map, the vertices' visibility, the bake, the wireframe).
+    let mut fresh = Stage::with_state(&gpu, state(&gpu, lesson, pairs));
+    let screen = screen_picture(&gpu, &mut fresh, format);
     let settings: String = pairs.iter().map(|(k, v)| format!("-{k}{v}")).collect();
     let name = format!("screen-{lesson}{settings}-{format:?}");
     image::save_buffer(
@@ -132,14 +135,18 @@ fn check(lesson: &str, pairs: &[(&str, &str)], format: wgpu::TextureFormat) {
     // Not a blank view: the scene's many shades are there.
     let shades: std::collections::HashSet<&[u8]> = expected.chunks_exact(4).collect();
     assert!(shades.len() > 200, "{name}: the target's picture has only {} colours", shades.len());
-    // Measured: the shaded scene identical, pixel for pixel. A wireframe's edge
-    // pixels may fall either way (11 of the vertex-shadows grid's here): a line's
-    // coverage depends on where it crosses a pixel, which the view's origin moves by
-    // a rounding, and its depth test against a lifted plane on the depth format
-    // (the screen's has no stencil). At most 0.1% of the view may differ; a shifted,
-    // missing or differently shaded object changes thousands of pixels.
+    // Measured: the shaded scene identical, pixel for pixel, but for a light map's
+    // bilinear lookups (2 pixels one level apart: the view's origin moves the
+    // interpolation by a rounding). Without lines no pixel may be more than one
+    // level off. A wireframe's edge pixels may fall either way (11 of the
+    // vertex-shadows grid's here): a line's coverage depends on where it crosses a
+    // pixel, and its depth test against a lifted plane on the depth format (the
+    // screen's has no stencil). At most 0.1% of the view may differ.
+    let lines = (lesson == "vertex-shadows" && !pairs.contains(&("wireframe", "0")))
+        || (lesson == "shadow-maps" && pairs.contains(&("frustum", "1")));
     eprintln!("{name}: {differing} pixels differ (worst by {worst}), {inset_differing} of the inset");
     assert!(differing <= (W * H / 1000) as usize, "{name}: {differing} pixels differ, worst by {worst}");
+    assert!(lines || worst <= 1, "{name}: a pixel off by {worst} levels, with no line drawn");
     assert!(
         inset_differing <= (side * side / 50) as usize,
         "{name}: {inset_differing} pixels of the inset differ"

@@ -324,8 +324,6 @@ impl LightMaps {
         }
     }
 
-    /// Start a bake when its input changed, advance it within the budget, upload the
-    /// rows it finished.
     /// Everything a frame needs before its pass, for either path: a step of the
     /// bake and the uniforms.
     fn prepare(&mut self, gpu: &Gpu, frame: &Frame<'_>) -> Settings {
@@ -347,6 +345,8 @@ impl LightMaps {
         s
     }
 
+    /// Start a bake when its input changed, advance it within the budget, upload the
+    /// rows it finished.
     fn advance_bake(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
         let input = bake_input(frame.state, frame.scene.receiver);
         if self.bake.as_ref().is_none_or(|b| b.input != input) {

@@ -294,8 +294,8 @@ struct Recipe {
     layout: wgpu::PipelineLayout,
     module: wgpu::ShaderModule,
     vertex: String,
-    /// (stride, step, attributes) of each vertex buffer.
-    buffers: Vec<(u64, wgpu::VertexStepMode, Vec<wgpu::VertexAttribute>)>,
+    /// (stride, step, attributes) of each vertex buffer slot (`None`: a slot unused).
+    buffers: Vec<Option<(u64, wgpu::VertexStepMode, Vec<wgpu::VertexAttribute>)>>,
     /// The fragment entry point and the image's target (its format replaced).
     fragment: Option<(String, Option<wgpu::ColorTargetState>)>,
     depth: wgpu::DepthStencilState,
@@ -313,8 +313,7 @@ impl Recipe {
             buffers: spec
                 .buffers
                 .iter()
-                .flatten()
-                .map(|b| (b.array_stride, b.step_mode, b.attributes.to_vec()))
+                .map(|b| b.as_ref().map(|b| (b.array_stride, b.step_mode, b.attributes.to_vec())))
                 .collect(),
             fragment: spec
                 .fragment
@@ -329,8 +328,12 @@ impl Recipe {
         let buffers: Vec<_> = self
             .buffers
             .iter()
-            .map(|(stride, step, attributes)| {
-                Some(wgpu::VertexBufferLayout { array_stride: *stride, step_mode: *step, attributes })
+            .map(|slot| {
+                slot.as_ref().map(|(stride, step, attributes)| wgpu::VertexBufferLayout {
+                    array_stride: *stride,
+                    step_mode: *step,
+                    attributes,
+                })
             })
             .collect();
         let targets = self

@@ -82,9 +82,16 @@ fn build(root: &Path, dist: &Path, base_url: Option<&str>) -> Result<()> {
     if dist.exists() {
         std::fs::remove_dir_all(dist).with_context(|| format!("clearing {}", dist.display()))?;
     }
-    let toolchain = wasm::Toolchain::pick();
+    let mut toolchain = wasm::Toolchain::pick();
     for build in wasm::Build::ALL {
-        let wasm = wasm::compile(root, build, toolchain)?;
+        let wasm = match wasm::compile(root, build, toolchain) {
+            Err(e) if toolchain == wasm::Toolchain::Nightly => {
+                eprintln!("site: warning: the nightly wasm build failed ({e:#}); building with the active toolchain (about 5% larger)");
+                toolchain = wasm::Toolchain::Stable;
+                wasm::compile(root, build, toolchain)?
+            }
+            result => result?,
+        };
         wasm::bindgen(&wasm, &dist.join(build.dir()))?;
     }
     pages::write_all(root, dist, base_url)?;

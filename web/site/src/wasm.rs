@@ -37,7 +37,10 @@ impl Toolchain {
         }
         // `rustup +TOOLCHAIN … list --installed` names `want`.
         let has = |what: &[&str], want: &str| {
+            // Not installed: say so rather than install it (rustup's default would,
+            // silently, with the default profile).
             let out = Command::new("rustup")
+                .env("RUSTUP_AUTO_INSTALL", "0")
                 .arg(format!("+{NIGHTLY}"))
                 .args(what)
                 .args(["list", "--installed"])
@@ -135,9 +138,9 @@ pub fn compile(root: &Path, build: Build, toolchain: Toolchain) -> Result<PathBu
             Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
         }
         Toolchain::Nightly => {
-            // rustup's `cargo` (not `$CARGO`, the active toolchain's own binary).
-            let mut command = Command::new("cargo");
-            command.arg(format!("+{NIGHTLY}"));
+            // Through rustup, whatever `cargo` is first on PATH.
+            let mut command = Command::new("rustup");
+            command.args(["run", NIGHTLY, "cargo"]);
             command
         }
     };
