@@ -131,9 +131,16 @@ fn the_moving_bench_gives_a_median() {
     let gpu = gpu();
     let page = state(&gpu, "light-maps", &[("res", "64")]);
     let format = shadowlab::gpu::COLOR_FORMAT;
-    let bench =
-        FrameBench::start(&gpu, page, (64, 36), format, (4, Motion::MovingLight), Finish::Queue, || {})
-            .expect("a 64×36 bench");
+    let bench = FrameBench::start(
+        &gpu,
+        page,
+        (64, 36),
+        (format, true),
+        (4, Motion::MovingLight),
+        Finish::Queue,
+        || {},
+    )
+    .expect("a 64×36 bench");
     let ms = bench.result().expect("natively the median is in when start returns");
     assert!(ms.is_finite() && ms > 0.0, "median {ms} ms");
 }
