@@ -168,9 +168,10 @@ impl BenchFrame {
 
     fn draw(&mut self) {
         let size = (self.target.width, self.target.height);
-        let draws = match &self.on_screen {
-            Some(_) => self.stage.render_on_screen(&self.gpu, self.format, size),
-            None => None,
+        let draws = if self.on_screen.is_some() {
+            self.stage.render_on_screen(&self.gpu, self.format, size)
+        } else {
+            None
         };
         if draws.is_none() {
             self.stage.render(&self.gpu, &self.target);

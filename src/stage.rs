@@ -120,24 +120,15 @@ impl Stage {
     /// Render a frame into `target`; where the device has timestamp queries its
     /// passes are timed (see [`Stage::frame_times`]).
     pub fn render(&mut self, gpu: &Gpu, target: &Target) {
-        let start = web_time::Instant::now();
-        if let Some(timer) = &target.timer {
-            timer.begin();
-        }
-        self.scene(gpu);
-        let frame = Frame {
-            state: &self.state,
-            scene: &self.scene,
-            scene_gpu: &self.scene_gpu,
-            clip_from_world: self.state.clip_from_world(target.width, target.height),
-            budget: self.budget,
-            redraw: self.redraw,
-        };
-        self.lesson.render(gpu, &frame, target);
-        if let Some(timer) = &target.timer {
-            timer.end(gpu);
-        }
-        self.cpu_ms = start.elapsed().as_secs_f64() * 1e3;
+        self.record(gpu, (target.width, target.height), |lesson, frame| {
+            if let Some(timer) = &target.timer {
+                timer.begin();
+            }
+            lesson.render(gpu, frame, target);
+            if let Some(timer) = &target.timer {
+                timer.end(gpu);
+            }
+        });
     }
 
     /// A frame of `width`×`height` pixels drawn straight into the screen's pass (see
@@ -153,6 +144,18 @@ impl Stage {
         if !crate::gpu::screen::can_draw_into(screen) {
             return None;
         }
+        self.record(gpu, (width, height), |lesson, frame| lesson.render_on_screen(gpu, frame, screen))
+    }
+
+    /// `draw` given the lesson and the frame of the current state at `width`×`height`
+    /// (the scene rebuilt first if the state asks for another), its CPU time kept
+    /// for [`Stage::frame_times`].
+    fn record<R>(
+        &mut self,
+        gpu: &Gpu,
+        (width, height): (u32, u32),
+        draw: impl FnOnce(&mut dyn Lesson, &Frame<'_>) -> R,
+    ) -> R {
         let start = web_time::Instant::now();
         self.scene(gpu);
         let frame = Frame {
@@ -163,9 +166,9 @@ impl Stage {
             budget: self.budget,
             redraw: self.redraw,
         };
-        let draws = self.lesson.render_on_screen(gpu, &frame, screen)?;
+        let out = draw(self.lesson.as_mut(), &frame);
         self.cpu_ms = start.elapsed().as_secs_f64() * 1e3;
-        Some(draws)
+        out
     }
 
     /// What the last frames cost: the GPU time of each pass where the device can

@@ -13,7 +13,8 @@ pub mod bake;
 use crate::exercise::{num, Check, Exercise};
 use crate::gpu::screen::{self, ScreenDraws};
 use crate::gpu::{
-    scene_depth, scene_targets, uniform_entry, Gpu, PipelineSpec, ScenePipeline, SceneVertex, Target,
+    scene_depth, scene_targets, uniform_entry, Gpu, PipelineSpec, SceneGpu, ScenePipeline, SceneVertex,
+    Target,
 };
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Action, Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
@@ -390,6 +391,22 @@ impl LightMaps {
     }
 }
 
+/// The scene pass's draws, into a target or the screen: the receiver with its map
+/// (`receiver`), the occluders lit directly (`occluder`).
+fn draw_scene(
+    pass: &mut wgpu::RenderPass<'_>,
+    scene: &SceneGpu,
+    bind_group: &wgpu::BindGroup,
+    [receiver, occluder]: [&wgpu::RenderPipeline; 2],
+) {
+    pass.set_bind_group(0, bind_group, &[]);
+    scene.bind(pass);
+    for mesh in &scene.meshes {
+        pass.set_pipeline(if mesh.role == Role::Receiver { receiver } else { occluder });
+        pass.draw_indexed(mesh.indices.clone(), 0, 0..1);
+    }
+}
+
 impl Lesson for LightMaps {
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
         let s = self.prepare(gpu, frame);
@@ -400,17 +417,8 @@ impl Lesson for LightMaps {
         {
             let mut pass = target
                 .scene_pass(&mut encoder, tr("scene with the light map", "сцена с картой освещённости"));
-            pass.set_bind_group(0, bind_group, &[]);
-            frame.scene_gpu.bind(&mut pass);
-            for mesh in &frame.scene_gpu.meshes {
-                let pipeline = if mesh.role == Role::Receiver {
-                    &self.receiver_pipeline
-                } else {
-                    &self.occluder_pipeline
-                };
-                pass.set_pipeline(pipeline.get(target));
-                pass.draw_indexed(mesh.indices.clone(), 0, 0..1);
-            }
+            let pipelines = [self.receiver_pipeline.get(target), self.occluder_pipeline.get(target)];
+            draw_scene(&mut pass, frame.scene_gpu, bind_group, pipelines);
         }
         gpu.queue.submit([encoder.finish()]);
     }
@@ -427,14 +435,7 @@ impl Lesson for LightMaps {
         let [receiver, occluder] =
             [&self.receiver_pipeline, &self.occluder_pipeline].map(|p| p.on_screen(gpu, screen));
         let scene = frame.scene_gpu.clone();
-        Some(screen::draws(move |pass, _view| {
-            pass.set_bind_group(0, &bind_group, &[]);
-            scene.bind(pass);
-            for mesh in &scene.meshes {
-                pass.set_pipeline(if mesh.role == Role::Receiver { &receiver } else { &occluder });
-                pass.draw_indexed(mesh.indices.clone(), 0, 0..1);
-            }
-        }))
+        Some(screen::draws(move |pass, _view| draw_scene(pass, &scene, &bind_group, [&receiver, &occluder])))
     }
 
     fn progress(&self) -> Option<f32> {

@@ -12,8 +12,8 @@
 use crate::exercise::{num, Check, Exercise};
 use crate::gpu::screen::{self, ScreenDraws};
 use crate::gpu::{
-    scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, PipelineSpec, ScenePipeline, SceneVertex,
-    Target,
+    scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, PipelineSpec, SceneGpu, ScenePipeline,
+    SceneVertex, Target,
 };
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
@@ -297,6 +297,23 @@ impl VertexShadows {
     }
 }
 
+/// The scene pass's draws, into a target or the screen: every mesh, each vertex with
+/// its visibility (nothing before the visibility is computed).
+fn draw_scene(
+    pass: &mut wgpu::RenderPass<'_>,
+    pipeline: &wgpu::RenderPipeline,
+    bind_group: &wgpu::BindGroup,
+    visibility: Option<&wgpu::Buffer>,
+    scene: &SceneGpu,
+) {
+    if let Some(visibility) = visibility {
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, bind_group, &[]);
+        pass.set_vertex_buffer(1, visibility.slice(..));
+        scene.draw_all(pass);
+    }
+}
+
 impl Lesson for VertexShadows {
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
         let wireframe = self.prepare(gpu, frame);
@@ -305,12 +322,8 @@ impl Lesson for VertexShadows {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("vertex-shadows") });
         {
             let mut pass = target.scene_pass(&mut encoder, tr("scene (Gouraud)", "сцена (Гуро)"));
-            pass.set_pipeline(self.pipeline.get(target));
-            pass.set_bind_group(0, &self.bind_group, &[]);
-            if let Some(visibility) = &self.visibility {
-                pass.set_vertex_buffer(1, visibility.slice(..));
-                frame.scene_gpu.draw_all(&mut pass);
-            }
+            let pipeline = self.pipeline.get(target);
+            draw_scene(&mut pass, pipeline, &self.bind_group, self.visibility.as_ref(), frame.scene_gpu);
         }
         if wireframe {
             let mut pass = target.overlay_pass(&mut encoder, tr("wireframe", "каркас"), false);
@@ -333,12 +346,7 @@ impl Lesson for VertexShadows {
         let scene = frame.scene_gpu.clone();
         let lines = wireframe.then(|| (self.lines.on_screen(gpu, screen), self.lines.clone()));
         Some(screen::draws(move |pass, _view| {
-            if let Some(visibility) = &visibility {
-                pass.set_pipeline(&pipeline);
-                pass.set_bind_group(0, &bind_group, &[]);
-                pass.set_vertex_buffer(1, visibility.slice(..));
-                scene.draw_all(pass);
-            }
+            draw_scene(pass, &pipeline, &bind_group, visibility.as_ref(), &scene);
             if let Some((pipeline, lines)) = &lines {
                 lines.draw_with(pipeline, pass);
             }
