@@ -218,10 +218,10 @@ impl egui_wgpu::CallbackTrait for ViewportPaint {
     }
 }
 
-/// Draws the lesson's frame inside egui's pass, on the surface itself: the view's
-/// background, then the lesson's draws ([`Stage::render_on_screen`]).
+/// Draws the lesson's frame inside egui's pass, on the surface itself, which this
+/// frame is cleared to the view's background ([`App::clear_color`]): the lesson's
+/// draws ([`Stage::render_on_screen`]).
 struct ScreenPaint {
-    background: std::sync::Arc<crate::gpu::screen::Background>,
     draws: crate::gpu::screen::ScreenDraws,
 }
 
@@ -233,9 +233,30 @@ impl egui_wgpu::CallbackTrait for ScreenPaint {
         _resources: &egui_wgpu::CallbackResources,
     ) {
         let px = info.viewport_in_pixels();
-        self.background.draw(pass);
         (self.draws)(pass, [px.left_px as f32, px.top_px as f32, px.width_px as f32, px.height_px as f32]);
     }
+}
+
+/// A panel's background on a frame drawn on the screen (see [`App::fill_panels`]).
+struct FillPaint(std::sync::Arc<crate::gpu::screen::Fill>);
+
+impl egui_wgpu::CallbackTrait for FillPaint {
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        _resources: &egui_wgpu::CallbackResources,
+    ) {
+        self.0.draw(pass);
+    }
+}
+
+/// Where a panel's background goes: a shape reserved under its contents, and the
+/// panel's rectangle.
+type PanelSlot = (egui::Painter, egui::layers::ShapeIdx);
+
+fn reserve_background(ui: &egui::Ui) -> PanelSlot {
+    (ui.painter().clone(), ui.painter().add(egui::Shape::Noop))
 }
 
 /// The Shader tab's report: status, problems, agreement.
@@ -256,8 +277,13 @@ pub struct App {
     /// the next repaint of the same state fills first (see [`App::viewport_ui`]).
     target_stale: bool,
     /// Whether eframe's pass has the depth buffer the screen's draws need
-    /// ([`App::draw_on_screen`]), and the view's background for them.
-    screen: Option<std::sync::Arc<crate::gpu::screen::Background>>,
+    /// ([`App::draw_on_screen`]).
+    screen: bool,
+    /// This frame's view is drawn on the screen: the screen is cleared to the view's
+    /// background, and the panels are filled with theirs ([`App::fill_panels`]).
+    screen_frame: bool,
+    /// The panels' fill for such frames, of the colour it was last built for.
+    panel_fill: Option<std::sync::Arc<crate::gpu::screen::Fill>>,
     /// The state whose slow work (a bake, the overview's truth) the last rendered
     /// frame left unfinished, and when that frame began (see `slow_work_budget`).
     settling: Option<(State, web_time::Instant)>,
@@ -334,7 +360,9 @@ impl App {
             viewport: None,
             shown: None,
             target_stale: false,
-            screen: None,
+            screen: false,
+            screen_frame: false,
+            panel_fill: None,
             settling: None,
             changed_at: None,
             message: Message::None,
@@ -404,12 +432,34 @@ impl App {
     /// its frames straight into it where its passes are not timed on the GPU.
     /// Call before the first frame: the view's copy is rebuilt for that pass too.
     pub fn draw_on_screen(&mut self) {
-        use crate::gpu::screen::{screen_depth, Background};
+        use crate::gpu::screen::screen_depth;
         let copy = screen_depth(false, wgpu::CompareFunction::Always);
         let pipeline = ImagePipeline::new(&self.gpu, self.screen_format, Some(copy), true);
         self.renderer.write().callback_resources.insert(pipeline);
         self.viewport = None;
-        self.screen = Some(std::sync::Arc::new(Background::new(&self.gpu, self.screen_format)));
+        self.screen = true;
+    }
+
+    /// On a frame whose view is drawn on the screen, the screen is cleared to the
+    /// view's background ([`App::clear_color`]), so the panels' backgrounds, reserved
+    /// under their contents, are filled with their colour.
+    fn fill_panels(&mut self, panels: Vec<(PanelSlot, egui::Rect)>, colour: egui::Color32) {
+        if !self.screen_frame {
+            return;
+        }
+        let [r, g, b, _] = colour.to_normalized_gamma_f32().map(f64::from);
+        let colour = wgpu::Color { r, g, b, a: 1.0 };
+        let fill = match &self.panel_fill {
+            Some(fill) if fill.colour() == colour => fill.clone(),
+            _ => {
+                let fill = crate::gpu::screen::Fill::new(&self.gpu, self.screen_format, colour);
+                self.panel_fill.insert(std::sync::Arc::new(fill)).clone()
+            }
+        };
+        for ((mut painter, slot), rect) in panels {
+            painter.set_clip_rect(rect);
+            painter.set(slot, egui_wgpu::Callback::new_paint_callback(rect, FillPaint(fill.clone())));
+        }
     }
 
     /// Whether this frame (`smooth`: the view's picture has fewer pixels than the
@@ -420,7 +470,7 @@ impl App {
     /// exercise's check, the Shader tab's probe: they would overwrite the uniforms
     /// the screen's draws read).
     fn on_screen(&self, viewport: &Viewport, smooth: bool) -> bool {
-        self.screen.is_some()
+        self.screen
             && self.stage.desc().on_screen
             && !smooth
             && viewport.target.timer.is_none()
@@ -535,7 +585,7 @@ impl App {
                     &self.gpu,
                     self.stage.state.clone(),
                     (w, h),
-                    (self.screen_format, self.screen.is_some() && !smooth),
+                    (self.screen_format, self.screen && !smooth),
                     (frames, motion),
                     finish,
                     move || ctx.request_repaint(),
@@ -719,12 +769,10 @@ impl App {
         }
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
         let painter = ui.painter();
-        match (on_screen, &self.screen) {
-            (Some(draws), Some(background)) => painter.add(egui_wgpu::Callback::new_paint_callback(
-                rect,
-                ScreenPaint { background: background.clone(), draws },
-            )),
-            _ => painter.add(egui_wgpu::Callback::new_paint_callback(
+        self.screen_frame = on_screen.is_some();
+        match on_screen {
+            Some(draws) => painter.add(egui_wgpu::Callback::new_paint_callback(rect, ScreenPaint { draws })),
+            None => painter.add(egui_wgpu::Callback::new_paint_callback(
                 rect,
                 ViewportPaint { image: viewport.image.clone(), smooth },
             )),
@@ -1125,9 +1173,10 @@ fn settling_delay(since_change: web_time::Duration) -> web_time::Duration {
 }
 
 /// A side panel's frame without its fill: the panels' colour is the colour the frame
-/// is cleared to ([`App::clear_color`]), so their backgrounds cost nothing to draw.
-/// (egui draws every pixel of a fill through its sampling, gamma-converting shader; on
-/// a CPU rasteriser a filled 250-px panel costs about as much as a lesson's pass.)
+/// is cleared to ([`App::clear_color`]), so their backgrounds cost nothing to draw, or
+/// on a frame drawn on the screen one triangle each ([`App::fill_panels`]). (egui
+/// draws every pixel of a fill through its sampling, gamma-converting shader; on a
+/// CPU rasteriser a filled 250-px panel costs about as much as a lesson's pass.)
 fn panel_frame(style: &egui::Style) -> egui::Frame {
     egui::Frame::side_top_panel(style).fill(egui::Color32::TRANSPARENT)
 }
@@ -1140,7 +1189,12 @@ impl eframe::App for App {
     }
 
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
-        visuals.panel_fill.to_normalized_gamma_f32()
+        if self.screen_frame {
+            let c = crate::gpu::screen::SCREEN_CLEAR;
+            [c.r as f32, c.g as f32, c.b as f32, 1.0]
+        } else {
+            visuals.panel_fill.to_normalized_gamma_f32()
+        }
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
@@ -1149,6 +1203,8 @@ impl eframe::App for App {
         self.toggle = None;
         self.light_dot = None;
         self.editor_rect = None;
+        self.screen_frame = false;
+        let mut panels = Vec::new();
         self.poll_editor();
         self.poll_timings();
         // The Shader tab has its own, wider panel (code lines are long).
@@ -1157,30 +1213,45 @@ impl eframe::App for App {
         match self.mode {
             Mode::Desktop => {
                 let panel = panel_frame(ui.style());
-                egui::Panel::top("top").frame(panel).show(ui, |ui| self.top_bar_ui(ui));
-                egui::Panel::left(panel_id)
+                let shown = egui::Panel::top("top").frame(panel).show(ui, |ui| {
+                    let slot = reserve_background(ui);
+                    self.top_bar_ui(ui);
+                    slot
+                });
+                panels.push((shown.inner, shown.response.rect));
+                let shown = egui::Panel::left(panel_id)
                     .frame(panel)
                     .default_size(if self.tab == Tab::Shader { 560.0 } else { 310.0 })
                     .resizable(true)
-                    .show(ui, |ui| self.controls_panel_ui(ui, false));
+                    .show(ui, |ui| {
+                        let slot = reserve_background(ui);
+                        self.controls_panel_ui(ui, false);
+                        slot
+                    });
+                panels.push((shown.inner, shown.response.rect));
                 // The lesson's text (on a page it is the page's HTML instead).
                 #[cfg(not(target_arch = "wasm32"))]
-                egui::Panel::right("text")
-                    .frame(panel)
-                    .default_size(440.0)
-                    .max_size(560.0)
-                    .resizable(true)
-                    .show(ui, |ui| {
-                        let preset = egui::ScrollArea::vertical()
-                            .show(ui, |ui| {
-                                crate::markdown::markdown_ui(ui, self.stage.desc().text(self.lang))
-                            })
-                            .inner;
-                        // A preset link in the text: the lesson in that state.
-                        if let Some(query) = preset {
-                            self.apply_preset(&query);
-                        }
-                    });
+                {
+                    let shown = egui::Panel::right("text")
+                        .frame(panel)
+                        .default_size(440.0)
+                        .max_size(560.0)
+                        .resizable(true)
+                        .show(ui, |ui| {
+                            let slot = reserve_background(ui);
+                            let preset = egui::ScrollArea::vertical()
+                                .show(ui, |ui| {
+                                    crate::markdown::markdown_ui(ui, self.stage.desc().text(self.lang))
+                                })
+                                .inner;
+                            // A preset link in the text: the lesson in that state.
+                            if let Some(query) = preset {
+                                self.apply_preset(&query);
+                            }
+                            slot
+                        });
+                    panels.push((shown.inner, shown.response.rect));
+                }
             }
             Mode::Page | Mode::Embed => {
                 self.shortcuts(ui.ctx());
@@ -1189,10 +1260,15 @@ impl eframe::App for App {
                     self.set_show_controls(!drawer);
                 }
                 if self.show_controls && drawer {
-                    egui::Panel::bottom("drawer")
+                    let shown = egui::Panel::bottom("drawer")
                         .frame(panel_frame(ui.style()))
                         .exact_size((canvas.height() * DRAWER_SHARE).round())
-                        .show(ui, |ui| self.controls_panel_ui(ui, true));
+                        .show(ui, |ui| {
+                            let slot = reserve_background(ui);
+                            self.controls_panel_ui(ui, true);
+                            slot
+                        });
+                    panels.push((shown.inner, shown.response.rect));
                 } else if self.show_controls {
                     let width = match (self.tab, self.mode) {
                         (Tab::Shader, _) => (canvas.width() * 0.5).max(290.0),
@@ -1201,12 +1277,17 @@ impl eframe::App for App {
                     };
                     // The scene keeps most of a tablet's canvas.
                     let widest = (canvas.width() * panel_share).max(width);
-                    egui::Panel::left(panel_id)
+                    let shown = egui::Panel::left(panel_id)
                         .frame(panel_frame(ui.style()))
                         .default_size(width)
                         .max_size(widest)
                         .resizable(true)
-                        .show(ui, |ui| self.controls_panel_ui(ui, false));
+                        .show(ui, |ui| {
+                            let slot = reserve_background(ui);
+                            self.controls_panel_ui(ui, false);
+                            slot
+                        });
+                    panels.push((shown.inner, shown.response.rect));
                 }
             }
         }
@@ -1236,6 +1317,7 @@ impl eframe::App for App {
             }
             self.viewport_ui(ui)
         });
+        self.fill_panels(panels, ui.visuals().panel_fill);
         if self.mode != Mode::Desktop {
             self.report(canvas, view, drawer);
         }

@@ -19,7 +19,7 @@
 //! benchmark's key presses (`web/bench.mjs`); against the moving bench, that leaves
 //! what the page's shell adds.
 
-use crate::gpu::screen::{self, Background};
+use crate::gpu::screen;
 use crate::gpu::{Gpu, GpuError, ImagePipeline, Target};
 use crate::lesson::State;
 use crate::stage::Stage;
@@ -105,9 +105,8 @@ struct BenchFrame {
     image: wgpu::BindGroup,
     screen: wgpu::TextureView,
     format: wgpu::TextureFormat,
-    /// The screen's depth and the view's background, where the lesson draws on the
-    /// screen as the page would.
-    on_screen: Option<(wgpu::TextureView, Background)>,
+    /// The screen's depth, where the lesson draws on the screen as the page would.
+    on_screen: Option<wgpu::TextureView>,
     motion: Motion,
 }
 
@@ -129,11 +128,9 @@ impl BenchFrame {
         };
         let screen = texture("bench screen", format);
         // As the page decides (`App::on_screen`).
-        let on_screen = (on_screen
-            && state.desc().on_screen
-            && target.timer.is_none()
-            && screen::can_draw_into(format))
-        .then(|| (texture("bench screen depth", screen::SCREEN_DEPTH_FORMAT), Background::new(gpu, format)));
+        let on_screen =
+            (on_screen && state.desc().on_screen && target.timer.is_none() && screen::can_draw_into(format))
+                .then(|| texture("bench screen depth", screen::SCREEN_DEPTH_FORMAT));
         let mut stage = Stage::with_state(gpu, state);
         stage.redraw = true;
         stage.budget = (motion == Motion::MovingLight).then_some(crate::app::FRAME_BUDGET);
@@ -178,7 +175,7 @@ impl BenchFrame {
         }
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
         {
-            let depth = self.on_screen.as_ref().filter(|_| draws.is_some()).map(|(depth, _)| {
+            let depth = self.on_screen.as_ref().filter(|_| draws.is_some()).map(|depth| {
                 // As eframe's pass: cleared to far, not kept.
                 wgpu::RenderPassDepthStencilAttachment {
                     view: depth,
@@ -196,7 +193,13 @@ impl BenchFrame {
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        // As the page's pass: to the view's background on a frame drawn
+                        // on it (the view is the whole screen here).
+                        load: wgpu::LoadOp::Clear(if depth.is_some() {
+                            screen::SCREEN_CLEAR
+                        } else {
+                            wgpu::Color::BLACK
+                        }),
                         store: wgpu::StoreOp::Store,
                     },
                 })],
@@ -204,10 +207,7 @@ impl BenchFrame {
                 ..Default::default()
             });
             match (&draws, &self.on_screen) {
-                (Some(draws), Some((_, background))) => {
-                    background.draw(&mut pass);
-                    draws(&mut pass, [0.0, 0.0, size.0 as f32, size.1 as f32]);
-                }
+                (Some(draws), Some(_)) => draws(&mut pass, [0.0, 0.0, size.0 as f32, size.1 as f32]),
                 _ => self.copy.draw(&mut pass, &self.image),
             }
         }

@@ -5,12 +5,14 @@
 //! target's, pixel for pixel: the same shaders and the same rasterisation, into
 //! another pass. The screen here is larger than the view, which
 //! sits inside it off the origin as the view sits beside the controls, so a draw
-//! placed against the pass rather than the view (the inset) would show.
+//! placed against the pass rather than the view (the inset) would show. As on the
+//! page, the screen is cleared to the view's background (`SCREEN_CLEAR`) and the
+//! panel beside the view is a `Fill` of the panel's colour.
 
 mod common;
 
 use common::{gpu, out_dir, state};
-use shadowlab::gpu::screen::{Background, SCREEN_DEPTH_FORMAT};
+use shadowlab::gpu::screen::{Fill, SCREEN_CLEAR, SCREEN_DEPTH_FORMAT};
 use shadowlab::gpu::{read_texture_rgba8, Gpu, Target};
 use shadowlab::stage::Stage;
 
@@ -19,8 +21,14 @@ const H: u32 = 200;
 /// Where the view starts on the screen, and the screen's size.
 const AT: (u32, u32) = (48, 12);
 const SCREEN: (u32, u32) = (W + 64, H + 20);
-/// The screen's clear colour (the panels'), left alone outside the view.
+/// The panel's colour, filled left of the view; the rest of the screen outside the
+/// view keeps the clear colour.
 const PANEL: [u8; 4] = [27, 27, 27, 255];
+
+fn clear_rgba() -> [u8; 4] {
+    let c = |v: f64| (v * 255.0).round() as u8;
+    [c(SCREEN_CLEAR.r), c(SCREEN_CLEAR.g), c(SCREEN_CLEAR.b), 255]
+}
 
 fn target_picture(gpu: &Gpu, stage: &mut Stage) -> Vec<u8> {
     let target = Target::colour_only(gpu, W, H).unwrap();
@@ -37,10 +45,11 @@ fn screen_picture(gpu: &Gpu, stage: &mut Stage, format: wgpu::TextureFormat) -> 
     let depth = texture(SCREEN_DEPTH_FORMAT, U::RENDER_ATTACHMENT);
     let (color_view, depth_view) =
         (color.create_view(&Default::default()), depth.create_view(&Default::default()));
-    let background = Background::new(gpu, format);
+    let c = |v: u8| v as f64 / 255.0;
+    let panel =
+        Fill::new(gpu, format, wgpu::Color { r: c(PANEL[0]), g: c(PANEL[1]), b: c(PANEL[2]), a: 1.0 });
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     {
-        let c = |v: u8| v as f64 / 255.0;
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("test screen"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -48,12 +57,7 @@ fn screen_picture(gpu: &Gpu, stage: &mut Stage, format: wgpu::TextureFormat) -> 
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color {
-                        r: c(PANEL[0]),
-                        g: c(PANEL[1]),
-                        b: c(PANEL[2]),
-                        a: 1.0,
-                    }),
+                    load: wgpu::LoadOp::Clear(SCREEN_CLEAR),
                     store: wgpu::StoreOp::Store,
                 },
             })],
@@ -67,9 +71,10 @@ fn screen_picture(gpu: &Gpu, stage: &mut Stage, format: wgpu::TextureFormat) -> 
             }),
             ..Default::default()
         });
+        pass.set_viewport(0.0, 0.0, AT.0 as f32, SCREEN.1 as f32, 0.0, 1.0);
+        panel.draw(&mut pass);
         let view = [AT.0 as f32, AT.1 as f32, W as f32, H as f32];
         pass.set_viewport(view[0], view[1], view[2], view[3], 0.0, 1.0);
-        background.draw(&mut pass);
         draws(&mut pass, view);
     }
     gpu.queue.submit([encoder.finish()]);
@@ -116,7 +121,8 @@ fn check(lesson: &str, pairs: &[(&str, &str)], format: wgpu::TextureFormat) {
             let got = &screen[i..i + 4];
             let inside = (AT.0..AT.0 + W).contains(&x) && (AT.1..AT.1 + H).contains(&y);
             if !inside {
-                assert_eq!(got, PANEL, "{name}: drawn outside the view at {x},{y}");
+                let want = if x < AT.0 { PANEL } else { clear_rgba() };
+                assert_eq!(got, want, "{name}: drawn outside the view at {x},{y}");
                 continue;
             }
             let j = (((y - AT.1) * W + (x - AT.0)) * 4) as usize;

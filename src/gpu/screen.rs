@@ -10,9 +10,12 @@
 //! callback replays inside egui's pass, on the surface itself.
 //!
 //! The screen's pass has the surface's colour format and a depth buffer without
-//! stencil ([`SCREEN_DEPTH_FORMAT`], eframe's `depth_buffer: 24`), both cleared:
-//! colour to the panels' colour, depth to far. [`Background`] paints the view's
-//! rectangle first.
+//! stencil ([`SCREEN_DEPTH_FORMAT`], eframe's `depth_buffer: 24`), both cleared. On a
+//! frame drawn this way its colour is cleared to the view's background
+//! ([`SCREEN_CLEAR`]), which a clear writes for next to nothing, and the panels beside
+//! the view are painted with a [`Fill`] of their colour: a view is most of the
+//! screen, and a triangle over its 940×720 pixels cost SwiftShader about 2 ms.
+//! Other frames clear to the panels' colour, and the view's copy covers the rest.
 
 use super::Gpu;
 
@@ -69,26 +72,31 @@ pub fn screen_depth(write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthS
     wgpu::DepthStencilState { format: SCREEN_DEPTH_FORMAT, ..super::scene_depth(write, compare) }
 }
 
-/// The view's background ([`super::target::BACKGROUND`]) over the pass's viewport:
-/// what a target's scene pass clears to, drawn as one triangle that neither tests
-/// nor writes depth.
-pub struct Background {
+/// The colour the screen is cleared to on a frame whose view is drawn on it: the
+/// view's background, [`super::target::BACKGROUND`], as a target's scene pass
+/// clears to it.
+pub const SCREEN_CLEAR: wgpu::Color = super::target::BACKGROUND;
+
+/// One colour over the pass's viewport (the panels' background on a frame drawn on
+/// the screen): one triangle that neither tests nor writes depth.
+pub struct Fill {
     pipeline: wgpu::RenderPipeline,
+    colour: wgpu::Color,
 }
 
-impl Background {
-    pub fn new(gpu: &Gpu, format: wgpu::TextureFormat) -> Self {
+impl Fill {
+    /// A fill of `colour` as the pass stores it (sRGB-encoded for our formats).
+    pub fn new(gpu: &Gpu, format: wgpu::TextureFormat, colour: wgpu::Color) -> Self {
         let module = gpu.shader(crate::shaders::IMAGE);
         let layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("background"),
+            label: Some("fill"),
             bind_group_layouts: &[],
             immediate_size: 0,
         });
-        let bg = super::target::BACKGROUND;
-        let constants = [("FILL_R", bg.r), ("FILL_G", bg.g), ("FILL_B", bg.b)];
+        let constants = [("FILL_R", colour.r), ("FILL_G", colour.g), ("FILL_B", colour.b)];
         let pipeline = gpu.specialised_pipeline(
             super::PipelineSpec {
-                label: "background",
+                label: "fill",
                 layout: &layout,
                 module: &module,
                 vertex: "vs_image",
@@ -106,7 +114,11 @@ impl Background {
             },
             &constants,
         );
-        Self { pipeline }
+        Self { pipeline, colour }
+    }
+
+    pub fn colour(&self) -> wgpu::Color {
+        self.colour
     }
 
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {

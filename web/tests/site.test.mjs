@@ -332,6 +332,47 @@ for (const backend of ['webgpu', 'webgl2']) {
     });
   }
 
+  // A frame drawn on the screen is cleared to the view's background, and the panel
+  // beside the view is filled with its own colour (App::fill_panels); a repaint of the
+  // same state (the pointer over the panel) copies the view from its target onto a
+  // screen cleared to the panel's colour. Both must look the same.
+  if (backend === 'webgl2') {
+    test(`${backend}: the panel keeps its colour on a frame drawn on the screen`, async () => {
+      const { page, problems } = await open(backend, '/embed.html?lesson=shadow-maps&inset=0');
+      await firstFrame(page);
+      await page.waitForTimeout(300);
+      await page.focus('#lesson-canvas');
+      await page.keyboard.press('ArrowRight');
+      await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.state.includes('light=2.75,'), null, { timeout: 20_000 });
+      assert.equal(await attr(page, 'data-drawn'), 'screen');
+      const canvas = page.locator('#lesson-canvas');
+      const screen = decodePng(await canvas.screenshot({ path: path.join(out, `${backend}-panel-screen.png`) }));
+      const [vx] = (await attr(page, 'data-view')).split(',').map(Number);
+      // The pointer over the panel's empty foot: a repaint, copied from the target.
+      await page.mouse.move(vx / 2, screen.height - 6);
+      await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.drawn === 'target', null, { timeout: 20_000 });
+      await page.waitForTimeout(300);
+      const target = decodePng(await canvas.screenshot({ path: path.join(out, `${backend}-panel-target.png`) }));
+      await page.close();
+      assert.deepEqual(problems, []);
+      const at = (img, x, y) => { const i = (y * img.width + x) * 4; return [...img.rgba.slice(i, i + 3)].join(','); };
+      // The panel's foot (below its last line of text) and the view's top left (sky).
+      const regions = { panel: [[4, screen.height - 10], [vx - 8, screen.height - 2]], view: [[vx + 10, 4], [vx + 200, 120]] };
+      const colours = {};
+      for (const [name, [[x0, y0], [x1, y1]]] of Object.entries(regions)) {
+        for (let y = y0; y < y1; y++) {
+          for (let x = x0; x < x1; x++) {
+            assert.equal(at(screen, x, y), at(target, x, y), `${name} pixel ${x},${y}: drawn on the screen vs copied`);
+            (colours[name] ||= new Set()).add(at(screen, x, y));
+          }
+        }
+      }
+      assert.equal(colours.panel.size, 1, `one panel colour: ${[...colours.panel]}`);
+      assert.equal(colours.view.size, 1, `one background colour: ${[...colours.view]}`);
+      assert.notDeepEqual([...colours.panel], [...colours.view], 'the panel is not the view background');
+    });
+  }
+
   test(`${backend}: the shortcut keys move the light, one press one step`, async () => {
     const { page, problems } = await open(backend, '/embed.html?lesson=shadow-maps&light=1,6,1&controls=0');
     await firstFrame(page);
