@@ -29,6 +29,12 @@ pub struct Gpu {
     /// A WGSL file's replacement text (an edited lesson shader, see
     /// `shader_edit.rs`): [`Gpu::shader`] compiles it in place of the file.
     shader_override: Option<std::sync::Arc<(&'static str, String)>>,
+    /// The modules of the files as they are, each compiled once per device: parsing
+    /// and validating a file with its prelude is a few milliseconds of wasm a time,
+    /// and on WebGL2 pipelines of one module share their GL programs (wgpu's program
+    /// cache is keyed by module), which spares the browser compiling and linking the
+    /// same program again (the view's copy, the inset, the fill: three programs).
+    modules: std::sync::Arc<std::sync::Mutex<std::collections::HashMap<&'static str, wgpu::ShaderModule>>>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -51,6 +57,7 @@ impl Gpu {
             queue,
             adapter_info: adapter.get_info(),
             shader_override: None,
+            modules: Default::default(),
         }
     }
 
@@ -94,14 +101,20 @@ impl Gpu {
     /// A shader module: the prelude, then `shader`'s file (or its replacement,
     /// see [`Gpu::with_shader`]).
     pub fn shader(&self, shader: crate::shaders::Shader) -> wgpu::ShaderModule {
-        let source = match self.shader_override.as_deref() {
-            Some((file, text)) if *file == shader.file => crate::shaders::with_prelude(text),
-            _ => shader.full_source(),
+        let compile = |source: String| {
+            self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(shader.file),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            })
         };
-        self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(shader.file),
-            source: wgpu::ShaderSource::Wgsl(source.into()),
-        })
+        match self.shader_override.as_deref() {
+            // An edit is compiled as it is: its errors are the learner's to see.
+            Some((file, text)) if *file == shader.file => compile(crate::shaders::with_prelude(text)),
+            _ => {
+                let mut modules = self.modules.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+                modules.entry(shader.file).or_insert_with(|| compile(shader.full_source())).clone()
+            }
+        }
     }
 
     /// A render pipeline from the parts that differ between the lessons' passes.
