@@ -50,7 +50,11 @@ fn app_opens_renders_and_orbits() {
             break id.to_string();
         }
         if let Ok(Some(status)) = app.try_wait() {
-            panic!("the app exited early: {status}");
+            let mut stderr = String::new();
+            if let Some(mut pipe) = app.stderr.take() {
+                let _ = std::io::Read::read_to_string(&mut pipe, &mut stderr);
+            }
+            panic!("the app exited early: {status}\n{stderr}");
         }
         assert!(start.elapsed() < Duration::from_secs(60), "no window after 60 s");
         std::thread::sleep(Duration::from_millis(300));
