@@ -251,8 +251,8 @@ impl egui_wgpu::CallbackTrait for FillPaint {
     }
 }
 
-/// Where a panel's background goes: a shape reserved under its contents, and the
-/// panel's rectangle.
+/// Where a panel's background goes: a shape reserved under its contents, with the
+/// painter of the panel's layer that fills it in.
 type PanelSlot = (egui::Painter, egui::layers::ShapeIdx);
 
 fn reserve_background(ui: &egui::Ui) -> PanelSlot {
