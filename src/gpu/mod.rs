@@ -33,7 +33,8 @@ pub struct Gpu {
     /// and validating a file with its prelude is a few milliseconds of wasm a time,
     /// and on WebGL2 pipelines of one module share their GL programs (wgpu's program
     /// cache is keyed by module), which spares the browser compiling and linking the
-    /// same program again (the view's copy, the inset, the fill: three programs).
+    /// same program again (the view's copies, first without the screen's depth and
+    /// then with it: 10 programs instead of 12 before the shadow-maps page's first frame).
     modules: std::sync::Arc<std::sync::Mutex<std::collections::HashMap<&'static str, wgpu::ShaderModule>>>,
 }
 
