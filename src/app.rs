@@ -218,9 +218,9 @@ impl egui_wgpu::CallbackTrait for ViewportPaint {
     }
 }
 
-/// Draws the lesson's frame inside egui's pass, on the surface itself, which this
-/// frame is cleared to the view's background ([`App::clear_color`]): the lesson's
-/// draws ([`Stage::render_on_screen`]).
+/// Draws inside egui's pass, on the surface itself, which this frame is cleared to
+/// the view's background ([`App::clear_color`]): the lesson's draws
+/// ([`Stage::render_on_screen`]), or a panel's fill ([`App::fill_panels`]).
 struct ScreenPaint {
     draws: crate::gpu::screen::ScreenDraws,
 }
@@ -237,26 +237,24 @@ impl egui_wgpu::CallbackTrait for ScreenPaint {
     }
 }
 
-/// A panel's background on a frame drawn on the screen (see [`App::fill_panels`]).
-struct FillPaint(std::sync::Arc<crate::gpu::screen::Fill>);
+/// Where a panel's background goes: a shape reserved under its contents, the painter
+/// of the panel's layer that fills it in, and the panel's rectangle.
+type PanelSlot = (egui::Painter, egui::layers::ShapeIdx, egui::Rect);
 
-impl egui_wgpu::CallbackTrait for FillPaint {
-    fn paint(
-        &self,
-        _info: egui::PaintCallbackInfo,
-        pass: &mut wgpu::RenderPass<'static>,
-        _resources: &egui_wgpu::CallbackResources,
-    ) {
-        self.0.draw(pass);
-    }
-}
-
-/// Where a panel's background goes: a shape reserved under its contents, with the
-/// painter of the panel's layer that fills it in.
-type PanelSlot = (egui::Painter, egui::layers::ShapeIdx);
-
-fn reserve_background(ui: &egui::Ui) -> PanelSlot {
-    (ui.painter().clone(), ui.painter().add(egui::Shape::Noop))
+/// Show `panel` with its background reserved in `panels` (see [`App::fill_panels`]).
+fn show_panel<R>(
+    panel: egui::Panel,
+    ui: &mut egui::Ui,
+    panels: &mut Vec<PanelSlot>,
+    add_contents: impl FnOnce(&mut egui::Ui) -> R,
+) -> R {
+    let shown = panel.show(ui, |ui| {
+        let slot = (ui.painter().clone(), ui.painter().add(egui::Shape::Noop));
+        (slot, add_contents(ui))
+    });
+    let ((painter, idx), inner) = shown.inner;
+    panels.push((painter, idx, shown.response.rect));
+    inner
 }
 
 /// The Shader tab's report: status, problems, agreement.
@@ -443,7 +441,7 @@ impl App {
     /// On a frame whose view is drawn on the screen, the screen is cleared to the
     /// view's background ([`App::clear_color`]), so the panels' backgrounds, reserved
     /// under their contents, are filled with their colour.
-    fn fill_panels(&mut self, panels: Vec<(PanelSlot, egui::Rect)>, colour: egui::Color32) {
+    fn fill_panels(&mut self, panels: Vec<PanelSlot>, colour: egui::Color32) {
         if !self.screen_frame {
             return;
         }
@@ -456,9 +454,11 @@ impl App {
                 self.panel_fill.insert(std::sync::Arc::new(fill)).clone()
             }
         };
-        for ((mut painter, slot), rect) in panels {
+        for (mut painter, slot, rect) in panels {
+            let fill = fill.clone();
+            let draws = crate::gpu::screen::draws(move |pass, _view| fill.draw(pass));
             painter.set_clip_rect(rect);
-            painter.set(slot, egui_wgpu::Callback::new_paint_callback(rect, FillPaint(fill.clone())));
+            painter.set(slot, egui_wgpu::Callback::new_paint_callback(rect, ScreenPaint { draws }));
         }
     }
 
@@ -1213,44 +1213,31 @@ impl eframe::App for App {
         match self.mode {
             Mode::Desktop => {
                 let panel = panel_frame(ui.style());
-                let shown = egui::Panel::top("top").frame(panel).show(ui, |ui| {
-                    let slot = reserve_background(ui);
-                    self.top_bar_ui(ui);
-                    slot
-                });
-                panels.push((shown.inner, shown.response.rect));
-                let shown = egui::Panel::left(panel_id)
+                show_panel(egui::Panel::top("top").frame(panel), ui, &mut panels, |ui| self.top_bar_ui(ui));
+                let controls = egui::Panel::left(panel_id)
                     .frame(panel)
                     .default_size(if self.tab == Tab::Shader { 560.0 } else { 310.0 })
-                    .resizable(true)
-                    .show(ui, |ui| {
-                        let slot = reserve_background(ui);
-                        self.controls_panel_ui(ui, false);
-                        slot
-                    });
-                panels.push((shown.inner, shown.response.rect));
+                    .resizable(true);
+                show_panel(controls, ui, &mut panels, |ui| self.controls_panel_ui(ui, false));
                 // The lesson's text (on a page it is the page's HTML instead).
                 #[cfg(not(target_arch = "wasm32"))]
                 {
-                    let shown = egui::Panel::right("text")
+                    let text = egui::Panel::right("text")
                         .frame(panel)
                         .default_size(440.0)
                         .max_size(560.0)
-                        .resizable(true)
-                        .show(ui, |ui| {
-                            let slot = reserve_background(ui);
-                            let preset = egui::ScrollArea::vertical()
-                                .show(ui, |ui| {
-                                    crate::markdown::markdown_ui(ui, self.stage.desc().text(self.lang))
-                                })
-                                .inner;
-                            // A preset link in the text: the lesson in that state.
-                            if let Some(query) = preset {
-                                self.apply_preset(&query);
-                            }
-                            slot
-                        });
-                    panels.push((shown.inner, shown.response.rect));
+                        .resizable(true);
+                    let preset = show_panel(text, ui, &mut panels, |ui| {
+                        egui::ScrollArea::vertical()
+                            .show(ui, |ui| {
+                                crate::markdown::markdown_ui(ui, self.stage.desc().text(self.lang))
+                            })
+                            .inner
+                    });
+                    // A preset link in the text: the lesson in that state.
+                    if let Some(query) = preset {
+                        self.apply_preset(&query);
+                    }
                 }
             }
             Mode::Page | Mode::Embed => {
@@ -1260,15 +1247,10 @@ impl eframe::App for App {
                     self.set_show_controls(!drawer);
                 }
                 if self.show_controls && drawer {
-                    let shown = egui::Panel::bottom("drawer")
+                    let bottom = egui::Panel::bottom("drawer")
                         .frame(panel_frame(ui.style()))
-                        .exact_size((canvas.height() * DRAWER_SHARE).round())
-                        .show(ui, |ui| {
-                            let slot = reserve_background(ui);
-                            self.controls_panel_ui(ui, true);
-                            slot
-                        });
-                    panels.push((shown.inner, shown.response.rect));
+                        .exact_size((canvas.height() * DRAWER_SHARE).round());
+                    show_panel(bottom, ui, &mut panels, |ui| self.controls_panel_ui(ui, true));
                 } else if self.show_controls {
                     let width = match (self.tab, self.mode) {
                         (Tab::Shader, _) => (canvas.width() * 0.5).max(290.0),
@@ -1277,17 +1259,12 @@ impl eframe::App for App {
                     };
                     // The scene keeps most of a tablet's canvas.
                     let widest = (canvas.width() * panel_share).max(width);
-                    let shown = egui::Panel::left(panel_id)
+                    let controls = egui::Panel::left(panel_id)
                         .frame(panel_frame(ui.style()))
                         .default_size(width)
                         .max_size(widest)
-                        .resizable(true)
-                        .show(ui, |ui| {
-                            let slot = reserve_background(ui);
-                            self.controls_panel_ui(ui, false);
-                            slot
-                        });
-                    panels.push((shown.inner, shown.response.rect));
+                        .resizable(true);
+                    show_panel(controls, ui, &mut panels, |ui| self.controls_panel_ui(ui, false));
                 }
             }
         }

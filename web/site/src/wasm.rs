@@ -35,21 +35,8 @@ impl Toolchain {
         if std::env::var_os("SHADOWLAB_STABLE_WASM").is_some_and(|v| v == "1") {
             return Toolchain::Stable;
         }
-        // `rustup +TOOLCHAIN … list --installed` names `want`.
-        let has = |what: &[&str], want: &str| {
-            // Not installed: say so rather than install it (rustup's default would,
-            // silently, with the default profile).
-            let out = Command::new("rustup")
-                .env("RUSTUP_AUTO_INSTALL", "0")
-                .arg(format!("+{NIGHTLY}"))
-                .args(what)
-                .args(["list", "--installed"])
-                .output();
-            out.is_ok_and(|o| {
-                o.status.success() && String::from_utf8_lossy(&o.stdout).lines().any(|l| l.trim() == want)
-            })
-        };
-        let ready = || has(&["target"], TARGET) && has(&["component"], "rust-src");
+        let has = |kind, want| rustup_has(Some(NIGHTLY), kind, want) == Some(true);
+        let ready = || has("target", TARGET) && has("component", "rust-src");
         if Command::new("rustup").arg("--version").output().is_err() {
             return Toolchain::Stable;
         }
@@ -78,12 +65,25 @@ impl Toolchain {
     }
 }
 
+/// Whether `rustup [+toolchain] <kind> list --installed` names `want` (`kind`:
+/// "target" or "component"); `None` where rustup cannot be run.
+fn rustup_has(toolchain: Option<&str>, kind: &str, want: &str) -> Option<bool> {
+    let mut command = Command::new("rustup");
+    // A toolchain not installed: say so rather than install it (rustup's default
+    // would, silently, with the default profile).
+    command.env("RUSTUP_AUTO_INSTALL", "0");
+    if let Some(toolchain) = toolchain {
+        command.arg(format!("+{toolchain}"));
+    }
+    let out = command.args([kind, "list", "--installed"]).output().ok()?;
+    Some(out.status.success() && String::from_utf8_lossy(&out.stdout).lines().any(|l| l.trim() == want))
+}
+
 /// Install the wasm target with rustup when it is missing.
 fn ensure_target() -> Result<()> {
-    let installed = Command::new("rustup").args(["target", "list", "--installed"]).output();
-    match installed {
-        Ok(out) if String::from_utf8_lossy(&out.stdout).lines().any(|l| l.trim() == TARGET) => Ok(()),
-        Ok(_) => {
+    match rustup_has(None, "target", TARGET) {
+        Some(true) => Ok(()),
+        Some(false) => {
             eprintln!("site: installing the {TARGET} target (rustup target add {TARGET})");
             let ok = Command::new("rustup")
                 .args(["target", "add", TARGET])
@@ -96,7 +96,7 @@ fn ensure_target() -> Result<()> {
             Ok(())
         }
         // No rustup: the toolchain may still have the target (a distribution's rustc).
-        Err(_) => Ok(()),
+        None => Ok(()),
     }
 }
 
