@@ -287,7 +287,7 @@ pub fn compare(settings: &[(String, String)], frames: usize, (w, h): (u32, u32))
         let pct = |n: usize| 100.0 * n as f64 / m.stats.covered.max(1) as f64;
         println!(
             "compare technique={id} res={} frame_ms={frame_ms:.2} error_pct={:.3} false_shadow_pct={:.3} missed_shadow_pct={:.3} covered={}",
-            stage.state.common.res,
+            stage.state.resolution().map_or(0, |(_, res)| res),
             pct(m.stats.covered - m.stats.agree),
             pct(m.stats.false_shadow),
             pct(m.stats.missed_shadow),
@@ -587,13 +587,16 @@ pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow:
         let mut stage = Stage::new(&gpu, desc);
         // Every frame drawn whole, as a changed one is (the overview keeps unchanged tiles).
         stage.redraw = true;
-        let resolutions = if desc.bench_res.is_empty() {
-            vec![stage.state.common.res, stage.state.res_cap]
-        } else {
-            desc.bench_res.iter().map(|r| (*r).min(stage.state.res_cap)).collect()
+        let (default, cap) = (stage.state.resolution(), stage.state.resolution_cap().unwrap_or(1));
+        let resolutions: Vec<u32> = match default {
+            None => vec![0],
+            Some((_, res)) if desc.bench_res.is_empty() => vec![res, cap],
+            Some(_) => desc.bench_res.iter().map(|r| (*r).min(cap)).collect(),
         };
         for res in resolutions {
-            stage.state.common.res = res;
+            if let Some((spec, _)) = default {
+                stage.state.set_value(spec.key, crate::params::Value::Int(res as i32));
+            }
             let median_ms = time_frames(&gpu, &mut stage, &target, frames, false);
             let moving_ms = time_frames(&gpu, &mut stage, &target, frames, true);
             let mut extra: String = stage.timings().iter().map(|(k, v)| format!(" {k}={v:.2}")).collect();

@@ -3,33 +3,23 @@
 //! sets. A lesson is one folder, `lessons/<id>/` (its code, shaders and texts),
 //! and one row of [`crate::lessons::LESSONS`].
 
-use crate::gpu::screen::ScreenDraws;
-use crate::gpu::{Gpu, SceneGpu, Target};
+use crate::gpu::{Gpu, Out, Recorded, SceneGpu};
 use crate::i18n::{Lang, Tr};
-use crate::params::{format_vec3, parse_vec3, Common, InputError, ResKnob, Spec, Value};
+use crate::params::{format_vec3, parse_vec3, Common, InputError, Spec, Value};
 use crate::scene::{ReceiverDesc, Scene};
 use crate::settings::Settings;
 use crate::shaders::Shader;
 use glam::{Mat4, Vec3};
 
-/// A lesson's GPU side: it owns its pipelines and textures and renders a frame.
+/// A lesson's GPU side: it owns its pipelines and textures and records a frame.
 pub trait Lesson {
-    /// Render `frame` into `target`'s colour and mask attachments, and submit.
-    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target);
-
-    /// The same frame's picture drawn straight into the screen's pass, of colour
-    /// format `screen` (see [`crate::gpu::screen`]): the work before that pass
-    /// (uniforms, passes into the lesson's own textures) submitted now, the pass's
-    /// draws returned. `None` (the default): the lesson draws into targets only
-    /// (its passes need stencil, or draw over their own picture).
-    fn render_on_screen(
-        &mut self,
-        _gpu: &Gpu,
-        _frame: &Frame<'_>,
-        _screen: wgpu::TextureFormat,
-    ) -> Option<ScreenDraws> {
-        None
-    }
+    /// Record `frame`: the work into the lesson's own textures submitted now, its
+    /// camera pass returned as draws for `out` ([`Recorded::Passes`], see
+    /// [`crate::gpu::pass`]), which the stage places into a target or the screen;
+    /// or, for a lesson of several passes over its own picture (its row's
+    /// `on_screen` off, so `out` is a target), drawn into the target and submitted
+    /// ([`Recorded::Drawn`]).
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded;
 
     /// Short read-only facts for the controls panel (what the current state means).
     fn status(&self, _lang: Lang) -> Vec<String> {
@@ -103,11 +93,16 @@ macro_rules! lesson_text {
     };
 }
 
-/// One row of the registry.
+/// One row of the registry. A lesson writes what it has and takes the rest from
+/// [`LessonDesc::new`]: `LessonDesc { shaders: &[SHADER], ..LessonDesc::new(id,
+/// title, || Settings::SPECS, |gpu| Box::new(MyLesson::new(gpu))) }`.
 pub struct LessonDesc {
     pub id: &'static str,
     pub title: Tr,
-    pub res: ResKnob,
+    /// The key of the setting that sizes the lesson's work (a [`crate::params::Kind::Size`]: map
+    /// texels, receiver cells, sphere segments, light samples), which the URL key
+    /// `res` and the keys `[` and `]` set; `None`: nothing to size.
+    pub resolution: Option<&'static str>,
     /// The lesson's own settings: `<its settings struct as Settings>::SPECS`
     /// (the overview's are assembled from the registry, hence a function).
     pub specs: fn() -> &'static [Spec],
@@ -118,12 +113,14 @@ pub struct LessonDesc {
     /// see light maps' `rebake` and `moved-light`.
     pub normalize: fn(&State, &mut State),
     pub actions: &'static [Action],
-    /// Resolutions the benchmark measures (empty: the default and the largest).
+    /// Values of the resolution the benchmark measures (empty: the default and the
+    /// largest).
     pub bench_res: &'static [u32],
     /// The lesson's WGSL files, each compiled after the shared prelude.
     pub shaders: &'static [Shader],
-    /// Whether [`Lesson::render_on_screen`] draws its view (the page then asks
-    /// eframe for the depth buffer those draws need).
+    /// Whether [`Lesson::render`] records its camera pass as draws (one pass and its
+    /// overlays), which the stage can place on the screen: the page then asks eframe
+    /// for the depth buffer those draws need.
     pub on_screen: bool,
     pub text_en: &'static str,
     pub text_ru: &'static str,
@@ -165,8 +162,6 @@ pub enum Change {
     Light(Vec3),
     /// The receiver plane's normal (the lesson's other lights are checked against it).
     Normal(Vec3),
-    /// The lesson's resolution, within its range and the device's cap.
-    Res(u32),
     /// One of the lesson's own settings, by its key.
     Setting(&'static str, Value),
 }
@@ -186,17 +181,44 @@ impl Card {
 /// A technique's place in the overview: which of its controls the overview shows
 /// under its own keys, and how its state looks as a tile.
 pub struct OverviewEntry {
-    /// The overview's control for this lesson's resolution knob; `None`: the
-    /// overview's own resolution (shadow maps' map size) drives it.
-    pub knob: Option<Spec>,
-    /// Settings of this lesson the overview shows too: (the overview's spec, this
-    /// lesson's key).
+    /// Settings of this lesson the overview shows too, its resolution first: (the
+    /// overview's spec, this lesson's key).
     pub shared: &'static [(Spec, &'static str)],
     /// The state as a tile: teaching overlays and second lights off.
     pub tile: fn(&mut State),
 }
 
 impl LessonDesc {
+    /// A row with what every lesson must say (its id, title, settings and GPU side)
+    /// and the defaults for the rest: the standard receiver, nothing to keep in
+    /// step, no buttons, no shaders of its own, its camera pass recorded as draws
+    /// (`on_screen`), no text, no tile in the overview, an empty card, no exercises.
+    pub const fn new(
+        id: &'static str,
+        title: Tr,
+        specs: fn() -> &'static [Spec],
+        create: fn(&Gpu) -> Box<dyn Lesson>,
+    ) -> Self {
+        Self {
+            id,
+            title,
+            resolution: None,
+            specs,
+            receiver: default_receiver,
+            create,
+            normalize: no_normalize,
+            actions: &[],
+            bench_res: &[],
+            shaders: &[],
+            on_screen: true,
+            text_en: "",
+            text_ru: "",
+            overview: None,
+            card: Card { thumbnail: "", outcome: Tr::new("", ""), pros: &[], cons: &[] },
+            exercises: &[],
+        }
+    }
+
     /// The lesson's text as a reader sees it: its `{{fig:KEY}}` markers replaced by
     /// the measured figures (`crate::text_figures`).
     pub fn text(&self, lang: Lang) -> &'static str {
@@ -221,37 +243,35 @@ impl LessonDesc {
     /// `shadowlab lessons`: the id, then every key `--set` (and the URL) accepts.
     pub fn describe(&self) -> String {
         let mut line = format!(
-            "{} res={} ({}..{}) light={} normal=0,1,0 camera=X,Y,Z",
+            "{} light={} normal=0,1,0 camera=X,Y,Z",
             self.id,
-            self.res.default,
-            self.res.min,
-            self.res.max,
             format_vec3(crate::params::DEFAULT_LIGHT)
         );
         for spec in self.specs() {
             line.push(' ');
             line.push_str(&spec.describe());
         }
+        if let Some(key) = self.resolution {
+            line.push_str(&format!(" (res sets {key})"));
+        }
         line
     }
 
+    /// The spec of the setting [`LessonDesc::resolution`] names.
+    pub fn resolution_spec(&self) -> Option<&'static Spec> {
+        let key = self.resolution?;
+        self.specs().iter().find(|s| s.key == key)
+    }
+
     /// This technique's state inside the overview's `overview` state: the same
-    /// light, plane and camera, its knob and shared settings from the overview's
-    /// values, then its tile adjustments. `None` if it has no overview entry.
+    /// light, plane and camera, its shared settings from the overview's values,
+    /// then its tile adjustments. `None` if it has no overview entry.
     pub fn tile_state(&'static self, overview: &State, max_texture_size: u32) -> Option<State> {
         let entry = self.overview.as_ref()?;
         let mut s = State::new(self, max_texture_size);
         s.common.light = overview.common.light;
         s.common.plane_normal = overview.common.plane_normal;
         s.common.camera = overview.common.camera;
-        let res = match &entry.knob {
-            Some(knob) => match overview.value(knob.key) {
-                Some(Value::Int(v)) => u32::try_from(v).unwrap_or(self.res.min),
-                _ => self.res.default,
-            },
-            None => overview.common.res,
-        };
-        s.common.res = res.clamp(self.res.min, s.res_cap);
         for (spec, key) in entry.shared {
             if let Some(v) = overview.value(spec.key) {
                 s.set_value(key, v);
@@ -293,20 +313,26 @@ pub struct State {
     lesson: LessonRef,
     pub common: Common,
     pub values: Vec<Value>,
-    /// The resolution knob's maximum on this device.
-    pub res_cap: u32,
+    /// The device's largest 2D texture side, which caps texture sizes
+    /// ([`Spec::size_cap`]).
+    pub max_texture: u32,
 }
 
-/// The keys every lesson accepts, besides its own.
-pub const COMMON_KEYS: [&str; 4] = ["light", "normal", "res", "camera"];
+/// The keys every lesson accepts, besides its own (`res` where it has a
+/// resolution: [`LessonDesc::resolution`]).
+pub const COMMON_KEYS: [&str; 3] = ["light", "normal", "camera"];
 
 impl State {
     pub fn new(desc: &'static LessonDesc, max_texture_dimension_2d: u32) -> Self {
+        let cap = |spec: &Spec| match (spec.default, spec.size_cap(max_texture_dimension_2d)) {
+            (Value::Int(v), Some(cap)) => Value::Int(v.min(cap)),
+            (v, _) => v,
+        };
         Self {
             lesson: LessonRef(desc),
-            common: Common::new(desc.res.default.min(desc.res.cap(max_texture_dimension_2d))),
-            values: desc.specs().iter().map(|s| s.default).collect(),
-            res_cap: desc.res.cap(max_texture_dimension_2d),
+            common: Common::new(),
+            values: desc.specs().iter().map(cap).collect(),
+            max_texture: max_texture_dimension_2d,
         }
     }
 
@@ -354,8 +380,7 @@ impl State {
     /// Back to the defaults (the camera too).
     pub fn reset(&mut self) {
         let before = self.clone();
-        *self = State { res_cap: self.res_cap, ..State::new(self.desc(), u32::MAX) };
-        self.common.res = self.common.res.min(self.res_cap);
+        *self = State::new(self.desc(), self.max_texture);
         (self.desc().normalize)(&before, self);
     }
 
@@ -375,12 +400,6 @@ impl State {
         let note = match change {
             Change::Light(light) => self.set_light(light)?,
             Change::Normal(normal) => self.set_normal(normal)?,
-            Change::Res(res) => {
-                let knob = self.desc().res;
-                let clamped = res.clamp(knob.min, knob.max);
-                let note = (clamped != res).then(|| format!("res = {res} is out of range; using {clamped}"));
-                self.set_res(clamped, note)
-            }
             Change::Setting(key, value) => {
                 let i = self.setting_index(key)?;
                 let spec = self.desc().specs()[i];
@@ -403,7 +422,8 @@ impl State {
     }
 
     /// Setting `i` to `value`, already in its range (`note` says if it was clamped);
-    /// a point is a light, checked against the plane.
+    /// a point is a light, checked against the plane; a texture size is capped by
+    /// the device.
     fn set_setting(
         &mut self,
         i: usize,
@@ -415,6 +435,16 @@ impl State {
                 let (p, clamped) = self.common.check_light(p)?;
                 (Value::Point(p), clamped)
             }
+            Value::Int(v) => {
+                let spec = self.desc().specs()[i];
+                match spec.size_cap(self.max_texture) {
+                    Some(cap) if v > cap => (
+                        Value::Int(cap),
+                        Some(format!("{} = {v} is more than this device allows; using {cap}", spec.key)),
+                    ),
+                    _ => (value, note),
+                }
+            }
             _ => (value, note),
         };
         self.values[i] = value;
@@ -423,7 +453,23 @@ impl State {
 
     /// Every key this state takes (the common ones, then the lesson's).
     fn keys(&self) -> Vec<&'static str> {
-        COMMON_KEYS.iter().copied().chain(self.desc().specs().iter().map(|s| s.key)).collect()
+        let res = self.desc().resolution.map(|_| "res");
+        COMMON_KEYS.iter().copied().chain(res).chain(self.desc().specs().iter().map(|s| s.key)).collect()
+    }
+
+    /// The value of the setting that sizes the lesson's work, with its spec.
+    pub fn resolution(&self) -> Option<(&'static Spec, u32)> {
+        let spec = self.desc().resolution_spec()?;
+        match self.value(spec.key) {
+            Some(Value::Int(v)) => Some((spec, u32::try_from(v).unwrap_or(0))),
+            _ => None,
+        }
+    }
+
+    /// The largest value the resolution may take here (its range, the device's cap).
+    pub fn resolution_cap(&self) -> Option<u32> {
+        let spec = self.desc().resolution_spec()?;
+        spec.size_cap(self.max_texture).and_then(|c| u32::try_from(c).ok())
     }
 
     fn apply_one(&mut self, key: &str, value: &str) -> Result<Option<String>, InputError> {
@@ -436,30 +482,17 @@ impl State {
                     .ok_or(InputError::CameraOnTarget)?;
                 Ok(None)
             }
-            "res" => self.apply_res(value),
+            // The URL key of every lesson's resolution, whatever it sizes.
+            "res" if self.desc().resolution.is_some() => {
+                let key = self.desc().resolution.unwrap_or_default();
+                self.apply_one(key, value)
+            }
             _ => {
                 let i = self.setting_index(key)?;
                 let (value, note) = self.desc().specs()[i].parse(value)?;
                 self.set_setting(i, value, note)
             }
         }
-    }
-
-    /// The resolution knob: the lesson's range, then the device's cap.
-    fn apply_res(&mut self, value: &str) -> Result<Option<String>, InputError> {
-        let (res, note) = self.desc().res.parse(value)?;
-        Ok(self.set_res(res, note))
-    }
-
-    /// `res`, already within the lesson's range (`note` says if it was clamped to
-    /// it), capped by the device.
-    fn set_res(&mut self, res: u32, note: Option<String>) -> Option<String> {
-        if res > self.res_cap {
-            self.common.res = self.res_cap;
-            return Some(format!("res = {res} is more than this device allows; using {}", self.res_cap));
-        }
-        self.common.res = res;
-        note
     }
 
     fn set_light(&mut self, light: Vec3) -> Result<Option<String>, InputError> {
@@ -507,7 +540,6 @@ impl State {
         let mut pairs = vec![
             ("light", format_vec3(self.common.light)),
             ("normal", format_vec3(self.common.plane_normal)),
-            ("res", self.common.res.to_string()),
             ("camera", format_vec3(self.common.camera.eye())),
         ];
         for (spec, value) in self.desc().specs().iter().zip(&self.values) {
@@ -542,9 +574,6 @@ mod tests {
                 (Change::Light(Vec3::new(90.0, 4.0, 0.0)), "light", "90,4,0".into()),
                 (Change::Normal(Vec3::new(0.3, 1.0, 0.2)), "normal", "0.3,1,0.2".into()),
                 (Change::Normal(Vec3::ZERO), "normal", "0,0,0".into()),
-                (Change::Res(desc.res.min), "res", desc.res.min.to_string()),
-                (Change::Res(desc.res.max + 1000), "res", (desc.res.max + 1000).to_string()),
-                (Change::Res(0), "res", "0".into()),
             ];
             for spec in desc.specs() {
                 let mut values = vec![spec.default];
@@ -553,12 +582,23 @@ mod tests {
                         values.extend([Value::Float(min - 1.0), Value::Float(max + 1.0)])
                     }
                     Kind::Int { min, max } => values.extend([Value::Int(min - 3), Value::Int(max + 3)]),
+                    // Past the device's cap of 2048 too (shadow maps go to 8192).
+                    Kind::Size { min, max, .. } => values.extend([
+                        Value::Int(min),
+                        Value::Int(0),
+                        Value::Int(max + 1000),
+                        Value::Int(4096),
+                    ]),
                     Kind::Bool => values.extend([Value::Bool(true), Value::Bool(false)]),
                     Kind::Choice(options) => values.extend((0..options.len()).map(Value::Choice)),
                     Kind::Point => values.push(Value::Point(Vec3::new(0.5, -2.0, 0.5))),
                 }
                 for value in values {
                     cases.push((Change::Setting(spec.key, value), spec.key, spec.format(value)));
+                    // The resolution's URL key `res` reads the same.
+                    if desc.resolution == Some(spec.key) {
+                        cases.push((Change::Setting(spec.key, value), "res", spec.format(value)));
+                    }
                 }
             }
             for (change, key, text) in cases {
@@ -629,13 +669,27 @@ mod tests {
 
     #[test]
     fn resolution_is_capped_by_the_device() {
-        let desc = LESSONS.iter().find(|d| d.res.texture_sized).expect("a texture-sized lesson");
+        let textured = |d: &&&LessonDesc| {
+            d.resolution_spec().is_some_and(|s| matches!(s.kind, Kind::Size { texture: true, .. }))
+        };
+        let desc = LESSONS.iter().find(textured).expect("a texture-sized lesson");
         let mut state = State::new(desc, 1024);
         let note = state.apply("res", "4096").unwrap();
-        assert_eq!(state.common.res, 1024);
+        assert_eq!(state.resolution().unwrap().1, 1024);
         assert!(note.unwrap().contains("device"));
         state.reset();
-        assert!(state.common.res <= 1024);
+        assert!(state.resolution().unwrap().1 <= 1024);
+        // A small device caps the default too.
+        assert!(State::new(desc, 64).resolution().unwrap().1 <= 64);
+    }
+
+    #[test]
+    fn every_lesson_but_a_new_one_names_a_size_setting_as_its_resolution() {
+        for desc in LESSONS {
+            let spec = desc.resolution_spec().unwrap_or_else(|| panic!("{}: no resolution", desc.id));
+            assert!(matches!(spec.kind, Kind::Size { .. }), "{}: `{}` is not a size", desc.id, spec.key);
+            assert_ne!(spec.key, "res", "{}: the key says what it sizes", desc.id);
+        }
     }
 
     #[test]

@@ -1,5 +1,5 @@
 //! The state of a lesson as plain data: the controls every lesson has (light,
-//! receiver normal, resolution, camera) and the lesson's own switches. One
+//! receiver normal, camera) and the lesson's own switches. One
 //! key=value interface sets any of them, so the CLI (`--set`), the page URL and the
 //! egui controls all go through the same validation.
 
@@ -31,34 +31,6 @@ pub const LIGHT_RANGE: f32 = 15.0;
 /// The receiver may tilt this far from +Y; past it the occluders sink into it.
 pub const MAX_TILT_DEGREES: f32 = 75.0;
 
-/// The lesson's resolution knob: what it means, and its range.
-#[derive(Clone, Copy, Debug)]
-pub struct ResKnob {
-    pub label: Tr,
-    pub min: u32,
-    pub max: u32,
-    pub default: u32,
-    /// Capped by the device's maximum 2D texture size.
-    pub texture_sized: bool,
-}
-
-impl ResKnob {
-    /// Parse and clamp to the knob's range (the device's cap is the state's business).
-    pub fn parse(&self, text: &str) -> Result<(u32, Option<String>), InputError> {
-        let (v, note) = parse_int_in("res", text, self.min as i32, self.max as i32)?;
-        Ok((v.max(0) as u32, note))
-    }
-
-    /// The largest value this device allows.
-    pub fn cap(&self, max_texture_dimension_2d: u32) -> u32 {
-        if self.texture_sized {
-            self.max.min(max_texture_dimension_2d).max(self.min)
-        } else {
-            self.max
-        }
-    }
-}
-
 /// One lesson-specific switch or slider.
 #[derive(Clone, Copy, Debug)]
 pub struct Spec {
@@ -77,6 +49,14 @@ pub enum Kind {
     Int {
         min: i32,
         max: i32,
+    },
+    /// What sizes the lesson's work (a map's texels, cells, segments, samples): a
+    /// whole number on a logarithmic slider, halved and doubled by `[` and `]`;
+    /// `texture`: a texture's side, capped by the device's largest 2D texture too.
+    Size {
+        min: i32,
+        max: i32,
+        texture: bool,
     },
     Bool,
     /// Options as (key, label).
@@ -100,6 +80,24 @@ impl Spec {
         Self { key, label, kind: Kind::Int { min, max }, default: Value::Int(default) }
     }
 
+    /// A [`Kind::Size`] setting (for the overview's copies of its techniques').
+    pub const fn size(key: &'static str, label: Tr, [min, max, default]: [i32; 3], texture: bool) -> Self {
+        Self { key, label, kind: Kind::Size { min, max, texture }, default: Value::Int(default) }
+    }
+
+    /// The largest value of a [`Kind::Size`] setting on a device whose largest 2D
+    /// texture is `max_texture` texels a side; `None` for another kind.
+    pub fn size_cap(&self, max_texture: u32) -> Option<i32> {
+        match self.kind {
+            Kind::Size { min, max, texture } => Some(if texture {
+                max.min(i32::try_from(max_texture).unwrap_or(i32::MAX)).max(min)
+            } else {
+                max
+            }),
+            _ => None,
+        }
+    }
+
     pub const fn flag(key: &'static str, label: Tr, default: bool) -> Self {
         Self { key, label, kind: Kind::Bool, default: Value::Bool(default) }
     }
@@ -120,7 +118,7 @@ impl Spec {
                 let c = v.clamp(min, max);
                 (Value::Float(c), (c != v).then(|| out(&v, &c)))
             }
-            (Kind::Int { min, max }, Value::Int(v)) => {
+            (Kind::Int { min, max } | Kind::Size { min, max, .. }, Value::Int(v)) => {
                 let c = v.clamp(min, max);
                 (Value::Int(c), (c != v).then(|| out(&v, &c)))
             }
@@ -144,7 +142,7 @@ impl Spec {
                     .ok_or_else(|| bad(format!("a number in {min}..{max}")))?;
                 Ok(self.check(Value::Float(v)).expect("a finite float of a float setting"))
             }
-            Kind::Int { min, max } => {
+            Kind::Int { min, max } | Kind::Size { min, max, .. } => {
                 let (v, note) = parse_int_in(self.key, text, min, max)?;
                 Ok((Value::Int(v), note))
             }
@@ -180,7 +178,7 @@ impl Spec {
     pub fn describe(&self) -> String {
         let range = match self.kind {
             Kind::Float { min, max } => format!("{min}..{max}"),
-            Kind::Int { min, max } => format!("{min}..{max}"),
+            Kind::Int { min, max } | Kind::Size { min, max, .. } => format!("{min}..{max}"),
             Kind::Bool => "0|1".into(),
             Kind::Choice(options) => options.iter().map(|o| o.0).collect::<Vec<_>>().join("|"),
             Kind::Point => "x,y,z above the plane".into(),
@@ -243,7 +241,6 @@ pub struct Common {
     pub light: Vec3,
     /// Unit normal of the receiver plane, tilted at most [`MAX_TILT_DEGREES`].
     pub plane_normal: Vec3,
-    pub res: u32,
     pub camera: OrbitCamera,
 }
 
@@ -255,9 +252,15 @@ pub const LIGHT_STEP: f32 = 0.25;
 /// The receiver passes through the origin (the lecture's C).
 pub const PLANE_POINT: Vec3 = Vec3::ZERO;
 
+impl Default for Common {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl Common {
-    pub fn new(res: u32) -> Self {
-        Self { light: DEFAULT_LIGHT, plane_normal: Vec3::Y, res, camera: OrbitCamera::default() }
+    pub fn new() -> Self {
+        Self { light: DEFAULT_LIGHT, plane_normal: Vec3::Y, camera: OrbitCamera::default() }
     }
 
     pub fn plane(&self) -> Plane {
@@ -355,7 +358,7 @@ mod tests {
 
     #[test]
     fn normal_is_normalised_and_never_zero() {
-        let c = Common::new(512);
+        let c = Common::new();
         assert_eq!(c.check_normal(Vec3::ZERO), Err(InputError::ZeroNormal));
         assert_eq!(c.check_normal(Vec3::new(0.0, f32::NAN, 0.0)), Err(InputError::ZeroNormal));
         let (n, note) = c.check_normal(Vec3::new(0.0, 5.0, 0.0)).unwrap();
@@ -368,7 +371,7 @@ mod tests {
 
     #[test]
     fn light_must_stay_above_the_plane() {
-        let c = Common::new(512);
+        let c = Common::new();
         assert!(matches!(c.check_light(Vec3::new(1.0, 0.0, 1.0)), Err(InputError::LightBelowPlane { .. })));
         assert!(matches!(c.check_light(Vec3::new(1.0, -3.0, 1.0)), Err(InputError::LightBelowPlane { .. })));
         let (l, note) = c.check_light(Vec3::new(0.0, 100.0, 0.0)).unwrap();
@@ -381,12 +384,13 @@ mod tests {
     }
 
     #[test]
-    fn texture_sized_knob_is_capped_by_the_device() {
-        let knob =
-            ResKnob {
-                label: tr("Map", "Карта"), min: 16, max: 8192, default: 1024, texture_sized: true
-            };
-        assert_eq!(knob.cap(4096), 4096);
-        assert_eq!(knob.cap(16384), 8192);
+    fn a_texture_size_is_capped_by_the_device_and_a_count_is_not() {
+        let map = Spec::size("map-size", tr("Map", "Карта"), [16, 8192, 1024], true);
+        assert_eq!(map.size_cap(4096), Some(4096));
+        assert_eq!(map.size_cap(16384), Some(8192));
+        let cells = Spec::size("cells", tr("Cells", "Ячейки"), [1, 256, 16], false);
+        assert_eq!(cells.size_cap(64), Some(256));
+        assert_eq!(Spec::flag("on", tr("On", "Вкл"), true).size_cap(64), None);
+        assert_eq!(map.parse("20000").unwrap().0, Value::Int(8192), "clamped to the range first");
     }
 }

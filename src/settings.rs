@@ -103,7 +103,8 @@ macro_rules! choice {
 
 /// Declare a lesson's settings struct. Each field is
 /// `name: Type = default, "url-key", label, Kind`, with `Kind` one of
-/// `Float { min, max }`, `Int { min, max }` (a `u32` field), `Bool`, `Point` (a
+/// `Float { min, max }`, `Int { min, max }` (a `u32` field), `Size { min, max,
+/// texture }` (a `u32` field: what sizes the lesson's work), `Bool`, `Point` (a
 /// light position, a `Vec3`) or `Choice` (an enum declared with [`choice!`]).
 #[macro_export]
 macro_rules! settings {
@@ -150,6 +151,7 @@ macro_rules! settings {
     (@kind $ty:ty, $kind:ident $({ $($args:tt)* })?) => { $crate::params::Kind::$kind $({ $($args)* })? };
     (@value Float, $d:expr) => { $crate::params::Value::Float($d) };
     (@value Int, $d:expr) => { $crate::params::Value::Int($d as i32) };
+    (@value Size, $d:expr) => { $crate::params::Value::Int($d as i32) };
     (@value Bool, $d:expr) => { $crate::params::Value::Bool($d) };
     (@value Point, $d:expr) => { $crate::params::Value::Point($d) };
     (@value Choice, $d:expr) => { $crate::params::Value::Choice($d as usize) };

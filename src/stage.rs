@@ -1,8 +1,7 @@
 //! A lesson on stage: its state, its GPU object and the scene built from the state.
 //! The app, the CLI, the benchmark and the tests all render through this.
 
-use crate::gpu::screen::ScreenDraws;
-use crate::gpu::{Gpu, SceneGpu, Target};
+use crate::gpu::{Draws, Gpu, Out, Recorded, SceneGpu, Target};
 use crate::i18n::Lang;
 use crate::lesson::{Frame, Lesson, LessonDesc, State};
 use crate::scene::{ReceiverDesc, Scene};
@@ -124,7 +123,13 @@ impl Stage {
             if let Some(timer) = &target.timer {
                 timer.begin();
             }
-            lesson.render(gpu, frame, target);
+            if let Recorded::Passes(passes) = lesson.render(gpu, frame, Out::Target(target)) {
+                let mut encoder = gpu
+                    .device
+                    .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("camera") });
+                passes.encode(&mut encoder, target);
+                gpu.queue.submit([encoder.finish()]);
+            }
             if let Some(timer) = &target.timer {
                 timer.end(gpu);
             }
@@ -132,19 +137,26 @@ impl Stage {
     }
 
     /// A frame of `width`×`height` pixels drawn straight into the screen's pass (see
-    /// [`crate::gpu::screen`]), when the lesson can: its draws, for that pass. The
-    /// passes are not timed on the GPU (the screen's pass is egui's); the CPU time
-    /// of recording them is ([`Stage::frame_times`]).
+    /// [`crate::gpu::screen`]), when the lesson records its camera pass as draws
+    /// (its row's `on_screen`) and the screen's format suits them: the work before
+    /// that pass submitted, the pass's draws returned. The passes are not timed on
+    /// the GPU (the screen's pass is egui's); the CPU time of recording them is
+    /// ([`Stage::frame_times`]).
     pub fn render_on_screen(
         &mut self,
         gpu: &Gpu,
         screen: wgpu::TextureFormat,
         (width, height): (u32, u32),
-    ) -> Option<ScreenDraws> {
-        if !crate::gpu::screen::can_draw_into(screen) {
+    ) -> Option<Draws> {
+        if !self.desc().on_screen || !crate::gpu::screen::can_draw_into(screen) {
             return None;
         }
-        self.record(gpu, (width, height), |lesson, frame| lesson.render_on_screen(gpu, frame, screen))
+        self.record(gpu, (width, height), |lesson, frame| {
+            match lesson.render(gpu, frame, Out::Screen(screen)) {
+                Recorded::Passes(passes) => Some(passes.into_draws()),
+                Recorded::Drawn => None,
+            }
+        })
     }
 
     /// `draw` given the lesson and the frame of the current state at `width`×`height`

@@ -34,8 +34,12 @@ pub fn controls_ui(ui: &mut egui::Ui, state: &mut State, lang: Lang, message: &m
     ui.add_space(6.0);
     res_ui(ui, state, lang, &mut changes);
     ui.add_space(6.0);
+    let resolution = state.desc().resolution;
     for (spec, value) in state.desc().specs().iter().zip(&state.values) {
-        if let Some(v) = spec_ui(ui, spec, *value, lang) {
+        if Some(spec.key) == resolution {
+            continue;
+        }
+        if let Some(v) = spec_ui(ui, spec, *value, lang, state.max_texture) {
             changes.push(Change::Setting(spec.key, v));
         }
     }
@@ -107,20 +111,42 @@ fn normal_ui(ui: &mut egui::Ui, state: &State, lang: Lang, changes: &mut Vec<Cha
     ui.label(format!("N = ({:.3}, {:.3}, {:.3})", n.x, n.y, n.z));
 }
 
+/// The setting that sizes the lesson's work, under its own heading after the
+/// light and the plane (what it sizes is its label).
 fn res_ui(ui: &mut egui::Ui, state: &State, lang: Lang, changes: &mut Vec<Change>) {
-    let knob = state.desc().res;
-    ui.strong(knob.label.get(lang));
-    let mut res = state.common.res;
-    if ui.add(egui::Slider::new(&mut res, knob.min..=state.res_cap).logarithmic(true)).changed() {
-        changes.push(Change::Res(res));
-    }
-    if state.res_cap < knob.max {
-        ui.weak(format!("{} {}", LIMITED.get(lang), state.res_cap));
+    let Some((spec, res)) = state.resolution() else { return };
+    ui.strong(spec.label.get(lang));
+    let mut res = res as i32;
+    if let Some(v) = size_ui(ui, spec, &mut res, (None, lang), state.max_texture) {
+        changes.push(Change::Setting(spec.key, v));
     }
 }
 
+/// A [`Kind::Size`] slider: logarithmic, up to the device's cap, saying so where
+/// the cap is below the setting's range.
+fn size_ui(
+    ui: &mut egui::Ui,
+    spec: &Spec,
+    v: &mut i32,
+    (label, lang): (Option<&str>, Lang),
+    max_texture: u32,
+) -> Option<Value> {
+    let (Kind::Size { min, max, .. }, Some(cap)) = (spec.kind, spec.size_cap(max_texture)) else {
+        return None;
+    };
+    let mut slider = egui::Slider::new(v, min..=cap).logarithmic(true);
+    if let Some(label) = label {
+        slider = slider.text(label);
+    }
+    let changed = ui.add(slider).changed().then_some(Value::Int(*v));
+    if cap < max {
+        ui.weak(format!("{} {cap}", LIMITED.get(lang)));
+    }
+    changed
+}
+
 /// One lesson setting's control; `Some(new value)` when the user changed it.
-fn spec_ui(ui: &mut egui::Ui, spec: &Spec, value: Value, lang: Lang) -> Option<Value> {
+fn spec_ui(ui: &mut egui::Ui, spec: &Spec, value: Value, lang: Lang, max_texture: u32) -> Option<Value> {
     let label = spec.label.get(lang);
     match (spec.kind, value) {
         (Kind::Float { min, max }, Value::Float(mut v)) => {
@@ -130,6 +156,7 @@ fn spec_ui(ui: &mut egui::Ui, spec: &Spec, value: Value, lang: Lang) -> Option<V
         (Kind::Int { min, max }, Value::Int(mut v)) => {
             ui.add(egui::Slider::new(&mut v, min..=max).text(label)).changed().then_some(Value::Int(v))
         }
+        (Kind::Size { .. }, Value::Int(mut v)) => size_ui(ui, spec, &mut v, (Some(label), lang), max_texture),
         (Kind::Bool, Value::Bool(mut v)) => ui.checkbox(&mut v, label).changed().then_some(Value::Bool(v)),
         (Kind::Point, Value::Point(p)) => {
             ui.label(label);

@@ -21,7 +21,16 @@ fn lessons_lists_ids_and_keys() {
     assert!(o.status.success());
     let text = String::from_utf8(o.stdout).unwrap();
     let line = text.lines().find(|l| l.starts_with("shadow-maps ")).expect("a shadow-maps line");
-    for key in ["res=1024", "bias=", "slope=", "filter=hardware", "pcf=", "inset=", "frustum="] {
+    for key in [
+        "map-size=1024 (16..8192)",
+        "(res sets map-size)",
+        "bias=",
+        "slope=",
+        "filter=hardware",
+        "pcf=",
+        "inset=",
+        "frustum=",
+    ] {
         assert!(line.contains(key), "{key} missing from: {line}");
     }
 }
@@ -179,7 +188,7 @@ fn out_of_range_values_are_clamped_with_a_note() {
     assert!(o.status.success(), "{}", stderr(&o));
     let notes = stderr(&o);
     assert!(
-        notes.contains("note: res")
+        notes.contains("note: map-size = 100000")
             && notes.contains("note: bias")
             && notes.contains("note: the plane may tilt"),
         "{notes}"

@@ -1,19 +1,25 @@
 //! What a seventh lesson needs, proven by one: a settings struct, a shader, a type
-//! that implements `Lesson`, and a `LessonDesc` row. This one ("unshadowed") lights
+//! that implements `Lesson` (one render path), and a `LessonDesc` row that writes
+//! only what differs from the defaults. This one ("unshadowed") lights
 //! the scene with no shadows at all, so against the ray-traced truth it must miss
 //! every cast shadow and invent none: the machinery (settings table, pipelines,
-//! mask, measurement, overview tile) works for a lesson the registry never saw.
+//! mask, measurement, overview tile, the screen's pass) works for a lesson the
+//! registry never saw.
 
 mod common;
 
 use common::gpu;
-use shadowlab::gpu::{scene_depth, scene_targets, Gpu, PipelineSpec, SceneVertex, Target, UniformBinding};
+use shadowlab::gpu::{
+    draws, scene_depth, scene_targets, Gpu, Out, Passes, PipelineSpec, Recorded, ScenePipeline, SceneVertex,
+    UniformBinding,
+};
 use shadowlab::i18n::tr;
 use shadowlab::lesson::{Frame, Lesson, LessonDesc, OverviewEntry, State};
 use shadowlab::measure::measure;
-use shadowlab::params::{Kind, ResKnob, Spec, Value};
+use shadowlab::params::{Kind, Spec, Value};
 use shadowlab::settings::Settings as _;
 use shadowlab::shaders::Shader;
+use shadowlab::stage::Stage;
 
 shadowlab::settings! {
     pub struct Settings {
@@ -41,31 +47,12 @@ fn fs_main(in: SceneVaryings) -> SceneOut {
 "#,
 };
 
+/// Only what differs from a row's defaults: the settings, the shader, the tile.
 static DESC: LessonDesc = LessonDesc {
-    id: "unshadowed",
-    title: tr("No shadows", "Без теней"),
-    res: ResKnob {
-        label: tr("Unused", "Не используется"), min: 1, max: 1, default: 1, texture_sized: false
-    },
-    specs: || Settings::SPECS,
-    receiver: shadowlab::lesson::default_receiver,
-    create: |gpu| Box::new(Unshadowed::new(gpu)),
-    normalize: shadowlab::lesson::no_normalize,
-    actions: &[],
-    bench_res: &[],
     shaders: &[SHADER],
-    on_screen: false,
     text_en: "# No shadows",
     text_ru: "# Без теней",
-    exercises: &[],
-    card: shadowlab::lesson::Card {
-        thumbnail: "",
-        outcome: tr("Nothing to learn here", "Здесь нечему учиться"),
-        pros: &[],
-        cons: &[],
-    },
     overview: Some(OverviewEntry {
-        knob: None,
         shared: &[(
             Spec {
                 key: "un-brightness",
@@ -77,18 +64,24 @@ static DESC: LessonDesc = LessonDesc {
         )],
         tile: |_| {},
     }),
+    ..LessonDesc::new(
+        "unshadowed",
+        tr("No shadows", "Без теней"),
+        || Settings::SPECS,
+        |gpu| Box::new(Unshadowed::new(gpu)),
+    )
 };
 
 struct Unshadowed {
     binding: UniformBinding,
-    pipeline: wgpu::RenderPipeline,
+    pipeline: ScenePipeline,
 }
 
 impl Unshadowed {
     fn new(gpu: &Gpu) -> Self {
         let binding = gpu.uniform_binding("unshadowed", 96);
         let module = gpu.shader(SHADER);
-        let pipeline = gpu.pipeline(PipelineSpec {
+        let pipeline = gpu.scene_pipeline(PipelineSpec {
             label: "unshadowed",
             layout: &binding.pipeline_layout,
             module: &module,
@@ -102,21 +95,25 @@ impl Unshadowed {
     }
 }
 
+/// The lesson's one render path: uniforms, then its camera pass's draws, which the
+/// stage places into a target or the screen's pass.
 impl Lesson for Unshadowed {
-    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {
         let s: Settings = frame.state.settings();
         let mut uniforms = frame.clip_from_world.to_cols_array().to_vec();
         uniforms.extend(frame.state.common.light.extend(s.brightness).to_array());
         uniforms.extend(frame.state.common.camera.eye().extend(1.0).to_array());
         gpu.queue.write_buffer(&self.binding.buffer, 0, bytemuck::cast_slice(&uniforms));
-        let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = target.scene_pass(&mut encoder, shadowlab::i18n::tr("scene", "сцена"));
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &self.binding.bind_group, &[]);
-            frame.scene_gpu.draw_all(&mut pass);
-        }
-        gpu.queue.submit([encoder.finish()]);
+        let (pipeline, bind_group) = (self.pipeline.for_out(gpu, out), self.binding.bind_group.clone());
+        let scene = frame.scene_gpu.clone();
+        Recorded::Passes(Passes::scene(
+            tr("scene", "сцена"),
+            draws(move |pass, _view| {
+                pass.set_pipeline(&pipeline);
+                pass.set_bind_group(0, &bind_group, &[]);
+                scene.draw_all(pass);
+            }),
+        ))
     }
 }
 
@@ -145,4 +142,34 @@ fn a_lesson_outside_the_registry_renders_measures_and_tiles() {
     overview.common.light = glam::Vec3::new(-3.0, 6.0, 2.0);
     let tile = DESC.tile_state(&overview, gpu.max_texture_size()).unwrap();
     assert_eq!(tile.common.light, overview.common.light);
+}
+
+/// The lesson wrote one render path, and the stage places it on the screen too:
+/// the view inside the screen's pass is the target's picture (the same draws,
+/// shaders and rasterisation into another pass), to the bar of tests/screen.rs:
+/// no pixel more than one level off, at most 0.1% off at all (measured: one pixel,
+/// one level, where the view's origin moves a rounding).
+#[test]
+fn the_lesson_draws_on_the_screen_without_code_of_its_own() {
+    use common::screen::{screen_picture, screen_size, target_picture, AT};
+    let gpu = gpu();
+    let (w, h) = (160, 100);
+    assert!(DESC.on_screen, "a row's default");
+    let mut stage = Stage::with_state(&gpu, State::new(&DESC, gpu.max_texture_size()));
+    let expected = target_picture(&gpu, &mut stage, (w, h));
+    let screen = screen_picture(&gpu, &mut stage, wgpu::TextureFormat::Bgra8Unorm, (w, h));
+    let width = screen_size((w, h)).0;
+    let offs: Vec<u8> = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let i = (((y + AT.1) * width + x + AT.0) * 4) as usize;
+            let j = ((y * w + x) * 4) as usize;
+            screen[i..i + 4].iter().zip(&expected[j..j + 4]).map(|(a, b)| a.abs_diff(*b)).max().unwrap()
+        })
+        .filter(|&d| d > 0)
+        .collect();
+    assert!(expected.chunks_exact(4).any(|p| p[0] > 100), "not a black image");
+    let worst = offs.iter().copied().max().unwrap_or(0);
+    assert!(worst <= 1, "a pixel of the screen's view {worst} levels off the target's");
+    assert!(offs.len() <= (w * h / 1000) as usize, "{} pixels differ", offs.len());
 }

@@ -65,12 +65,12 @@ fn switching_lessons_and_resolutions_leaks_nothing() {
         settle(&gpu, &target);
     };
     let resolutions = |stage: &mut Stage, n: usize| {
-        let knob = stage.desc().res;
+        let (min, default, max) = range(stage.desc()).expect("a resolution");
         for i in 0..n {
-            // Up and down the knob's range (to 256: the soak is about what each change
-            // leaves behind, not about peaks), powers of two and odd sizes.
-            let res = [knob.min, knob.default, knob.max.min(256), knob.min + 3, knob.default / 2 + 1][i % 5];
-            stage.state.apply("res", &res.max(knob.min).to_string()).unwrap();
+            // Up and down the resolution's range (to 256: the soak is about what each
+            // change leaves behind, not about peaks), powers of two and odd sizes.
+            let res = [min, default, max.min(256), min + 3, default / 2 + 1][i % 5];
+            stage.state.apply("res", &res.max(min).to_string()).unwrap();
             stage.render(&gpu, &target);
             if i % 50 == 0 {
                 settle(&gpu, &target);
@@ -82,7 +82,7 @@ fn switching_lessons_and_resolutions_leaks_nothing() {
     // the soak uses (resident memory is a high-water mark: the soak must not reach a
     // new peak by design).
     cycle(LESSONS.len() * 100);
-    for desc in LESSONS.iter().filter(|d| d.res.max > d.res.min) {
+    for desc in LESSONS.iter().filter(|d| range(d).is_some_and(|(min, _, max)| max > min)) {
         resolutions(&mut Stage::new(&gpu, desc), 10);
     }
     settle(&gpu, &target);
@@ -90,7 +90,7 @@ fn switching_lessons_and_resolutions_leaks_nothing() {
 
     cycle(1_000);
     eprintln!("resident memory after 1 000 switches: {} KiB", resident_kib());
-    for desc in LESSONS.iter().filter(|d| d.res.max > d.res.min) {
+    for desc in LESSONS.iter().filter(|d| range(d).is_some_and(|(min, _, max)| max > min)) {
         let mut stage = Stage::new(&gpu, desc);
         resolutions(&mut stage, 1_000 / LESSONS.len() + 1);
         eprintln!("resident memory after {}'s resolutions: {} KiB", desc.id, resident_kib());
@@ -105,4 +105,15 @@ fn switching_lessons_and_resolutions_leaks_nothing() {
         memory_after * 10 < memory_before * 11,
         "resident memory grew from {memory_before} to {memory_after} KiB"
     );
+}
+
+/// The lesson's resolution: (min, default, max).
+fn range(desc: &shadowlab::lesson::LessonDesc) -> Option<(i32, i32, i32)> {
+    let spec = desc.resolution_spec()?;
+    match (spec.kind, spec.default) {
+        (shadowlab::params::Kind::Size { min, max, .. }, shadowlab::params::Value::Int(default)) => {
+            Some((min, default, max))
+        }
+        _ => None,
+    }
 }

@@ -10,16 +10,15 @@
 
 pub mod bake;
 
-use crate::gpu::screen::{self, ScreenDraws};
 use crate::gpu::{
-    scene_depth, scene_targets, uniform_entry, Gpu, PipelineSpec, SceneGpu, ScenePipeline, SceneVertex,
-    Target,
+    draws, scene_depth, scene_targets, uniform_entry, Gpu, Out, Passes, PipelineSpec, Recorded, SceneGpu,
+    ScenePipeline, SceneVertex,
 };
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Action, Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::lesson::{Check, Exercise};
 use crate::lights::{light_samples, Light, AREA_RADIUS, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION};
-use crate::params::{ResKnob, Spec, DEFAULT_LIGHT};
+use crate::params::{Spec, DEFAULT_LIGHT};
 use crate::scene::Role;
 use crate::settings::Settings as _;
 use crate::shaders::Shader;
@@ -37,6 +36,8 @@ crate::choice! {
 
 crate::settings! {
     pub struct Settings {
+        texels: u32 = 128, "texels", tr("Light-map texels per side", "Текселей карты освещения по стороне"),
+            Size { min: 8, max: 1024, texture: true };
         rebake: bool = true, "rebake", tr("Re-bake automatically", "Пересчитывать автоматически"), Bool;
         light1_on: bool = true, "light1-on", LIGHT1_ON, Bool;
         light2_on: bool = false, "light2-on", LIGHT2_ON, Bool;
@@ -91,7 +92,7 @@ const EXERCISES: &[Exercise] = &[
             "Halve the light map's size until the shadow's edge blurs too much, then go back one step.",
             "Уменьшайте карту вдвое, пока край тени не размоется слишком сильно, затем вернитесь на шаг.",
         ),
-        check: Check::Truth(|s, f| s.settings::<Settings>().rebake && s.common.res <= 32 && f.agreement >= 0.985),
+        check: Check::Truth(|s, f| s.settings::<Settings>().rebake && s.settings::<Settings>().texels <= 32 && f.agreement >= 0.985),
         solution: "rebake=1&res=32",
         counter: "rebake=1&res=16",
     },
@@ -114,36 +115,26 @@ const EXERCISES: &[Exercise] = &[
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
-    id: "light-maps",
-    title: tr("Light maps", "Карты освещения"),
-    res: ResKnob {
-        label: tr("Light-map texels per side", "Текселей карты освещения по стороне"),
-        min: 8,
-        max: 1024,
-        default: 128,
-        texture_sized: true,
-    },
-    specs: || Settings::SPECS,
-    receiver: crate::lesson::default_receiver,
-    create: |gpu| Box::new(LightMaps::new(gpu)),
+    resolution: Some("texels"),
     normalize: follow_lights,
     actions: &[Action { label: tr("Re-bake now", "Пересчитать сейчас"), apply: rebake }],
     bench_res: &[128, 256, 512, 1024],
     shaders: &[SHADER],
-    on_screen: true,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
     card: CARD,
     exercises: EXERCISES,
     overview: Some(OverviewEntry {
-        knob: Some(Spec::int(
-            "lm-texels",
-            tr("Light maps: texels per side", "Карты освещения: текселей по стороне"),
-            8,
-            1024,
-            128,
-        )),
         shared: &[
+            (
+                Spec::size(
+                    "lm-texels",
+                    tr("Light maps: texels per side", "Карты освещения: текселей по стороне"),
+                    [8, 1024, 128],
+                    true,
+                ),
+                "texels",
+            ),
             (
                 Spec::flag(
                     "lm-rebake",
@@ -166,6 +157,12 @@ pub static DESC: LessonDesc = LessonDesc {
             state.set_settings(&s);
         },
     }),
+    ..LessonDesc::new(
+        "light-maps",
+        tr("Light maps", "Карты освещения"),
+        || Settings::SPECS,
+        |gpu| Box::new(LightMaps::new(gpu)),
+    )
 };
 
 /// "Re-bake now": the baked lights become the current ones.
@@ -202,7 +199,7 @@ pub fn bake_input(state: &State, receiver: crate::scene::ReceiverDesc) -> BakeIn
     BakeInput {
         receiver,
         lights: vec![light(s.light1_on, s.baked_light), light(s.light2_on, s.baked_light2)],
-        size: state.common.res,
+        size: state.settings::<Settings>().texels,
     }
 }
 
@@ -356,7 +353,7 @@ impl LightMaps {
         if self.occlusion.as_ref().is_none_or(|(r, _)| *r != frame.scene.receiver) {
             self.occlusion = Some((frame.scene.receiver, Occlusion::new(frame.scene)));
         }
-        let size = frame.state.common.res;
+        let size = frame.state.settings::<Settings>().texels;
         self.update_map_texture(gpu, size);
         let (Some(bake), Some((_, occlusion)), Some(map)) = (&mut self.bake, &self.occlusion, &self.map)
         else {
@@ -408,34 +405,15 @@ fn draw_scene(
 }
 
 impl Lesson for LightMaps {
-    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {
         let s = self.prepare(gpu, frame);
-        let Some(map) = &self.map else { return };
-        let bind_group = &map.bind_groups[s.filter as usize];
-        let mut encoder =
-            gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("light-maps") });
-        {
-            let mut pass = target
-                .scene_pass(&mut encoder, tr("scene with the light map", "сцена с картой освещённости"));
-            let pipelines = [self.receiver_pipeline.get(target), self.occluder_pipeline.get(target)];
-            draw_scene(&mut pass, frame.scene_gpu, bind_group, pipelines);
-        }
-        gpu.queue.submit([encoder.finish()]);
-    }
-
-    /// The same scene pass as draws for the screen's pass.
-    fn render_on_screen(
-        &mut self,
-        gpu: &Gpu,
-        frame: &Frame<'_>,
-        screen: wgpu::TextureFormat,
-    ) -> Option<ScreenDraws> {
-        let s = self.prepare(gpu, frame);
-        let bind_group = self.map.as_ref()?.bind_groups[s.filter as usize].clone();
+        let Some(map) = &self.map else { return Recorded::Drawn };
+        let bind_group = map.bind_groups[s.filter as usize].clone();
         let [receiver, occluder] =
-            [&self.receiver_pipeline, &self.occluder_pipeline].map(|p| p.on_screen(gpu, screen));
+            [&self.receiver_pipeline, &self.occluder_pipeline].map(|p| p.for_out(gpu, out));
         let scene = frame.scene_gpu.clone();
-        Some(screen::draws(move |pass, _view| draw_scene(pass, &scene, &bind_group, [&receiver, &occluder])))
+        let camera = draws(move |pass, _view| draw_scene(pass, &scene, &bind_group, [&receiver, &occluder]));
+        Recorded::Passes(Passes::scene(tr("scene with the light map", "сцена с картой освещённости"), camera))
     }
 
     fn progress(&self) -> Option<f32> {

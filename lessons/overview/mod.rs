@@ -9,11 +9,11 @@
 //! The error figures come from the same `Truth` and `MaskStats::compare` as every
 //! lesson's own tests (`measure`), on the same states: one code path, not two.
 
-use crate::gpu::{Gpu, Readback, Target};
+use crate::gpu::{Gpu, Out, Readback, Recorded, Target};
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Action, Card, Frame, Lesson, LessonDesc, State};
 use crate::lessons::techniques;
-use crate::params::{ResKnob, Spec};
+use crate::params::Spec;
 use crate::reference::{heatmap, MaskStats, Tracer, Truth, TruthMesh, Verdict};
 use crate::scene::Scene;
 use crate::settings::Settings as _;
@@ -40,40 +40,33 @@ const CARD: Card = Card {
 };
 
 pub static DESC: LessonDesc = LessonDesc {
-    id: "overview",
-    title: tr("Overview: all five compared", "Обзор: все пять рядом"),
-    res: ResKnob {
-        label: tr("Shadow map size (its tile)", "Размер карты теней (её плитка)"),
-        min: 16,
-        max: 8192,
-        default: 1024,
-        texture_sized: true,
-    },
-    specs,
-    receiver: crate::lesson::default_receiver,
-    create: |gpu| Box::new(Overview::new(gpu)),
+    // The shadow-maps tile's map size: the overview's `res`.
+    resolution: Some("sm-map-size"),
     normalize: follow_techniques,
     actions: &[Action {
         label: tr("Re-bake what is baked", "Пересчитать запечённое"),
         apply: run_tile_actions,
     }],
-    bench_res: &[],
-    shaders: &[],
+    // Tiles, each a target of its own, composed into the view: a target only.
     on_screen: false,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
     card: CARD,
-    exercises: &[],
-    overview: None,
+    ..LessonDesc::new(
+        "overview",
+        tr("Overview: all five compared", "Обзор: все пять рядом"),
+        specs,
+        |gpu| Box::new(Overview::new(gpu)),
+    )
 };
 
-/// The overview's controls: every technique's knob and shared settings, in
+/// The overview's controls: every technique's shared settings, in
 /// registry order, then its own [`Settings`].
 fn specs() -> &'static [Spec] {
     static SPECS: LazyLock<Vec<Spec>> = LazyLock::new(|| {
         techniques()
             .filter_map(|d| d.overview.as_ref())
-            .flat_map(|e| e.knob.iter().copied().chain(e.shared.iter().map(|(spec, _)| *spec)))
+            .flat_map(|e| e.shared.iter().map(|(spec, _)| *spec))
             .chain(Settings::SPECS.iter().copied())
             .collect()
     });
@@ -403,7 +396,9 @@ fn reference_image(truth: &Truth) -> Vec<u8> {
 }
 
 impl Lesson for Overview {
-    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {
+        // Several passes over its own picture: into a target only (`on_screen` off).
+        let Some(target) = out.target() else { return Recorded::Drawn };
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("overview") });
         // A view with fewer pixels than tiles (`bench --size 1x1`) shows only that.
@@ -426,7 +421,7 @@ impl Lesson for Overview {
         if self.too_small {
             self.composed_into = None;
             gpu.queue.submit([encoder.finish()]);
-            return;
+            return Recorded::Drawn;
         }
         // The grid follows the view's shape (its tiles are rebuilt when their size changes).
         self.grid = grid;
@@ -479,6 +474,7 @@ impl Lesson for Overview {
                 }
             }
         }
+        Recorded::Drawn
     }
 
     fn progress(&self) -> Option<f32> {
@@ -512,7 +508,8 @@ impl Lesson for Overview {
         let ms = if en { "ms" } else { "мс" };
         for (tile, &(time, _)) in self.tiles.iter().zip(&times) {
             let title = tile.desc.title.get(lang);
-            let res = tile.stage.state.common.res;
+            let res =
+                tile.stage.state.resolution().map_or(String::new(), |(spec, v)| format!("{}={v}", spec.key));
             lines.push(match &tile.stats {
                 Some((st, _)) => {
                     let pct = |n: usize| 100.0 * n as f64 / st.covered.max(1) as f64;
@@ -623,7 +620,16 @@ mod tests {
         let keys: Vec<&str> = specs().iter().map(|s| s.key).collect();
         assert_eq!(
             keys,
-            ["vs-cells", "ps-samples", "sv-segments", "lm-texels", "lm-rebake", "lm-baked-light", "heatmap"]
+            [
+                "vs-cells",
+                "ps-samples",
+                "sv-segments",
+                "sm-map-size",
+                "lm-texels",
+                "lm-rebake",
+                "lm-baked-light",
+                "heatmap"
+            ]
         );
     }
 }

@@ -14,14 +14,14 @@
 //!    (`crate::projection`), and draw it dark where the stencil test allows.
 
 use crate::gpu::{
-    color_target, mask_target, scene_depth, scene_targets, Gpu, PipelineSpec, ScenePipeline, SceneVertex,
-    Target,
+    color_target, mask_target, scene_depth, scene_targets, Gpu, Out, PipelineSpec, Recorded, ScenePipeline,
+    SceneVertex,
 };
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
 use crate::lesson::{Check, Exercise};
 use crate::lights::{light_samples, AREA_RADIUS};
-use crate::params::{ResKnob, Spec};
+use crate::params::Spec;
 use crate::projection::{clip_to_shadow_slab, project, Formula};
 use crate::scene::{ReceiverDesc, Role, Scene};
 use crate::settings::Settings as _;
@@ -31,6 +31,8 @@ use wgpu::util::DeviceExt;
 
 crate::settings! {
     pub struct Settings {
+        samples: u32 = 1, "samples", tr("Area-light samples N", "Выборки протяжённого источника N"),
+            Size { min: 1, max: 64, texture: false };
         formula: Formula = Formula::General, "formula", tr("Formula", "Формула"), Choice;
         size: f32 = 10.0, "size", tr("Receiver size", "Размер приёмника"), Float { min: 1.0, max: 20.0 };
         opacity: f32 = 0.6, "opacity", tr("Shadow opacity", "Непрозрачность тени"), Float { min: 0.0, max: 1.0 };
@@ -112,43 +114,38 @@ const EXERCISES: &[Exercise] = &[
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
-    id: "projected-shadows",
-    title: tr("Projected shadows", "Проекционные тени"),
-    res: ResKnob {
-        label: tr("Area-light samples N", "Выборки протяжённого источника N"),
-        min: 1,
-        max: 64,
-        default: 1,
-        texture_sized: false,
-    },
-    specs: || Settings::SPECS,
+    resolution: Some("samples"),
     receiver: |state| ReceiverDesc {
         plane: state.common.plane(),
         size: state.settings::<Settings>().size,
         cells: 1,
         ..ReceiverDesc::default()
     },
-    create: |gpu| Box::new(ProjectedShadows::new(gpu)),
-    normalize: crate::lesson::no_normalize,
-    actions: &[],
-    bench_res: &[],
     shaders: &[SHADER],
+    // Stencil tags cleared between passes over its own picture: into a target only.
     on_screen: false,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
     card: CARD,
     exercises: EXERCISES,
     overview: Some(OverviewEntry {
-        knob: Some(Spec::int(
-            "ps-samples",
-            tr("Projected shadows: light samples", "Проекционные тени: выборок света"),
-            1,
-            64,
-            1,
-        )),
-        shared: &[],
+        shared: &[(
+            Spec::size(
+                "ps-samples",
+                tr("Projected shadows: light samples", "Проекционные тени: выборок света"),
+                [1, 64, 1],
+                false,
+            ),
+            "samples",
+        )],
         tile: |_| {},
     }),
+    ..LessonDesc::new(
+        "projected-shadows",
+        tr("Projected shadows", "Проекционные тени"),
+        || Settings::SPECS,
+        |gpu| Box::new(ProjectedShadows::new(gpu)),
+    )
 };
 
 /// Shadow polygons float this far above the receiver (world units): enough to win
@@ -372,15 +369,13 @@ impl ProjectedShadows {
 
     fn update_geometry(&mut self, gpu: &Gpu, frame: &Frame<'_>, s: &Settings) {
         let state = frame.state;
-        let key =
-            (state.common.light, state.common.plane_normal, state.common.res, s.radius.to_bits(), s.formula);
+        let key = (state.common.light, state.common.plane_normal, s.samples, s.radius.to_bits(), s.formula);
         if self.key == Some(key) {
             return;
         }
         self.formula = s.formula;
         self.tilted = state.common.plane_normal.y < 1.0 - 1e-6;
-        let lights =
-            light_samples(state.common.light, &frame.scene.receiver.plane, state.common.res, s.radius);
+        let lights = light_samples(state.common.light, &frame.scene.receiver.plane, s.samples, s.radius);
         self.geometry = shadow_geometry(frame.scene, self.formula, &lights);
         self.buffer = (!self.geometry.vertices.is_empty()).then(|| {
             gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -394,7 +389,9 @@ impl ProjectedShadows {
 }
 
 impl Lesson for ProjectedShadows {
-    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {
+        // Several passes over its own picture: into a target only (`on_screen` off).
+        let Some(target) = out.target() else { return Recorded::Drawn };
         let (state, s) = (frame.state, frame.state.settings::<Settings>());
         self.update_geometry(gpu, frame, &s);
         let n = self.geometry.samples.len().max(1) as f32;
@@ -466,6 +463,7 @@ impl Lesson for ProjectedShadows {
             }
         }
         gpu.queue.submit([encoder.finish()]);
+        Recorded::Drawn
     }
 
     fn status(&self, lang: Lang) -> Vec<String> {

@@ -15,15 +15,14 @@ mod frustum;
 
 pub use frustum::{LightFrustum, MAX_FOV_DEGREES};
 
-use crate::gpu::screen::{self, ScreenDraws};
 use crate::gpu::{
-    scene_depth, scene_targets, uniform_entry, Gpu, ImagePipeline, LineRenderer, LineVertex, PipelineSpec,
-    ScenePipeline, SceneVertex, Target, COLOR_FORMAT,
+    draws, scene_depth, scene_targets, uniform_entry, Gpu, ImagePipeline, LineRenderer, LineVertex, Out,
+    Passes, PipelineSpec, Recorded, ScenePipeline, SceneVertex, COLOR_FORMAT,
 };
 use crate::i18n::{tr, Lang};
-use crate::lesson::{default_receiver, Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
+use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
 use crate::lesson::{Check, Exercise};
-use crate::params::ResKnob;
+use crate::params::Spec;
 use crate::settings::Settings as _;
 use crate::shaders::Shader;
 use glam::Vec3;
@@ -41,6 +40,8 @@ crate::choice! {
 
 crate::settings! {
     pub struct Settings {
+        map_size: u32 = 1024, "map-size", tr("Shadow map size", "Размер карты теней"),
+            Size { min: 16, max: 8192, texture: true };
         bias: f32 = 0.02, "bias", tr("Constant bias (world units)", "Постоянное смещение (ед. сцены)"),
             Float { min: 0.0, max: 3.0 };
         slope: f32 = 1.5, "slope", tr("Slope-scaled bias (texels)", "Смещение по наклону (тексели)"),
@@ -142,35 +143,33 @@ const EXERCISES: &[Exercise] = &[
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
-    id: "shadow-maps",
-    title: tr("Shadow maps", "Карты теней"),
-    res: ResKnob {
-        label: tr("Shadow map size", "Размер карты теней"),
-        min: 16,
-        max: 8192,
-        default: 1024,
-        texture_sized: true,
-    },
-    specs: || Settings::SPECS,
-    receiver: default_receiver,
-    create: |gpu| Box::new(ShadowMaps::new(gpu)),
-    normalize: crate::lesson::no_normalize,
-    actions: &[],
-    bench_res: &[],
+    resolution: Some("map-size"),
     shaders: &[SHADER],
-    on_screen: true,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
     card: CARD,
     exercises: EXERCISES,
     overview: Some(OverviewEntry {
-        knob: None,
-        shared: &[],
+        shared: &[(
+            Spec::size(
+                "sm-map-size",
+                tr("Shadow maps: map size", "Карты теней: размер карты"),
+                [16, 8192, 1024],
+                true,
+            ),
+            "map-size",
+        )],
         tile: |state| {
             let s = Settings { inset: false, frustum: false, ..state.settings() };
             state.set_settings(&s);
         },
     }),
+    ..LessonDesc::new(
+        "shadow-maps",
+        tr("Shadow maps", "Карты теней"),
+        || Settings::SPECS,
+        |gpu| Box::new(ShadowMaps::new(gpu)),
+    )
 };
 
 const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -425,7 +424,7 @@ impl ShadowMaps {
         encoder: &mut wgpu::CommandEncoder,
         map: &ShadowMap,
         frame: &Frame<'_>,
-        target: Option<&Target>,
+        out: Out<'_>,
         picture: bool,
     ) {
         let preview = [Some(wgpu::RenderPassColorAttachment {
@@ -454,31 +453,12 @@ impl ShadowMaps {
                 }),
                 stencil_ops: None,
             }),
-            timestamp_writes: target.and_then(|t| t.timestamps(label)),
+            timestamp_writes: out.timestamps(label),
             ..Default::default()
         });
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.depth_bind_group, &[]);
         frame.scene_gpu.draw_all(&mut pass);
-    }
-
-    /// Teaching overlays, on the image only: the light's frustum and the map inset.
-    fn overlay_pass(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        map: &ShadowMap,
-        target: &Target,
-        s: &Settings,
-    ) {
-        let mut pass = target.overlay_pass(encoder, tr("overlays", "наложения"), false);
-        if s.frustum {
-            self.lines.draw(&mut pass);
-        }
-        if s.inset {
-            let [x, y, side, _] = inset_viewport([0.0, 0.0, target.width as f32, target.height as f32]);
-            pass.set_viewport(x, y, side, side, 0.0, 1.0);
-            self.inset.draw(&mut pass, &map.inset_bind_group);
-        }
     }
 
     /// Everything a frame needs before its camera pass, for either path: the
@@ -501,14 +481,14 @@ impl ShadowMaps {
             light_near: frustum.near,
             light_far: frustum.far,
             tan_half_fov: (frustum.fov_y * 0.5).tan(),
-            map_size: state.common.res as f32,
+            map_size: s.map_size as f32,
             _pad: 0.0,
         };
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         if s.frustum {
             self.lines.set(gpu, frame.clip_from_world, &frustum_lines(&frustum, light));
         }
-        self.update_map(gpu, state.common.res);
+        self.update_map(gpu, s.map_size);
         s
     }
 }
@@ -527,68 +507,45 @@ fn pcf_constant(pcf: bool) -> [(&'static str, f64); 1] {
 }
 
 impl Lesson for ShadowMaps {
-    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+    /// Step 1 into the map (and the inset's picture of it) submitted; step 2, the
+    /// camera pass that compares against the map, and the overlays as draws.
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {
         let s = self.prepare(gpu, frame);
-        let Some(map) = &self.map else { return };
-
+        let Some(map) = &self.map else { return Recorded::Drawn };
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("shadow-maps") });
-        self.light_pass(&mut encoder, map, frame, Some(target), false);
+        self.light_pass(&mut encoder, map, frame, out, false);
         if s.inset {
-            self.light_pass(&mut encoder, map, frame, Some(target), true);
-        }
-        {
-            // Step 2: the camera pass compares against the map.
-            let mut pass = target.scene_pass(&mut encoder, tr("camera, map lookup", "камера, чтение карты"));
-            // The hardware 2×2 filter reads through the linear comparison sampler.
-            let bind_group = &map.bind_groups[(s.filter == Filter::Hardware) as usize];
-            pass.set_pipeline(self.main_pipelines[(s.filter == Filter::Pcf) as usize].get(target));
-            pass.set_bind_group(0, bind_group, &[]);
-            frame.scene_gpu.draw_all(&mut pass);
-        }
-        if s.frustum || s.inset {
-            self.overlay_pass(&mut encoder, map, target, &s);
-        }
-        gpu.queue.submit([encoder.finish()]);
-    }
-
-    /// Step 1 submitted now; step 2 and the overlays as draws for the screen's pass,
-    /// the same draws as [`ShadowMaps::render`]'s camera and overlay passes.
-    fn render_on_screen(
-        &mut self,
-        gpu: &Gpu,
-        frame: &Frame<'_>,
-        screen: wgpu::TextureFormat,
-    ) -> Option<ScreenDraws> {
-        let s = self.prepare(gpu, frame);
-        let map = self.map.as_ref()?;
-        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("shadow-maps, light passes"),
-        });
-        self.light_pass(&mut encoder, map, frame, None, false);
-        if s.inset {
-            self.light_pass(&mut encoder, map, frame, None, true);
+            self.light_pass(&mut encoder, map, frame, out, true);
         }
         gpu.queue.submit([encoder.finish()]);
 
-        let camera = self.main_pipelines[(s.filter == Filter::Pcf) as usize].on_screen(gpu, screen);
+        let pipeline = self.main_pipelines[(s.filter == Filter::Pcf) as usize].for_out(gpu, out);
+        // The hardware 2×2 filter reads through the linear comparison sampler.
         let bind_group = map.bind_groups[(s.filter == Filter::Hardware) as usize].clone();
         let scene = frame.scene_gpu.clone();
-        let inset = s.inset.then(|| (self.inset.on_screen(gpu, screen), map.inset_bind_group.clone()));
-        let lines = s.frustum.then(|| (self.lines.on_screen(gpu, screen), self.lines.clone()));
-        Some(screen::draws(move |pass, view| {
-            pass.set_pipeline(&camera);
+        let camera = draws(move |pass, _view| {
+            pass.set_pipeline(&pipeline);
             pass.set_bind_group(0, &bind_group, &[]);
             scene.draw_all(pass);
-            if let Some((pipeline, lines)) = &lines {
-                lines.draw_with(pipeline, pass);
-            }
-            if let Some((pipeline, image)) = &inset {
-                let [x, y, side, _] = inset_viewport(view);
-                pass.set_viewport(x, y, side, side, 0.0, 1.0);
-                ImagePipeline::draw_with(pipeline, pass, image);
-            }
-        }))
+        });
+        let inset = s.inset.then(|| (self.inset.for_out(gpu, out), map.inset_bind_group.clone()));
+        let lines = s.frustum.then(|| (self.lines.pipeline(gpu, out), self.lines.clone()));
+        let overlay = (s.frustum || s.inset).then(|| {
+            let overlay = draws(move |pass, view| {
+                if let Some((pipeline, lines)) = &lines {
+                    lines.draw_with(pipeline, pass);
+                }
+                if let Some((pipeline, image)) = &inset {
+                    let [x, y, side, _] = inset_viewport(view);
+                    pass.set_viewport(x, y, side, side, 0.0, 1.0);
+                    ImagePipeline::draw_with(pipeline, pass, image);
+                }
+            });
+            (tr("overlays", "наложения"), overlay)
+        });
+        let label = tr("camera, map lookup", "камера, чтение карты");
+        Recorded::Passes(Passes::scene(label, camera).with_overlay(overlay))
     }
 
     fn status(&self, lang: Lang) -> Vec<String> {

@@ -13,13 +13,13 @@
 //! 3. the lit scene where the stencil is zero.
 
 use crate::gpu::{
-    color_target, scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, PipelineSpec, ScenePipeline,
-    SceneVertex, Target, COLOR_FORMAT, MASK_FORMAT,
+    color_target, scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, Out, PipelineSpec, Recorded,
+    ScenePipeline, SceneVertex, COLOR_FORMAT, MASK_FORMAT,
 };
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::lesson::{Check, Exercise};
-use crate::params::{ResKnob, Spec};
+use crate::params::Spec;
 use crate::scene::{SPHERE_CENTRE, SPHERE_RADIUS};
 use crate::settings::Settings as _;
 use crate::shaders::Shader;
@@ -45,6 +45,11 @@ crate::choice! {
 
 crate::settings! {
     pub struct Settings {
+        // The technique has no resolution of its own (it is exact per pixel); its
+        // cost grows with the silhouette, so what it sizes is the sphere's
+        // tessellation.
+        segments: u32 = 32, "segments", tr("Sphere segments (volume cost)", "Сегментов сферы (цена объёма)"),
+            Size { min: 8, max: 512, texture: false };
         method: Method = Method::ZFail, "method", tr("Method", "Метод"), Choice;
         view: View = View::Free, "view", tr("Camera preset", "Положение камеры"), Choice;
         show_volumes: bool = false, "show-volumes",
@@ -124,44 +129,39 @@ const EXERCISES: &[Exercise] = &[
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
-    id: "shadow-volumes",
-    title: tr("Shadow volumes", "Теневые объёмы"),
-    // The technique has no resolution of its own (it is exact per pixel); its cost
-    // grows with the silhouette, so the knob is the sphere's tessellation.
-    res: ResKnob {
-        label: tr("Sphere segments (volume cost)", "Сегментов сферы (цена объёма)"),
-        min: 8,
-        max: 512,
-        default: 32,
-        texture_sized: false,
-    },
-    specs: || Settings::SPECS,
+    resolution: Some("segments"),
     receiver: |state| crate::scene::ReceiverDesc {
         plane: state.common.plane(),
-        sphere_segments: state.common.res,
+        sphere_segments: state.settings::<Settings>().segments,
         ..Default::default()
     },
-    create: |gpu| Box::new(ShadowVolumes::new(gpu)),
     normalize: apply_view,
-    actions: &[],
     bench_res: &[32, 512],
     shaders: &[SHADER],
+    // Stencil counts and a mask-only pass over its own picture: into a target only.
     on_screen: false,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
     card: CARD,
     exercises: EXERCISES,
     overview: Some(OverviewEntry {
-        knob: Some(Spec::int(
-            "sv-segments",
-            tr("Shadow volumes: sphere segments", "Теневые объёмы: сегментов сферы"),
-            8,
-            512,
-            32,
-        )),
-        shared: &[],
+        shared: &[(
+            Spec::size(
+                "sv-segments",
+                tr("Shadow volumes: sphere segments", "Теневые объёмы: сегментов сферы"),
+                [8, 512, 32],
+                false,
+            ),
+            "segments",
+        )],
         tile: |_| {},
     }),
+    ..LessonDesc::new(
+        "shadow-volumes",
+        tr("Shadow volumes", "Теневые объёмы"),
+        || Settings::SPECS,
+        |gpu| Box::new(ShadowVolumes::new(gpu)),
+    )
 };
 
 /// The camera just under the sphere, inside its shadow volume, looking across the
@@ -387,7 +387,7 @@ impl ShadowVolumes {
 
     fn update_volumes(&mut self, gpu: &Gpu, frame: &Frame<'_>, zfail: bool) {
         let light = frame.state.common.light;
-        let key = (light, frame.state.common.res, frame.scene.receiver, zfail);
+        let key = (light, frame.state.settings::<Settings>().segments, frame.scene.receiver, zfail);
         if self.volumes.as_ref().is_some_and(|v| v.key == key) {
             return;
         }
@@ -435,12 +435,14 @@ impl ShadowVolumes {
 }
 
 impl Lesson for ShadowVolumes {
-    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {
+        // Several passes over its own picture: into a target only (`on_screen` off).
+        let Some(target) = out.target() else { return Recorded::Drawn };
         let (state, s) = (frame.state, frame.state.settings::<Settings>());
         let zfail = s.method == Method::ZFail;
         let clip_from_world = state.common.camera.clip_from_world_infinite(target.aspect());
         self.update_volumes(gpu, frame, zfail);
-        let Some(volumes) = &self.volumes else { return };
+        let Some(volumes) = &self.volumes else { return Recorded::Drawn };
         self.overdraw = volumes.triangles.iter().map(|t| screen_coverage(clip_from_world, t)).sum();
         let uniforms = Uniforms {
             clip_from_world: clip_from_world.to_cols_array(),
@@ -496,6 +498,7 @@ impl Lesson for ShadowVolumes {
             }
         }
         gpu.queue.submit([encoder.finish()]);
+        Recorded::Drawn
     }
 
     fn status(&self, lang: Lang) -> Vec<String> {

@@ -9,16 +9,15 @@
 //! sharpens. Two lights, each with its own switch: where one is blocked and the
 //! other not, the surface is half lit.
 
-use crate::gpu::screen::{self, ScreenDraws};
 use crate::gpu::{
-    scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, PipelineSpec, SceneGpu, ScenePipeline,
-    SceneVertex, Target,
+    draws, scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, Out, Passes, PipelineSpec, Recorded,
+    SceneGpu, ScenePipeline, SceneVertex,
 };
 use crate::i18n::{tr, Lang};
 use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::lesson::{Check, Exercise};
 use crate::lights::{Light, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION};
-use crate::params::{ResKnob, Spec};
+use crate::params::Spec;
 use crate::scene::{ReceiverDesc, Role, Scene};
 use crate::settings::Settings as _;
 use crate::shaders::Shader;
@@ -29,6 +28,8 @@ use wgpu::util::DeviceExt;
 
 crate::settings! {
     pub struct Settings {
+        cells: u32 = 16, "cells", tr("Receiver cells per side", "Ячеек приёмника по стороне"),
+            Size { min: 1, max: 256, texture: false };
         light1_on: bool = true, "light1-on", LIGHT1_ON, Bool;
         light2_on: bool = true, "light2-on", LIGHT2_ON, Bool;
         light2: Vec3 = LIGHT2, "light2", LIGHT2_POSITION, Point;
@@ -101,53 +102,46 @@ const EXERCISES: &[Exercise] = &[
             "Turn the second light off (the ray tracer here follows the first), then double the cells until the edge is close enough.",
             "Выключите второй источник (трассировщик здесь следует за первым), затем удваивайте клетки, пока край не станет достаточно точным.",
         ),
-        check: Check::Truth(|s, f| !s.settings::<Settings>().light2_on && s.common.res <= 64 && f.agreement >= 0.985),
+        check: Check::Truth(|s, f| !s.settings::<Settings>().light2_on && s.settings::<Settings>().cells <= 64 && f.agreement >= 0.985),
         solution: "res=64&light2-on=0",
         counter: "res=32&light2-on=0",
     },
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
-    id: "vertex-shadows",
-    title: tr("Vertex shadows", "Вершинные тени"),
-    res: ResKnob {
-        label: tr("Receiver cells per side", "Ячеек приёмника по стороне"),
-        min: 1,
-        max: 256,
-        default: 16,
-        texture_sized: false,
-    },
-    specs: || Settings::SPECS,
+    resolution: Some("cells"),
     receiver: |state| ReceiverDesc {
         plane: state.common.plane(),
         size: 10.0,
-        cells: state.common.res,
+        cells: state.settings::<Settings>().cells,
         ..ReceiverDesc::default()
     },
-    create: |gpu| Box::new(VertexShadows::new(gpu)),
-    normalize: crate::lesson::no_normalize,
-    actions: &[],
-    bench_res: &[],
     shaders: &[SHADER],
-    on_screen: true,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
     card: CARD,
     exercises: EXERCISES,
     overview: Some(OverviewEntry {
-        knob: Some(Spec::int(
-            "vs-cells",
-            tr("Vertex shadows: receiver cells", "Вершинные тени: ячеек приёмника"),
-            1,
-            256,
-            16,
-        )),
-        shared: &[],
+        shared: &[(
+            Spec::size(
+                "vs-cells",
+                tr("Vertex shadows: receiver cells", "Вершинные тени: ячеек приёмника"),
+                [1, 256, 16],
+                false,
+            ),
+            "cells",
+        )],
         tile: |state| {
             let s = Settings { light2_on: false, wireframe: false, ..state.settings() };
             state.set_settings(&s);
         },
     }),
+    ..LessonDesc::new(
+        "vertex-shadows",
+        tr("Vertex shadows", "Вершинные тени"),
+        || Settings::SPECS,
+        |gpu| Box::new(VertexShadows::new(gpu)),
+    )
 };
 
 #[repr(C)]
@@ -315,42 +309,20 @@ fn draw_scene(
 }
 
 impl Lesson for VertexShadows {
-    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, target: &Target) {
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {
         let wireframe = self.prepare(gpu, frame);
-        let mut encoder = gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("vertex-shadows") });
-        {
-            let mut pass = target.scene_pass(&mut encoder, tr("scene (Gouraud)", "сцена (Гуро)"));
-            let pipeline = self.pipeline.get(target);
-            draw_scene(&mut pass, pipeline, &self.bind_group, self.visibility.as_ref(), frame.scene_gpu);
-        }
-        if wireframe {
-            let mut pass = target.overlay_pass(&mut encoder, tr("wireframe", "каркас"), false);
-            self.lines.draw(&mut pass);
-        }
-        gpu.queue.submit([encoder.finish()]);
-    }
-
-    /// The same scene pass and wireframe as draws for the screen's pass.
-    fn render_on_screen(
-        &mut self,
-        gpu: &Gpu,
-        frame: &Frame<'_>,
-        screen: wgpu::TextureFormat,
-    ) -> Option<ScreenDraws> {
-        let wireframe = self.prepare(gpu, frame);
-        let pipeline = self.pipeline.on_screen(gpu, screen);
+        let pipeline = self.pipeline.for_out(gpu, out);
         let bind_group = self.bind_group.clone();
         let visibility = self.visibility.clone();
         let scene = frame.scene_gpu.clone();
-        let lines = wireframe.then(|| (self.lines.on_screen(gpu, screen), self.lines.clone()));
-        Some(screen::draws(move |pass, _view| {
+        let camera = draws(move |pass, _view| {
             draw_scene(pass, &pipeline, &bind_group, visibility.as_ref(), &scene);
-            if let Some((pipeline, lines)) = &lines {
-                lines.draw_with(pipeline, pass);
-            }
-        }))
+        });
+        let wireframe = wireframe.then(|| {
+            let (pipeline, lines) = (self.lines.pipeline(gpu, out), self.lines.clone());
+            (tr("wireframe", "каркас"), draws(move |pass, _view| lines.draw_with(&pipeline, pass)))
+        });
+        Recorded::Passes(Passes::scene(tr("scene (Gouraud)", "сцена (Гуро)"), camera).with_overlay(wireframe))
     }
 
     fn status(&self, lang: Lang) -> Vec<String> {

@@ -322,15 +322,16 @@ impl App {
         let lang = self.lang;
         let v = crate::params::format_vec3;
         let mut text = format!(
-            "{}. {}: {}. {}: {}. {}: {}.",
+            "{}. {}: {}. {}: {}.",
             self.stage.desc().title.get(lang),
             crate::ui::LIGHT.get(lang),
             v(common.light),
             crate::ui::NORMAL.get(lang),
             v(common.plane_normal),
-            state.desc().res.label.get(lang),
-            common.res,
         );
+        if let Some((spec, res)) = state.resolution() {
+            text.push_str(&format!(" {}: {res}.", spec.label.get(lang)));
+        }
         for line in self.stage.status(lang) {
             text.push(' ');
             text.push_str(line.trim_end_matches('.'));
@@ -353,8 +354,7 @@ impl App {
             self.stage = Stage::new(&self.gpu, desc);
             self.stage.budget = Some(FRAME_BUDGET);
             // Keep where the learner put the light, plane and camera across lessons.
-            let res = self.stage.state.common.res;
-            self.stage.state.common = crate::params::Common { res, ..common };
+            self.stage.state.common = common;
             self.schedule.invalidate();
             self.message = Message::None;
             self.open_editor();

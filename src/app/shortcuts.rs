@@ -74,10 +74,19 @@ impl App {
             Shortcut::MoveLight(d) => {
                 state.change(Change::Light(state.common.light + d * crate::params::LIGHT_STEP))
             }
-            Shortcut::Resolution(factor) => {
-                let res = ((state.common.res as f32 * factor).round() as u32).max(state.desc().res.min);
-                state.change(Change::Res(res.min(state.res_cap)))
-            }
+            // Halved or doubled within its range and the device's cap (no note for
+            // the key that reaches an end: the slider shows it).
+            Shortcut::Resolution(factor) => match (state.resolution(), state.resolution_cap()) {
+                (Some((spec, res)), Some(cap)) => {
+                    let scaled = ((res as f32 * factor).round() as i32).min(cap as i32);
+                    let min = match spec.kind {
+                        crate::params::Kind::Size { min, .. } => min,
+                        _ => 1,
+                    };
+                    state.change(Change::Setting(spec.key, crate::params::Value::Int(scaled.max(min))))
+                }
+                _ => Ok(None),
+            },
             Shortcut::ToggleControls => {
                 self.set_show_controls(!self.show_controls);
                 Ok(None)

@@ -43,7 +43,7 @@ impl egui_wgpu::CallbackTrait for ViewportPaint {
 /// the view's background ([`App::clear_color`]): the lesson's draws
 /// ([`Stage::render_on_screen`]), or a panel's fill ([`App::fill_panels`]).
 pub(super) struct ScreenPaint {
-    draws: crate::gpu::screen::ScreenDraws,
+    draws: crate::gpu::Draws,
 }
 
 impl egui_wgpu::CallbackTrait for ScreenPaint {
@@ -77,7 +77,7 @@ impl App {
         };
         for (mut painter, slot, rect) in panels {
             let fill = fill.clone();
-            let draws = crate::gpu::screen::draws(move |pass, _view| fill.draw(pass));
+            let draws = crate::gpu::draws(move |pass, _view| fill.draw(pass));
             painter.set_clip_rect(rect);
             painter.set(slot, egui_wgpu::Callback::new_paint_callback(rect, ScreenPaint { draws }));
         }

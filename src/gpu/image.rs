@@ -102,6 +102,15 @@ impl ImagePipeline {
         })
     }
 
+    /// The nearest pipeline for an overlay into `out`: this one's (built for a
+    /// target's overlay pass) or the screen's variant.
+    pub fn for_out(&self, gpu: &Gpu, out: super::Out<'_>) -> wgpu::RenderPipeline {
+        match out {
+            super::Out::Target(_) => self.pipeline.clone(),
+            super::Out::Screen(format) => self.on_screen(gpu, format),
+        }
+    }
+
     /// Draw the image with `pipeline` (this one's or [`ImagePipeline::on_screen`]).
     pub fn draw_with(
         pipeline: &wgpu::RenderPipeline,

@@ -66,6 +66,15 @@ impl LineRenderer {
         })
     }
 
+    /// The pipeline for an overlay into `out`: a target's overlay pass (the image
+    /// alone) or the screen's pass.
+    pub fn pipeline(&self, gpu: &Gpu, out: super::Out<'_>) -> wgpu::RenderPipeline {
+        match out {
+            super::Out::Target(_) => self.pipeline.clone(),
+            super::Out::Screen(format) => self.on_screen(gpu, format),
+        }
+    }
+
     /// Replace the lines (pairs of vertices) and the camera.
     pub fn set(&mut self, gpu: &Gpu, clip_from_world: Mat4, lines: &[LineVertex]) {
         use wgpu::util::DeviceExt;

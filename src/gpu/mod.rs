@@ -1,8 +1,10 @@
 //! The GPU parts every lesson shares: the device, the offscreen target, the scene's
-//! buffers, a line renderer, read-back, and drawing straight into the screen's pass.
+//! buffers, a line renderer, read-back, where a lesson's camera pass goes ([`pass`])
+//! and drawing straight into the screen's pass ([`screen`]).
 
 mod image;
 mod lines;
+pub mod pass;
 mod readback;
 mod scene_gpu;
 pub mod screen;
@@ -11,6 +13,7 @@ mod timer;
 
 pub use image::ImagePipeline;
 pub use lines::{LineRenderer, LineVertex};
+pub use pass::{draws, Draws, Out, Passes, Recorded};
 #[cfg(not(target_arch = "wasm32"))]
 pub use readback::read_texture_rgba8;
 pub use readback::Readback;
@@ -300,6 +303,14 @@ impl ScenePipeline {
     /// screen's colour `format`, with the same depth test against the screen's depth.
     pub fn on_screen(&self, gpu: &Gpu, format: wgpu::TextureFormat) -> wgpu::RenderPipeline {
         self.screen.get(format, || self.recipe.build_for_screen(gpu, format))
+    }
+
+    /// The variant for a camera pass into `out`.
+    pub fn for_out(&self, gpu: &Gpu, out: Out<'_>) -> wgpu::RenderPipeline {
+        match out {
+            Out::Target(target) => self.get(target).clone(),
+            Out::Screen(format) => self.on_screen(gpu, format),
+        }
     }
 }
 

@@ -5,9 +5,9 @@
 //! picture into egui's pass ([`super::ImagePipeline`]): a full-screen copy each
 //! frame, which on WebGL2's CPU rasteriser (SwiftShader) is a quarter of the
 //! shadow-maps frame (docs/PERFORMANCE.md has the figures). A lesson whose camera
-//! pass needs nothing the screen's pass lacks (no stencil, no mask, no second pass
-//! over its own picture) can instead return its pass's draws ([`ScreenDraws`]), which
-//! the callback replays inside egui's pass, on the surface itself.
+//! work is one pass and its overlays (no stencil clears between passes, no mask-only
+//! pass) records its draws once ([`super::pass`]); the stage replays them here,
+//! inside egui's pass, on the surface itself.
 //!
 //! The screen's pass has the surface's colour format and a depth buffer without
 //! stencil ([`SCREEN_DEPTH_FORMAT`], eframe's `depth_buffer: 24`), both cleared. On a
@@ -24,18 +24,6 @@ use super::Gpu;
 /// (`egui_wgpu::depth_format_from_bits(24, 0)`).
 pub const SCREEN_DEPTH_BITS: u8 = 24;
 pub const SCREEN_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
-
-/// One frame's draws inside the screen's pass. The pass's viewport is the view's
-/// rectangle when they are called; the argument is that rectangle in pixels
-/// (`[x, y, width, height]`), for draws placed inside it (an inset). They can be
-/// called again for the same frame (a repaint) while nothing else has drawn with
-/// the lesson.
-pub type ScreenDraws = std::sync::Arc<dyn Fn(&mut wgpu::RenderPass<'_>, [f32; 4]) + Send + Sync>;
-
-/// A lesson's draws as [`ScreenDraws`].
-pub fn draws(f: impl Fn(&mut wgpu::RenderPass<'_>, [f32; 4]) + Send + Sync + 'static) -> ScreenDraws {
-    std::sync::Arc::new(f)
-}
 
 /// Whether a lesson can draw into a screen of this colour format: the lessons'
 /// shaders write sRGB-encoded values (`encode_srgb`), which an sRGB format would

@@ -3,6 +3,8 @@
 
 #![allow(dead_code)]
 
+pub mod screen;
+
 use shadowlab::gpu::Gpu;
 use shadowlab::lesson::State;
 use shadowlab::lessons::find;

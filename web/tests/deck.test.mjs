@@ -180,7 +180,8 @@ test('embed API: set, reset and lesson from a parent page; every change is poste
   await tell({ type: 'shadowlab:set', state: 'light=1,5,1&res=64' });
   let state = await next('shadowlab:state', n);
   assert.equal(state.lesson, 'shadow-maps');
-  assert.ok(holds(state.state, 'light=1,5,1&res=64'), state.state);
+  assert.ok(holds(state.state, 'light=1,5,1&map-size=64'), state.state);
+  assert.ok(!/(^|&)res=/.test(state.state), `the state names what res sizes: ${state.state}`);
   assert.equal(state.state, await canvasAttr(frame, 'data-state'), 'the state posted is the canvas\'s (what "Copy link" writes)');
   // An unknown key is reported back; the rest applies.
   n = await heardCount();
@@ -188,12 +189,12 @@ test('embed API: set, reset and lesson from a parent page; every change is poste
   const problemsMsg = await next('shadowlab:problems', n);
   assert.ok(problemsMsg.problems.some((p) => /wobble/.test(p)), JSON.stringify(problemsMsg));
   state = await next('shadowlab:state', n);
-  assert.ok(holds(state.state, 'bias=0&light=1,5,1&res=64'), state.state);
+  assert.ok(holds(state.state, 'bias=0&light=1,5,1&map-size=64'), state.state);
   // Reset: the lesson's defaults.
   n = await heardCount();
   await tell({ type: 'shadowlab:reset' });
   state = await next('shadowlab:state', n);
-  assert.ok(holds(state.state, 'res=1024&bias=0.02'), state.state);
+  assert.ok(holds(state.state, 'map-size=1024&bias=0.02'), state.state);
   // Another lesson on the same canvas.
   n = await heardCount();
   await tell({ type: 'shadowlab:lesson', lesson: 'shadow-volumes' });
@@ -212,7 +213,7 @@ test('embed API: set, reset and lesson from a parent page; every change is poste
 test('embed API: malformed messages change nothing and break nothing', async () => {
   const { page, problems, frame, next, heardCount, tell } = await parent();
   await tell({ type: 'shadowlab:set', state: 'res=256' });
-  await frame.waitForFunction(() => /(^|&)res=256(&|$)/.test(document.getElementById('lesson-canvas').dataset.state));
+  await frame.waitForFunction(() => /(^|&)map-size=256(&|$)/.test(document.getElementById('lesson-canvas').dataset.state));
   const before = await canvasAttr(frame, 'data-state');
   const frameBefore = Number(await canvasAttr(frame, 'data-frame'));
   const junk = [
@@ -234,7 +235,7 @@ test('embed API: malformed messages change nothing and break nothing', async () 
   const k = await heardCount();
   await tell({ type: 'shadowlab:set', state: 'res=128' });
   const state = await next('shadowlab:state', k);
-  assert.ok(holds(state.state, 'res=128'), state.state);
+  assert.ok(holds(state.state, 'map-size=128'), state.state);
   assert.ok(Number(await canvasAttr(frame, 'data-frame')) > frameBefore, 'it draws');
   await page.close();
   assert.deepEqual(problems, []);

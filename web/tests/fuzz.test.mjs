@@ -25,7 +25,7 @@ const VALUES = ['', '0', '1', '-1', '2', '7', '64', '1024', '8192', '4294967296'
   '%C3%A9', '%D1%82%D0%B5%D0%BD%D1%8C', '%F0%9F%98%80', '%00', '%zz', '%', '..%2F..', '%2e%2e', 'a%3Db', '%26', '+', '1x1'];
 // Sizes stay small for the knobs that size work (a map, a bake, a mesh): the largest
 // ones take seconds a frame on a CPU rasteriser, and are tested on their own.
-const SIZE_KEYS = new Set(['res', 'vs-cells', 'ps-samples', 'sv-segments', 'lm-texels', 'samples']);
+const SIZE_KEYS = new Set(['res', 'map-size', 'cells', 'segments', 'texels', 'samples', 'vs-cells', 'ps-samples', 'sv-segments', 'sm-map-size', 'lm-texels']);
 const SIZE_VALUES = ['', '0', '1', '-1', '2', '7', '33', '64', 'NaN', 'inf', '-inf', '1,2', '%zz', 'x', '-4294967296'];
 const PAGE_KEYS = ['lang', 'scale', 'controls', 'tab', 'lesson', 'embed'];
 const JUNK_KEYS = ['junk', '', 'LIGHT', '%20', 'light%00', 'res[]'];

@@ -60,7 +60,7 @@ const attr = (frame, name) => frame.evaluate((n) => document.getElementById('les
 function compareWithNative(backend, id, shot, state, name = id) {
   const native = path.join(out, `native-${name}.png`), mask = path.join(out, `native-${name}-mask.png`);
   const sets = Object.entries(state).filter(([k]) => !['light', 'normal', 'res', 'camera'].includes(k)).flatMap(([k, v]) => ['--set', `${k}=${v}`]);
-  execFileSync(bin, ['render', '--lesson', id, '--out', native, '--mask', mask, '--size', `${shot.width}x${shot.height}`, '--light', state.light, '--plane-normal', state.normal, '--res', state.res, '--camera', state.camera, ...sets], { stdio: 'pipe' });
+  execFileSync(bin, ['render', '--lesson', id, '--out', native, '--mask', mask, '--size', `${shot.width}x${shot.height}`, '--light', state.light, '--plane-normal', state.normal, '--camera', state.camera, ...sets], { stdio: 'pipe' });
   const img = decodePng(fs.readFileSync(native)), m = decodePng(fs.readFileSync(mask));
   assert.equal(img.width, shot.width);
   let diff = 0, n = 0, lit = [0, 0], dark = [0, 0];
@@ -129,7 +129,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.deepEqual(problems, []);
     assert.equal(s.light, '2,4,1');
     assert.equal(s.normal, '0,1,0');
-    assert.equal(s.res, '512');
+    assert.equal(s['map-size'], '512', 'res sets the map size');
     assert.equal(s.pcf, '3');
     assert.equal(s.filter, 'pcf');
   });
@@ -142,7 +142,7 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.deepEqual(problems, []);
     assert.equal(s.light, '2.5,7,3', 'a bad light is ignored');
     assert.equal(s.normal, '0,1,0', 'a zero normal is ignored');
-    assert.equal(s.res, '16', 'a negative size is clamped');
+    assert.equal(s['map-size'], '16', 'a negative size is clamped');
     assert.equal(s.pcf, '9', 'a huge kernel is clamped');
     assert.ok(warnings.some((w) => /light=abc ignored/.test(w)), warnings.join('\n'));
     assert.ok(warnings.some((w) => /normal must not be zero/.test(w)), warnings.join('\n'));
