@@ -56,14 +56,14 @@ crate::settings! {
 pub const SHADER: Shader = Shader { file: "light-maps.wgsl", source: include_str!("light-maps.wgsl") };
 
 const CARD: Card = Card {
-    thumbnail: "res=16&filter=nearest&camera=3.3,4,5.4",
+    thumbnail: "texels=16&filter=nearest&camera=3.3,4,5.4",
     outcome: tr(
         "Bake the light of every texel of a surface ahead of time, and say what that costs in memory and what it cannot follow.",
         "Заранее рассчитать свет каждого текселя поверхности и сказать, сколько это стоит памяти и за чем оно не успевает.",
     ),
-    pros: &[Claim { text: tr("fast at render time", "быстро при рендеринге"), state: "res=512" }],
+    pros: &[Claim { text: tr("fast at render time", "быстро при рендеринге"), state: "texels=512" }],
     cons: &[
-        Claim { text: tr("memory", "память"), state: "res=1024" },
+        Claim { text: tr("memory", "память"), state: "texels=1024" },
         Claim { text: tr("static", "статичность"), state: "rebake=0&light=-3,6,2" },
     ],
 };
@@ -93,8 +93,8 @@ const EXERCISES: &[Exercise] = &[
             "Уменьшайте карту вдвое, пока край тени не размоется слишком сильно, затем вернитесь на шаг.",
         ),
         check: Check::Truth(|s, f| s.settings::<Settings>().rebake && s.settings::<Settings>().texels <= 32 && f.agreement >= 0.985),
-        solution: "rebake=1&res=32",
-        counter: "rebake=1&res=16",
+        solution: "rebake=1&texels=32",
+        counter: "rebake=1&texels=16",
     },
     Exercise {
         goal: tr(
@@ -109,8 +109,8 @@ const EXERCISES: &[Exercise] = &[
             options: &[tr("2×", "в 2 раза"), tr("4×", "в 4 раза"), tr("8×", "в 8 раз")],
             answer: 1,
         },
-        solution: "res=256",
-        counter: "res=128",
+        solution: "texels=256",
+        counter: "texels=128",
     },
 ];
 

@@ -55,11 +55,11 @@ const CARD: Card = Card {
     ),
     pros: &[
         Claim { text: tr("simple", "простота"), state: "formula=matrix" },
-        Claim { text: tr("shadows can be softened", "тени можно смягчить"), state: "res=16" },
+        Claim { text: tr("shadows can be softened", "тени можно смягчить"), state: "samples=16" },
     ],
     cons: &[
         Claim { text: tr("hanging shadows", "висячие тени"), state: "size=5&clip=0&light=1,4,1" },
-        Claim { text: tr("double blending", "двойное смешение"), state: "blend-once=0&res=8" },
+        Claim { text: tr("double blending", "двойное смешение"), state: "blend-once=0&samples=8" },
     ],
 };
 

@@ -60,19 +60,19 @@ pub const SHADER: Shader = Shader { file: "shadow-maps.wgsl", source: include_st
 pub const PCF_OVERRIDE: &str = "PCF";
 
 const CARD: Card = Card {
-    thumbnail: "res=64&filter=none&inset=0&camera=2.6,3.2,4.2",
+    thumbnail: "map-size=64&filter=none&inset=0&camera=2.6,3.2,4.2",
     outcome: tr(
         "Render depth from the light and compare, then produce and cure staircases, acne and peter-panning.",
         "Отрисовать глубину от источника и сравнить, затем получить и вылечить ступеньки, акне и питер-пэнинг.",
     ),
     pros: &[
         Claim { text: tr("fast", "скорость"), state: "" },
-        Claim { text: tr("adjustable precision", "настраиваемая точность"), state: "res=2048" },
+        Claim { text: tr("adjustable precision", "настраиваемая точность"), state: "map-size=2048" },
         Claim { text: tr("hardware support", "аппаратная поддержка"), state: "filter=hardware" },
     ],
     cons: &[
-        Claim { text: tr("texture size is limited", "размер текстуры ограничен"), state: "res=8192" },
-        Claim { text: tr("staircase aliasing", "ступенчатость"), state: "res=64&filter=none" },
+        Claim { text: tr("texture size is limited", "размер текстуры ограничен"), state: "map-size=8192" },
+        Claim { text: tr("staircase aliasing", "ступенчатость"), state: "map-size=64&filter=none" },
     ],
 };
 
@@ -137,8 +137,8 @@ const EXERCISES: &[Exercise] = &[
             ],
             answer: 2,
         },
-        solution: "res=64&filter=none",
-        counter: "res=1024",
+        solution: "map-size=64&filter=none",
+        counter: "map-size=1024",
     },
 ];
 

@@ -69,7 +69,7 @@ const CARD: Card = Card {
     ),
     pros: &[Claim { text: tr("correct", "корректность"), state: "show-volumes=1" }],
     cons: &[
-        Claim { text: tr("costly", "затратность"), state: "res=512&show-volumes=1" },
+        Claim { text: tr("costly", "затратность"), state: "segments=512&show-volumes=1" },
         Claim {
             text: tr("not invariant to the viewer's position", "зависимость от положения наблюдателя"),
             state: "view=inside&method=zpass&show-stencil=1",
@@ -123,8 +123,8 @@ const EXERCISES: &[Exercise] = &[
             ],
             answer: 1,
         },
-        solution: "res=8",
-        counter: "res=512",
+        solution: "segments=8",
+        counter: "segments=512",
     },
 ];
 

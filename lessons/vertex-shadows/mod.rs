@@ -42,19 +42,19 @@ pub const SHADER: Shader =
     Shader { file: "vertex-shadows.wgsl", source: include_str!("vertex-shadows.wgsl") };
 
 const CARD: Card = Card {
-    thumbnail: "res=4&wireframe=1&camera=3.3,4,5.4",
+    thumbnail: "cells=4&wireframe=1&camera=3.3,4,5.4",
     outcome: tr(
         "Say why a shadow computed at the vertices smears across a coarse mesh, and how fine a mesh makes it right.",
         "Объяснить, почему тень, посчитанная в вершинах, размазывается по грубой сетке, и какая сетка её исправляет.",
     ),
     pros: &[
         Claim { text: tr("simple", "простота"), state: "wireframe=1" },
-        Claim { text: tr("fast", "скорость"), state: "res=16" },
+        Claim { text: tr("fast", "скорость"), state: "cells=16" },
         Claim { text: tr("dynamic", "динамичность"), state: "light=-2,5,2" },
     ],
     cons: &[Claim {
         text: tr("the shadow is interpolated across the primitive", "тень интерполируется по примитиву"),
-        state: "res=2&wireframe=1",
+        state: "cells=2&wireframe=1",
     }],
 };
 
@@ -70,8 +70,8 @@ const EXERCISES: &[Exercise] = &[
             "Пока нет: край тени не может быть резче клетки. Дайте приёмнику больше клеток.",
         ),
         check: Check::Truth(|s, f| !s.settings::<Settings>().light2_on && f.agreement >= 0.98),
-        solution: "res=32&light2-on=0",
-        counter: "res=16&light2-on=0",
+        solution: "cells=32&light2-on=0",
+        counter: "cells=16&light2-on=0",
     },
     Exercise {
         goal: tr(
@@ -90,8 +90,8 @@ const EXERCISES: &[Exercise] = &[
             ],
             answer: 1,
         },
-        solution: "res=1",
-        counter: "res=16",
+        solution: "cells=1",
+        counter: "cells=16",
     },
     Exercise {
         goal: tr(
@@ -103,8 +103,8 @@ const EXERCISES: &[Exercise] = &[
             "Выключите второй источник (трассировщик здесь следует за первым), затем удваивайте клетки, пока край не станет достаточно точным.",
         ),
         check: Check::Truth(|s, f| !s.settings::<Settings>().light2_on && s.settings::<Settings>().cells <= 64 && f.agreement >= 0.985),
-        solution: "res=64&light2-on=0",
-        counter: "res=32&light2-on=0",
+        solution: "cells=64&light2-on=0",
+        counter: "cells=32&light2-on=0",
     },
 ];
 
