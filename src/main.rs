@@ -6,16 +6,18 @@ fn main() {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn,wgpu_hal::gles=off"))
         .init();
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let result = shadowlab::cli::parse(&args).and_then(|command| match command {
-        shadowlab::cli::Command::App { lesson, lang } => shadowlab::app::run_native(lesson.as_deref(), lang),
-        other => shadowlab::cli::run(&other),
+    let result = shadowlab::edges::cli::parse(&args).and_then(|command| match command {
+        shadowlab::edges::cli::Command::App { lesson, lang } => {
+            shadowlab::ui::app::run_native(lesson.as_deref(), lang)
+        }
+        other => shadowlab::edges::cli::run(&other),
     });
     if let Err(error) = result {
-        match error.downcast_ref::<shadowlab::cli::ShaderError>() {
+        match error.downcast_ref::<shadowlab::edges::cli::ShaderError>() {
             // One `FILE:LINE:COL: message` per line, for editors to jump to.
             Some(problems) => eprintln!("{problems}"),
             None => eprintln!("error: {error:#}"),
         }
-        std::process::exit(shadowlab::cli::exit_code(&error));
+        std::process::exit(shadowlab::edges::cli::exit_code(&error));
     }
 }

@@ -109,9 +109,9 @@ fn scene_json_is_enough_for_the_truth() {
         "2048",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let json: shadowlab::export::SceneJson =
+    let json: shadowlab::edges::export::SceneJson =
         serde_json::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
-    let truth = shadowlab::reference::Truth::compute(
+    let truth = shadowlab::truth::reference::Truth::compute(
         &json.truth_meshes(),
         glam::Mat4::from_cols_array(&json.clip_from_world),
         json.light_position.into(),
@@ -120,7 +120,7 @@ fn scene_json_is_enough_for_the_truth() {
     );
     let mask = image::open(&mask).unwrap().to_luma_alpha8();
     let rgba: Vec<u8> = mask.pixels().flat_map(|p| [p.0[0], 0, 0, p.0[1]]).collect();
-    let (stats, _) = shadowlab::reference::MaskStats::compare(&rgba, &truth, None);
+    let (stats, _) = shadowlab::truth::reference::MaskStats::compare(&rgba, &truth, None);
     assert!(stats.agreement() > 0.99, "{stats:?}");
 }
 
@@ -130,7 +130,7 @@ fn bench_at_one_pixel_runs_every_lesson() {
     let o = shadowlab(&["bench", "--size", "1x1", "--frames", "1"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
-    for id in shadowlab::lessons::LESSONS.iter().map(|d| d.id) {
+    for id in shadowlab::course::lessons::LESSONS.iter().map(|d| d.id) {
         assert!(out.contains(&format!("bench lesson={id} ")), "{id} missing from:\n{out}");
     }
 }

@@ -7,8 +7,8 @@
 mod common;
 
 use common::gpu;
-use shadowlab::exercise::Check;
-use shadowlab::lesson::{query_pairs, State};
+use shadowlab::course::lesson::{query_pairs, State};
+use shadowlab::state::exercise::Check;
 use shadowlab::LESSONS;
 
 fn state(desc: &'static shadowlab::LessonDesc, query: &str, max: u32) -> State {
@@ -37,7 +37,7 @@ fn every_exercise_is_met_by_its_solution_and_not_by_its_counter_example() {
                 Check::Truth(_) => {
                     for (query, want) in [(ex.solution, true), (ex.counter, false)] {
                         let s = state(desc, query, gpu.max_texture_size());
-                        let figures = shadowlab::cli::exercise_figures(&gpu, s.clone()).unwrap();
+                        let figures = shadowlab::edges::cli::exercise_figures(&gpu, s.clone()).unwrap();
                         let met = ex.met(&s, &figures);
                         eprintln!("{} exercise {n} `{query}`: met={met} {figures:?}", desc.id);
                         if met != want {

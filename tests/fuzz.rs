@@ -6,7 +6,7 @@
 
 mod common;
 
-use shadowlab::lessons::LESSONS;
+use shadowlab::course::lessons::LESSONS;
 use shadowlab::{Stage, State};
 
 /// xorshift64*: enough randomness for this, and no dependency.
@@ -158,7 +158,7 @@ fn random_command_lines_parse_or_say_why() {
                 args.push(if rng.below(3) == 0 { rng.pick(&ids) } else { rng.pick(VALUES) }.to_string());
             }
         }
-        match shadowlab::cli::parse(&args) {
+        match shadowlab::edges::cli::parse(&args) {
             Ok(_) => accepted += 1,
             Err(e) => {
                 refused += 1;

@@ -62,7 +62,7 @@ fn the_view_without_a_mask_draws_the_same_image() {
 #[test]
 fn the_receiver_is_drawn_last() {
     let gpu = gpu();
-    let scene = shadowlab::scene::Scene::demo(shadowlab::scene::ReceiverDesc::default());
+    let scene = shadowlab::truth::scene::Scene::demo(shadowlab::truth::scene::ReceiverDesc::default());
     let scene_gpu = shadowlab::gpu::SceneGpu::new(&gpu, &scene);
     let names: Vec<_> = scene_gpu.meshes.iter().map(|m| m.name).collect();
     assert_eq!(names, scene.meshes.iter().map(|m| m.name).collect::<Vec<_>>());
@@ -70,7 +70,7 @@ fn the_receiver_is_drawn_last() {
     ranges.sort_by_key(|(r, _)| r.start);
     assert_eq!(
         ranges.last().map(|(r, role)| (r.end, *role)),
-        Some((scene_gpu.index_count, shadowlab::scene::Role::Receiver))
+        Some((scene_gpu.index_count, shadowlab::truth::scene::Role::Receiver))
     );
     assert!(ranges.windows(2).all(|w| w[0].0.end == w[1].0.start) && ranges[0].0.start == 0);
     for (mesh, range) in scene.meshes.iter().zip(&scene_gpu.meshes) {
@@ -86,14 +86,19 @@ fn thumbnails_match_what_the_renderer_draws() {
     let gpu = gpu();
     let mut failures = Vec::new();
     for desc in LESSONS {
-        let actual = shadowlab::cli::render_thumbnail(&gpu, desc).unwrap();
+        let actual = shadowlab::edges::cli::render_thumbnail(&gpu, desc).unwrap();
         let path =
             PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("lessons/{}/thumbnail.png", desc.id));
         let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
         assert!(bytes <= 40_000, "{}: the thumbnail has {bytes} bytes; at most 40 000", desc.id);
         failures.extend(
-            compare(&format!("thumbnail-{}", desc.id), &actual, shadowlab::lesson::THUMBNAIL_SIZE, &path)
-                .err(),
+            compare(
+                &format!("thumbnail-{}", desc.id),
+                &actual,
+                shadowlab::course::lesson::THUMBNAIL_SIZE,
+                &path,
+            )
+            .err(),
         );
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
@@ -105,16 +110,18 @@ fn thumbnails_match_what_the_renderer_draws() {
 #[test]
 fn deck_stills_match_what_the_renderer_draws() {
     let gpu = gpu();
-    let deck = shadowlab::deck::deck(shadowlab::i18n::Lang::Ru).unwrap();
+    let deck = shadowlab::edges::deck::deck(shadowlab::i18n::Lang::Ru).unwrap();
     let mut failures = Vec::new();
     let mut live = 0;
     for (i, slide) in deck.slides.iter().enumerate() {
         let Some(block) = &slide.live else { continue };
         live += 1;
-        let actual = shadowlab::cli::render_still(&gpu, block).unwrap();
-        let name = shadowlab::deck::still_name(i + 1);
+        let actual = shadowlab::edges::cli::render_still(&gpu, block).unwrap();
+        let name = shadowlab::edges::deck::still_name(i + 1);
         let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("lessons/deck/stills").join(&name);
-        failures.extend(compare(&format!("still-{name}"), &actual, shadowlab::deck::STILL_SIZE, &path).err());
+        failures.extend(
+            compare(&format!("still-{name}"), &actual, shadowlab::edges::deck::STILL_SIZE, &path).err(),
+        );
     }
     assert!(live >= 6, "{live} live slides");
     assert!(failures.is_empty(), "{}", failures.join("\n"));

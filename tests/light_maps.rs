@@ -5,15 +5,15 @@
 mod common;
 
 use common::{gpu, save, state};
-use shadowlab::lessons::light_maps::{
+use shadowlab::course::lessons::light_maps::{
     bake::{bake_texel, texel_centre, Bake},
     bake_input,
 };
-use shadowlab::measure::measure;
-use shadowlab::raycast::Bvh;
-use shadowlab::reference::{light_visible, TruthMesh};
-use shadowlab::scene::{ReceiverDesc, Role, Scene};
-use shadowlab::visibility::Occlusion;
+use shadowlab::course::measure::measure;
+use shadowlab::truth::raycast::Bvh;
+use shadowlab::truth::reference::{light_visible, TruthMesh};
+use shadowlab::truth::scene::{ReceiverDesc, Role, Scene};
+use shadowlab::truth::visibility::Occlusion;
 
 const W: u32 = 640;
 const H: u32 = 360;
@@ -88,7 +88,7 @@ fn the_bake_stays_until_rebaked() {
     let stale = state(&gpu, "light-maps", &[("res", "512"), ("rebake", "off"), ("moved-light", new)]);
     assert_eq!(stale.common.light, glam::Vec3::new(-3.0, 6.0, 2.0));
     assert_eq!(
-        stale.settings::<shadowlab::lessons::light_maps::Settings>().baked_light,
+        stale.settings::<shadowlab::course::lessons::light_maps::Settings>().baked_light,
         glam::Vec3::new(2.5, 7.0, 3.0)
     );
     // The same state said as data: where it was baked, where the light is.
@@ -117,8 +117,8 @@ fn the_bake_stays_until_rebaked() {
     assert!(m.stats.agreement() > 0.99, "after the re-bake: {:.4}", m.stats.agreement());
 }
 
-fn agreement(mask: &[u8], truth: &shadowlab::reference::Truth) -> f64 {
-    shadowlab::reference::MaskStats::compare(mask, truth, Some(Role::Receiver)).0.agreement()
+fn agreement(mask: &[u8], truth: &shadowlab::truth::reference::Truth) -> f64 {
+    shadowlab::truth::reference::MaskStats::compare(mask, truth, Some(Role::Receiver)).0.agreement()
 }
 
 /// The page's `?bench-moving=N` runs natively too (it blocks until its median is in):
@@ -127,7 +127,7 @@ fn agreement(mask: &[u8], truth: &shadowlab::reference::Truth) -> f64 {
 /// page's own light stays put.)
 #[test]
 fn the_moving_bench_gives_a_median() {
-    use shadowlab::bench::{Finish, FrameBench, Motion};
+    use shadowlab::ui::bench::{Finish, FrameBench, Motion};
     let gpu = gpu();
     let page = state(&gpu, "light-maps", &[("res", "64")]);
     let format = shadowlab::gpu::COLOR_FORMAT;

@@ -9,17 +9,17 @@
 mod common;
 
 use common::gpu;
+use shadowlab::course::lesson::{Frame, Lesson, LessonDesc, OverviewEntry, State};
+use shadowlab::course::measure::measure;
+use shadowlab::course::stage::Stage;
+use shadowlab::gpu::shaders::Shader;
 use shadowlab::gpu::{
     draws, scene_depth, scene_targets, Gpu, Out, Passes, PipelineSpec, Recorded, ScenePipeline, SceneVertex,
     UniformBinding,
 };
 use shadowlab::i18n::tr;
-use shadowlab::lesson::{Frame, Lesson, LessonDesc, OverviewEntry, State};
-use shadowlab::measure::measure;
-use shadowlab::params::{Kind, Spec, Value};
-use shadowlab::settings::Settings as _;
-use shadowlab::shaders::Shader;
-use shadowlab::stage::Stage;
+use shadowlab::state::params::{Kind, Spec, Value};
+use shadowlab::state::settings::Settings as _;
 
 shadowlab::settings! {
     pub struct Settings {

@@ -5,10 +5,10 @@
 mod common;
 
 use common::{gpu, state};
+use shadowlab::course::lessons::techniques;
+use shadowlab::course::measure::measure;
 use shadowlab::gpu::{read_texture_rgba8, Target};
-use shadowlab::lessons::techniques;
-use shadowlab::measure::measure;
-use shadowlab::reference::{Verdict, HEAT_FALSE_SHADOW, HEAT_MISSED_SHADOW};
+use shadowlab::truth::reference::{Verdict, HEAT_FALSE_SHADOW, HEAT_MISSED_SHADOW};
 use shadowlab::Stage;
 use std::collections::HashMap;
 use std::process::Command;

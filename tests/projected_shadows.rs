@@ -5,9 +5,9 @@
 mod common;
 
 use common::{gpu, save, state};
-use shadowlab::measure::{measure, Measurement};
-use shadowlab::reference::Verdict;
-use shadowlab::scene::Role;
+use shadowlab::course::measure::{measure, Measurement};
+use shadowlab::truth::reference::Verdict;
+use shadowlab::truth::scene::Role;
 
 const W: u32 = 640;
 const H: u32 = 360;

@@ -13,8 +13,8 @@ mod common;
 
 use common::screen::{clear_rgba, AT, PANEL};
 use common::{gpu, out_dir, state};
+use shadowlab::course::stage::Stage;
 use shadowlab::gpu::Gpu;
-use shadowlab::stage::Stage;
 
 const W: u32 = 320;
 const H: u32 = 200;
@@ -118,7 +118,7 @@ fn the_screens_picture_is_the_targets() {
 #[test]
 fn the_registry_says_which_lessons_draw_on_the_screen() {
     let gpu = gpu();
-    for desc in shadowlab::lessons::LESSONS {
+    for desc in shadowlab::course::lessons::LESSONS {
         let mut stage = Stage::with_state(&gpu, state(&gpu, desc.id, &[]));
         let draws = stage.render_on_screen(&gpu, wgpu::TextureFormat::Bgra8Unorm, (W, H)).is_some();
         assert_eq!(draws, desc.on_screen, "{}: `on_screen` in its registry row", desc.id);

@@ -6,10 +6,10 @@
 mod common;
 
 use common::{gpu, save, state};
-use shadowlab::lessons::find;
-use shadowlab::measure::{measure, measure_stage};
-use shadowlab::shader_edit::{compile, lesson_shader};
-use shadowlab::stage::Stage;
+use shadowlab::course::lessons::find;
+use shadowlab::course::measure::{measure, measure_stage};
+use shadowlab::course::shader_edit::{compile, lesson_shader};
+use shadowlab::course::stage::Stage;
 
 const W: u32 = 480;
 const H: u32 = 270;
@@ -80,10 +80,10 @@ fn the_suggested_edits_compile_and_change_the_picture() {
     let gpu = gpu();
     let mut total = 0;
     for desc in shadowlab::LESSONS.iter().filter(|d| lesson_shader(d).is_some()) {
-        let edits = shadowlab::shader_edit::suggested_edits(desc.text_en);
+        let edits = shadowlab::course::shader_edit::suggested_edits(desc.text_en);
         assert_eq!(
             edits,
-            shadowlab::shader_edit::suggested_edits(desc.text_ru),
+            shadowlab::course::shader_edit::suggested_edits(desc.text_ru),
             "{}: en and ru differ",
             desc.id
         );

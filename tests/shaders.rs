@@ -2,8 +2,8 @@
 //! `.wgsl` file in `shaders/` and in the lesson folders is compiled by the program
 //! (listed in `lessons::shaders`), so none is left untested.
 
-use shadowlab::lessons::shaders as all;
-use shadowlab::shaders::COMMON;
+use shadowlab::course::lessons::shaders as all;
+use shadowlab::gpu::shaders::COMMON;
 
 #[test]
 fn every_shader_validates() {

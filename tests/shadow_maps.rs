@@ -6,7 +6,7 @@
 mod common;
 
 use common::{gpu, save, state};
-use shadowlab::measure::{measure, Measurement};
+use shadowlab::course::measure::{measure, Measurement};
 
 const W: u32 = 640;
 const H: u32 = 360;

@@ -12,8 +12,8 @@
 
 mod common;
 
+use shadowlab::course::lessons::LESSONS;
 use shadowlab::gpu::Target;
-use shadowlab::lessons::LESSONS;
 use shadowlab::Stage;
 
 /// The counters compared, and (printed only) the two that are broken on Vulkan.
@@ -108,12 +108,13 @@ fn switching_lessons_and_resolutions_leaks_nothing() {
 }
 
 /// The lesson's resolution: (min, default, max).
-fn range(desc: &shadowlab::lesson::LessonDesc) -> Option<(i32, i32, i32)> {
+fn range(desc: &shadowlab::course::lesson::LessonDesc) -> Option<(i32, i32, i32)> {
     let spec = desc.resolution_spec()?;
     match (spec.kind, spec.default) {
-        (shadowlab::params::Kind::Size { min, max, .. }, shadowlab::params::Value::Int(default)) => {
-            Some((min, default, max))
-        }
+        (
+            shadowlab::state::params::Kind::Size { min, max, .. },
+            shadowlab::state::params::Value::Int(default),
+        ) => Some((min, default, max)),
         _ => None,
     }
 }

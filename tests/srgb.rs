@@ -39,7 +39,7 @@ fn run_on_gpu() -> Vec<[f32; 4]> {
     let device = &gpu.device;
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("encode_srgb probe"),
-        source: wgpu::ShaderSource::Wgsl(shadowlab::shaders::with_prelude(PROBE).into()),
+        source: wgpu::ShaderSource::Wgsl(shadowlab::gpu::shaders::with_prelude(PROBE).into()),
     });
     let size = u64::from(SAMPLES) * 16;
     let storage = device.create_buffer(&wgpu::BufferDescriptor {

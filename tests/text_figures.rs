@@ -7,13 +7,13 @@
 mod common;
 
 use common::{gpu, save, state};
+use shadowlab::course::lesson::State;
+use shadowlab::course::lessons::find;
+use shadowlab::course::measure::{measure, measure_stage};
+use shadowlab::course::shader_edit::{compile, lesson_shader, suggested_edits};
+use shadowlab::course::stage::Stage;
+use shadowlab::course::text_figures::{figures, Figure, Metric, TABLE};
 use shadowlab::gpu::{Gpu, Target};
-use shadowlab::lesson::State;
-use shadowlab::lessons::find;
-use shadowlab::measure::{measure, measure_stage};
-use shadowlab::shader_edit::{compile, lesson_shader, suggested_edits};
-use shadowlab::stage::Stage;
-use shadowlab::text_figures::{figures, Figure, Metric, TABLE};
 
 const W: u32 = 640;
 const H: u32 = 360;

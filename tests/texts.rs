@@ -3,10 +3,10 @@
 //! `--set key=value` the text mentions must be a state the lesson takes without a
 //! complaint, in both languages; and both languages have the same presets.
 
+use shadowlab::course::lesson::{query_pairs, State};
+use shadowlab::course::text_figures::{figures, markers};
 use shadowlab::i18n::Lang;
-use shadowlab::lesson::{query_pairs, State};
-use shadowlab::predict::predictions;
-use shadowlab::text_figures::{figures, markers};
+use shadowlab::state::predict::predictions;
 use shadowlab::LESSONS;
 
 /// The queries of the text's preset links, in order (without a link's title).

@@ -5,9 +5,9 @@
 mod common;
 
 use common::{gpu, save, state};
-use shadowlab::measure::measure;
-use shadowlab::reference::{Truth, TruthMesh};
-use shadowlab::scene::{ReceiverDesc, Role, Scene};
+use shadowlab::course::measure::measure;
+use shadowlab::truth::reference::{Truth, TruthMesh};
+use shadowlab::truth::scene::{ReceiverDesc, Role, Scene};
 
 const W: u32 = 640;
 const H: u32 = 360;
@@ -48,7 +48,8 @@ fn agreement_grows_with_tessellation() {
 fn one_light_of_two_gives_half() {
     let gpu = gpu();
     let s = state(&gpu, "vertex-shadows", &[("res", "256"), ("wireframe", "0")]);
-    let (l1, l2) = (s.common.light, s.settings::<shadowlab::lessons::vertex_shadows::Settings>().light2);
+    let (l1, l2) =
+        (s.common.light, s.settings::<shadowlab::course::lessons::vertex_shadows::Settings>().light2);
     let m = measure(&gpu, s.clone(), W, H, Some(Role::Receiver)).unwrap();
     save("vertex-shadows-two-lights", &m);
     let scene = Scene::demo(ReceiverDesc {

@@ -4,8 +4,8 @@
 //! a time budget allows, so a big bake spreads over frames without threads (the web
 //! has none), and a new change simply starts a new `Bake`.
 
-use crate::scene::{Plane, ReceiverDesc};
-use crate::visibility::Occlusion;
+use crate::truth::scene::{Plane, ReceiverDesc};
+use crate::truth::visibility::Occlusion;
 use glam::Vec3;
 use web_time::{Duration, Instant};
 
@@ -105,7 +105,7 @@ impl Bake {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Scene;
+    use crate::truth::scene::Scene;
 
     fn input(size: u32) -> BakeInput {
         BakeInput {

@@ -14,15 +14,17 @@ pub use render::*;
 
 pub mod bake;
 
+use crate::course::lesson::{Action, Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
+use crate::course::lesson::{Check, Exercise};
+use crate::gpu::shaders::Shader;
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Action, Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
-use crate::lesson::{Check, Exercise};
-use crate::lights::{light_samples, Light, AREA_RADIUS, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION};
-use crate::params::{Spec, DEFAULT_LIGHT};
-use crate::scene::Role;
-use crate::settings::Settings as _;
-use crate::shaders::Shader;
-use crate::visibility::Occlusion;
+use crate::state::params::{Spec, DEFAULT_LIGHT};
+use crate::state::settings::Settings as _;
+use crate::truth::lights::{
+    light_samples, Light, AREA_RADIUS, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION,
+};
+use crate::truth::scene::Role;
+use crate::truth::visibility::Occlusion;
 use bake::{Bake, BakeInput};
 use glam::Vec3;
 
@@ -68,7 +70,7 @@ const CARD: Card = Card {
     ],
 };
 
-/// What a student does here (see `crate::exercise`).
+/// What a student does here (see `crate::state::exercise`).
 const EXERCISES: &[Exercise] = &[
     Exercise {
         goal: tr(
@@ -191,7 +193,7 @@ fn follow_lights(before: &State, state: &mut State) {
 }
 
 /// What the bake of a state uses: the *baked* light positions.
-pub fn bake_input(state: &State, receiver: crate::scene::ReceiverDesc) -> BakeInput {
+pub fn bake_input(state: &State, receiver: crate::truth::scene::ReceiverDesc) -> BakeInput {
     let s: Settings = state.settings();
     let (n, radius) = (s.samples.max(1), s.radius);
     let light =

@@ -35,7 +35,7 @@ pub struct LightMaps {
     occluder_pipeline: ScenePipeline,
     map: Option<MapTexture>,
     bake: Option<Bake>,
-    occlusion: Option<(crate::scene::ReceiverDesc, Occlusion)>,
+    occlusion: Option<(crate::truth::scene::ReceiverDesc, Occlusion)>,
     last_bake_ms: f64,
 }
 

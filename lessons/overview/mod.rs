@@ -13,14 +13,14 @@ mod render;
 
 pub use render::*;
 
+use crate::course::lesson::{Action, Card, Frame, Lesson, LessonDesc, State};
+use crate::course::lessons::techniques;
+use crate::course::stage::Stage;
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Action, Card, Frame, Lesson, LessonDesc, State};
-use crate::lessons::techniques;
-use crate::params::Spec;
-use crate::reference::{heatmap, MaskStats, Tracer, Truth, TruthMesh, Verdict};
-use crate::scene::Scene;
-use crate::settings::Settings as _;
-use crate::stage::Stage;
+use crate::state::params::Spec;
+use crate::state::settings::Settings as _;
+use crate::truth::reference::{heatmap, MaskStats, Tracer, Truth, TruthMesh, Verdict};
+use crate::truth::scene::Scene;
 use glam::Vec3;
 use std::sync::LazyLock;
 

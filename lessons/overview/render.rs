@@ -77,7 +77,7 @@ impl Tile {
     }
 }
 
-type TruthKey = (Vec3, Vec3, crate::camera::OrbitCamera, u32, u32);
+type TruthKey = (Vec3, Vec3, crate::truth::camera::OrbitCamera, u32, u32);
 
 pub struct Overview {
     tiles: Vec<Tile>,

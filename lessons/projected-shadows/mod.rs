@@ -11,21 +11,21 @@
 //! Steps, as in `en.md` / `ru.md` beside this file:
 //! 1. draw the scene lit, marking the receiver's pixels in the stencil buffer;
 //! 2. for each light sample, project every occluder triangle onto the plane
-//!    (`crate::projection`), and draw it dark where the stencil test allows.
+//!    (`crate::truth::projection`), and draw it dark where the stencil test allows.
 
 mod render;
 
 pub use render::*;
 
+use crate::course::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
+use crate::course::lesson::{Check, Exercise};
+use crate::gpu::shaders::Shader;
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
-use crate::lesson::{Check, Exercise};
-use crate::lights::{light_samples, AREA_RADIUS};
-use crate::params::Spec;
-use crate::projection::{clip_to_shadow_slab, project, Formula};
-use crate::scene::{ReceiverDesc, Role, Scene};
-use crate::settings::Settings as _;
-use crate::shaders::Shader;
+use crate::state::params::Spec;
+use crate::state::settings::Settings as _;
+use crate::truth::lights::{light_samples, AREA_RADIUS};
+use crate::truth::projection::{clip_to_shadow_slab, project, Formula};
+use crate::truth::scene::{ReceiverDesc, Role, Scene};
 use glam::Vec3;
 
 crate::settings! {
@@ -62,7 +62,7 @@ const CARD: Card = Card {
     ],
 };
 
-/// What a student does here (see `crate::exercise`).
+/// What a student does here (see `crate::state::exercise`).
 const EXERCISES: &[Exercise] = &[
     Exercise {
         goal: tr(

@@ -77,7 +77,7 @@ fn light_inside(scene: &Scene, light: Vec3) -> Option<&'static str> {
         let dir = Vec3::new(1.0, 0.123, 0.457);
         let hits = mesh
             .triangles()
-            .filter(|t| crate::raycast::intersect_triangle(light, dir, t, 0.0).is_some())
+            .filter(|t| crate::truth::raycast::intersect_triangle(light, dir, t, 0.0).is_some())
             .count();
         (hits % 2 == 1).then_some(mesh.name)
     })

@@ -99,7 +99,7 @@ mod tests {
     }
 
     fn scene_points() -> Vec<Vec3> {
-        let scene = crate::scene::Scene::demo(Default::default());
+        let scene = crate::truth::scene::Scene::demo(Default::default());
         scene.meshes.iter().flat_map(|m| m.positions.iter().copied()).collect()
     }
 

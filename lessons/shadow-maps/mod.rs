@@ -19,12 +19,12 @@ mod frustum;
 
 pub use frustum::{LightFrustum, MAX_FOV_DEGREES};
 
+use crate::course::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
+use crate::course::lesson::{Check, Exercise};
+use crate::gpu::shaders::Shader;
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
-use crate::lesson::{Check, Exercise};
-use crate::params::Spec;
-use crate::settings::Settings as _;
-use crate::shaders::Shader;
+use crate::state::params::Spec;
+use crate::state::settings::Settings as _;
 use glam::Vec3;
 
 crate::choice! {
@@ -76,7 +76,7 @@ const CARD: Card = Card {
     ],
 };
 
-/// What a student does here (see `crate::exercise`).
+/// What a student does here (see `crate::state::exercise`).
 const EXERCISES: &[Exercise] = &[
     Exercise {
         goal: tr(

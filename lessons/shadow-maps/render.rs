@@ -432,7 +432,7 @@ impl Lesson for ShadowMaps {
 }
 
 /// The light's view matrix for a state, as the lesson uses it (for the overview and tests).
-pub fn light_frustum(scene: &crate::scene::Scene, light: Vec3) -> LightFrustum {
+pub fn light_frustum(scene: &crate::truth::scene::Scene, light: Vec3) -> LightFrustum {
     let points: Vec<Vec3> = scene.meshes.iter().flat_map(|m| m.positions.iter().copied()).collect();
     LightFrustum::fit(light, &points)
 }

@@ -16,14 +16,14 @@ mod render;
 
 pub use render::*;
 
+use crate::course::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
+use crate::course::lesson::{Check, Exercise};
+use crate::gpu::shaders::Shader;
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
-use crate::lesson::{Check, Exercise};
-use crate::params::Spec;
-use crate::scene::{SPHERE_CENTRE, SPHERE_RADIUS};
-use crate::settings::Settings as _;
-use crate::shaders::Shader;
-use crate::silhouette::{shadow_volume, Adjacency};
+use crate::state::params::Spec;
+use crate::state::settings::Settings as _;
+use crate::truth::scene::{SPHERE_CENTRE, SPHERE_RADIUS};
+use crate::truth::silhouette::{shadow_volume, Adjacency};
 use glam::{Mat4, Vec3, Vec4};
 
 crate::choice! {
@@ -77,7 +77,7 @@ const CARD: Card = Card {
     ],
 };
 
-/// What a student does here (see `crate::exercise`).
+/// What a student does here (see `crate::state::exercise`).
 const EXERCISES: &[Exercise] = &[
     Exercise {
         goal: tr(
@@ -129,7 +129,7 @@ const EXERCISES: &[Exercise] = &[
 
 pub static DESC: LessonDesc = LessonDesc {
     resolution: Some("segments"),
-    receiver: |state| crate::scene::ReceiverDesc {
+    receiver: |state| crate::truth::scene::ReceiverDesc {
         plane: state.common.plane(),
         sphere_segments: state.settings::<Settings>().segments,
         ..Default::default()
@@ -165,10 +165,10 @@ pub static DESC: LessonDesc = LessonDesc {
 
 /// The camera just under the sphere, inside its shadow volume, looking across the
 /// scene (so both the volume's inside and the lit world beyond are in view).
-pub fn inside_view(light: Vec3) -> Option<crate::camera::OrbitCamera> {
+pub fn inside_view(light: Vec3) -> Option<crate::truth::camera::OrbitCamera> {
     let down = (SPHERE_CENTRE - light).try_normalize()?;
     let eye = SPHERE_CENTRE + down * (SPHERE_RADIUS + 0.35);
-    crate::camera::OrbitCamera::from_eye(eye, Vec3::new(-1.5, 0.3, 1.0))
+    crate::truth::camera::OrbitCamera::from_eye(eye, Vec3::new(-1.5, 0.3, 1.0))
 }
 
 /// `view=inside` is a command: it moves the camera, then reads "free" again (so the

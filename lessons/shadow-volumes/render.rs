@@ -36,7 +36,7 @@ pub fn screen_coverage(clip_from_world: Mat4, tri: &[Vec4; 3]) -> f32 {
     ];
     for (k, plane) in planes.iter().enumerate() {
         let epsilon = if k == 0 { 1e-5 } else { 0.0 };
-        poly = crate::clip::clip_polygon(&poly, |p| plane.dot(p) - epsilon);
+        poly = crate::truth::clip::clip_polygon(&poly, |p| plane.dot(p) - epsilon);
         if poly.len() < 3 {
             return 0.0;
         }
@@ -47,7 +47,7 @@ pub fn screen_coverage(clip_from_world: Mat4, tri: &[Vec4; 3]) -> f32 {
 }
 
 struct Volumes {
-    key: (Vec3, u32, crate::scene::ReceiverDesc, bool),
+    key: (Vec3, u32, crate::truth::scene::ReceiverDesc, bool),
     buffer: Option<wgpu::Buffer>,
     sides: u32,
     caps: u32,
@@ -67,7 +67,7 @@ pub struct ShadowVolumes {
     stencil_overlay: wgpu::RenderPipeline,
     lines: LineRenderer,
     /// Edge adjacency depends on the meshes only, not on the light: built once per scene.
-    adjacency: Option<(crate::scene::ReceiverDesc, Vec<Result<Adjacency, String>>)>,
+    adjacency: Option<(crate::truth::scene::ReceiverDesc, Vec<Result<Adjacency, String>>)>,
     volumes: Option<Volumes>,
     overdraw: f32,
 }
@@ -365,11 +365,11 @@ mod tests {
 
     #[test]
     fn the_inside_view_is_inside_the_volume_and_above_the_plane() {
-        let camera = inside_view(crate::params::DEFAULT_LIGHT).unwrap();
+        let camera = inside_view(crate::state::params::DEFAULT_LIGHT).unwrap();
         let eye = camera.eye();
         assert!(eye.y > 0.2);
         // On the ray from the light through the sphere's centre, beyond the sphere.
-        let d = (SPHERE_CENTRE - crate::params::DEFAULT_LIGHT).normalize();
+        let d = (SPHERE_CENTRE - crate::state::params::DEFAULT_LIGHT).normalize();
         let along = (eye - SPHERE_CENTRE).dot(d);
         assert!(along > SPHERE_RADIUS && (eye - SPHERE_CENTRE - d * along).length() < 1e-3);
     }

@@ -13,15 +13,15 @@ mod render;
 
 pub use render::*;
 
+use crate::course::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
+use crate::course::lesson::{Check, Exercise};
+use crate::gpu::shaders::Shader;
 use crate::i18n::{tr, Lang};
-use crate::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
-use crate::lesson::{Check, Exercise};
-use crate::lights::{Light, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION};
-use crate::params::Spec;
-use crate::scene::{ReceiverDesc, Role, Scene};
-use crate::settings::Settings as _;
-use crate::shaders::Shader;
-use crate::visibility::Occlusion;
+use crate::state::params::Spec;
+use crate::state::settings::Settings as _;
+use crate::truth::lights::{Light, LIGHT1_ON, LIGHT2, LIGHT2_ON, LIGHT2_POSITION};
+use crate::truth::scene::{ReceiverDesc, Role, Scene};
+use crate::truth::visibility::Occlusion;
 use glam::Vec3;
 
 crate::settings! {
@@ -56,7 +56,7 @@ const CARD: Card = Card {
     }],
 };
 
-/// What a student does here (see `crate::exercise`).
+/// What a student does here (see `crate::state::exercise`).
 const EXERCISES: &[Exercise] = &[
     Exercise {
         goal: tr(

@@ -72,7 +72,7 @@ impl ImagePipeline {
         };
         let nearest = make_sampler(wgpu::FilterMode::Nearest);
         let linear = smooth.then(|| make_sampler(wgpu::FilterMode::Linear));
-        let module = gpu.shader(crate::shaders::IMAGE);
+        let module = gpu.shader(crate::gpu::shaders::IMAGE);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("image"),
             bind_group_layouts: &[Some(&layout)],

@@ -32,7 +32,7 @@ pub struct LineRenderer {
 
 impl LineRenderer {
     pub fn new(gpu: &Gpu) -> Self {
-        let module = gpu.shader(crate::shaders::LINES);
+        let module = gpu.shader(crate::gpu::shaders::LINES);
         // The camera: one matrix.
         let super::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } =
             gpu.uniform_binding("lines", 64);

@@ -8,6 +8,7 @@ pub mod pass;
 mod readback;
 mod scene_gpu;
 pub mod screen;
+pub mod shaders;
 mod target;
 mod timer;
 
@@ -105,7 +106,7 @@ impl Gpu {
 
     /// A shader module: the prelude, then `shader`'s file (or its replacement,
     /// see [`Gpu::with_shader`]).
-    pub fn shader(&self, shader: crate::shaders::Shader) -> wgpu::ShaderModule {
+    pub fn shader(&self, shader: crate::gpu::shaders::Shader) -> wgpu::ShaderModule {
         let compile = |source: String| {
             self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(shader.file),
@@ -114,7 +115,7 @@ impl Gpu {
         };
         match self.shader_override.as_deref() {
             // An edit is compiled as it is: its errors are the learner's to see.
-            Some((file, text)) if *file == shader.file => compile(crate::shaders::with_prelude(text)),
+            Some((file, text)) if *file == shader.file => compile(crate::gpu::shaders::with_prelude(text)),
             _ => {
                 let mut modules = self.modules.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
                 modules.entry(shader.file).or_insert_with(|| compile(shader.full_source())).clone()

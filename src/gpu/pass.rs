@@ -114,7 +114,7 @@ impl Passes {
     }
 }
 
-/// What a lesson's [`crate::lesson::Lesson::render`] leaves to the stage.
+/// What a lesson's [`crate::course::lesson::Lesson::render`] leaves to the stage.
 pub enum Recorded {
     /// The camera pass, for the stage to place.
     Passes(Passes),

@@ -1,5 +1,5 @@
 use super::Gpu;
-use crate::scene::{Role, Scene};
+use crate::truth::scene::{Role, Scene};
 use wgpu::util::DeviceExt;
 
 /// One vertex of the scene as the shaders see it.

@@ -76,7 +76,7 @@ pub struct Fill {
 impl Fill {
     /// A fill of `colour` as the pass stores it (sRGB-encoded for our formats).
     pub fn new(gpu: &Gpu, format: wgpu::TextureFormat, colour: wgpu::Color) -> Self {
-        let module = gpu.shader(crate::shaders::IMAGE);
+        let module = gpu.shader(crate::gpu::shaders::IMAGE);
         let layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("fill"),
             bind_group_layouts: &[],

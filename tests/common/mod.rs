@@ -5,10 +5,10 @@
 
 pub mod screen;
 
+use shadowlab::course::lesson::State;
+use shadowlab::course::lessons::find;
+use shadowlab::course::measure::{heatmap, Measurement};
 use shadowlab::gpu::Gpu;
-use shadowlab::lesson::State;
-use shadowlab::lessons::find;
-use shadowlab::measure::{heatmap, Measurement};
 use std::path::PathBuf;
 
 pub fn gpu() -> Gpu {

@@ -3,9 +3,9 @@
 //! inside it off the origin as the view sits beside the controls, cleared to the
 //! view's background (`SCREEN_CLEAR`), with a panel's `Fill` left of the view.
 
+use shadowlab::course::stage::Stage;
 use shadowlab::gpu::screen::{Fill, SCREEN_CLEAR, SCREEN_DEPTH_FORMAT};
 use shadowlab::gpu::{read_texture_rgba8, Gpu, Target};
-use shadowlab::stage::Stage;
 
 /// Where the view starts on the screen.
 pub const AT: (u32, u32) = (48, 12);

@@ -1,5 +1,5 @@
 //! The lecture as a reveal.js deck: `slides/ru.html` and `slides/en.html`, slide for
-//! slide from `lessons/deck/` (parsed by `shadowlab::deck`). On a technique's slides
+//! slide from `lessons/deck/` (parsed by `shadowlab::edges::deck`). On a technique's slides
 //! the live lesson (the embed page in an iframe, loaded while its slide is shown);
 //! the slide's steps are fragments that carry states (`data-shadowlab-state`), and
 //! `shadowlab-deck.js` sends them to the lesson through its postMessage API. The
@@ -9,7 +9,7 @@
 
 use crate::pages::{escape, head_with, markdown_to_html, Meta};
 use anyhow::{bail, Context, Result};
-use shadowlab::deck::{self, Slide};
+use shadowlab::edges::deck::{self, Slide};
 use shadowlab::i18n::{tr, Lang, Tr};
 use std::path::{Path, PathBuf};
 

@@ -1,6 +1,6 @@
 //! The UI's font for the site: Ubuntu Light (the file egui ships, from
 //! `epaint_default_fonts`), cut down to the characters the UI writes
-//! (`shadowlab::fonts::UI_RANGES`) and without its TrueType hinting program (egui
+//! (`shadowlab::ui::fonts::UI_RANGES`) and without its TrueType hinting program (egui
 //! then hints with skrifa's autohinter). The page fetches it and hands it to the
 //! wasm, which embeds no font: 27 KB of brotli instead of 270 for egui's two fonts.
 
@@ -16,7 +16,7 @@ pub const FONTS: [(&str, &[u8]); 1] = [("text.ttf", epaint_default_fonts::UBUNTU
 /// The characters kept.
 fn kept() -> IntSet<u32> {
     let mut set = IntSet::empty();
-    for &(a, b) in shadowlab::fonts::UI_RANGES {
+    for &(a, b) in shadowlab::ui::fonts::UI_RANGES {
         set.insert_range(a as u32..=b as u32);
     }
     set
@@ -59,7 +59,7 @@ mod tests {
     /// Greek, and every character the web UI's sources write.
     #[test]
     fn the_subset_keeps_exactly_the_ui_characters() {
-        let wanted: Vec<char> = shadowlab::fonts::UI_RANGES
+        let wanted: Vec<char> = shadowlab::ui::fonts::UI_RANGES
             .iter()
             .flat_map(|&(a, b)| (a as u32..=b as u32).filter_map(char::from_u32))
             .collect();
@@ -77,7 +77,7 @@ mod tests {
             assert!(cut.charmap().map(c).is_some(), "{name} lacks U+{:04X} {c}", c as u32);
         }
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-        for (c, file) in shadowlab::fonts::web_source_chars(&root).unwrap() {
+        for (c, file) in shadowlab::ui::fonts::web_source_chars(&root).unwrap() {
             assert!(
                 cut.charmap().map(c).is_some(),
                 "{file} writes U+{:04X} {c}, which {name} lacks",

@@ -5,8 +5,8 @@
 //! browser's language.
 
 use crate::pages::{escape, head, other, Meta, COURSE, EMBED};
+use shadowlab::course::lesson::{Claim, THUMBNAIL_SIZE};
 use shadowlab::i18n::{tr, Lang, Tr};
-use shadowlab::lesson::{Claim, THUMBNAIL_SIZE};
 use shadowlab::LESSONS;
 
 const INTRO: Tr = tr(

@@ -82,9 +82,9 @@ pub fn markdown_to_html(text: &str) -> Result<String> {
             }
             (_, Event::Start(Tag::Link { dest_url, title, .. }))
                 if dest_url.starts_with('?')
-                    && title.trim_start().starts_with(shadowlab::predict::PREFIX) =>
+                    && title.trim_start().starts_with(shadowlab::state::predict::PREFIX) =>
             {
-                let p = shadowlab::predict::Prediction::from_title(&title)
+                let p = shadowlab::state::predict::Prediction::from_title(&title)
                     .expect("a predict: title")
                     .map_err(|e| anyhow::anyhow!("a prediction link: {e}"))?;
                 events.push(Event::InlineHtml(CowStr::from(predict_link(&dest_url, &p))));
@@ -104,10 +104,10 @@ pub fn markdown_to_html(text: &str) -> Result<String> {
     Ok(out)
 }
 
-/// A preset link that asks first (`shadowlab::predict`): the page's script reads the
+/// A preset link that asks first (`shadowlab::state::predict`): the page's script reads the
 /// question from `data-predict`, the choices from `data-choices` (separated by `|`),
 /// the right one's index from `data-answer`. Without the script it is a plain link.
-fn predict_link(href: &str, p: &shadowlab::predict::Prediction) -> String {
+fn predict_link(href: &str, p: &shadowlab::state::predict::Prediction) -> String {
     format!(
         r#"<a href="{}" data-predict="{}" data-choices="{}" data-answer="{}">"#,
         escape(href),

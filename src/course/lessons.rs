@@ -1,0 +1,55 @@
+//! The registry: one row per lesson, in teaching order. A lesson is the folder
+//! `lessons/<id>/` (its module, shaders and texts), loaded here by path so that
+//! everything about it sits in one place; its row drives the app's lesson list,
+//! the CLI, the benchmark, the site's pages, the overview's tiles and the tests.
+
+#[path = "../../lessons/vertex-shadows/mod.rs"]
+pub mod vertex_shadows;
+
+#[path = "../../lessons/projected-shadows/mod.rs"]
+pub mod projected_shadows;
+
+#[path = "../../lessons/shadow-volumes/mod.rs"]
+pub mod shadow_volumes;
+
+#[path = "../../lessons/shadow-maps/mod.rs"]
+pub mod shadow_maps;
+
+#[path = "../../lessons/light-maps/mod.rs"]
+pub mod light_maps;
+
+#[path = "../../lessons/overview/mod.rs"]
+pub mod overview;
+
+use crate::course::lesson::LessonDesc;
+
+/// The course, in teaching order.
+pub static LESSONS: &[&LessonDesc] = &[
+    &vertex_shadows::DESC,
+    &projected_shadows::DESC,
+    &shadow_volumes::DESC,
+    &shadow_maps::DESC,
+    &light_maps::DESC,
+    &overview::DESC,
+];
+
+pub fn find(id: &str) -> Option<&'static LessonDesc> {
+    LESSONS.iter().copied().find(|l| l.id == id)
+}
+
+pub fn ids() -> String {
+    LESSONS.iter().map(|l| l.id).collect::<Vec<_>>().join(", ")
+}
+
+/// Every shader the program compiles: the shared ones and each lesson's.
+pub fn shaders() -> Vec<crate::gpu::shaders::Shader> {
+    crate::gpu::shaders::SHARED
+        .into_iter()
+        .chain(LESSONS.iter().flat_map(|d| d.shaders.iter().copied()))
+        .collect()
+}
+
+/// The lessons the overview shows as tiles, in registry order.
+pub fn techniques() -> impl Iterator<Item = &'static LessonDesc> {
+    LESSONS.iter().copied().filter(|d| d.overview.is_some())
+}

@@ -1,0 +1,136 @@
+//! The current view's agreement with the ray-traced truth, measured small while the
+//! Shader tab is open, so that an edit's effect is a number as well as a picture.
+//! The lesson renders its mask into a [`PROBE_WIDTH`]-wide target of the view's
+//! aspect, read back without blocking; the CPU ray caster traces the same view a
+//! few rows per frame meanwhile (the overview's figures, the same comparison).
+
+use crate::course::lesson::State;
+use crate::course::stage::Stage;
+use crate::gpu::{Gpu, Readback, Target};
+use crate::truth::reference::{MaskStats, Tracer, TruthMesh};
+use crate::truth::scene::Scene;
+use web_time::{Duration, Instant};
+
+/// The probe's width in pixels: 160 × 90 for a 16:9 view, 14 400 rays, a few
+/// frames' spare time in the browser; enough to tell 46% acne from 0.1%.
+pub const PROBE_WIDTH: u32 = crate::state::exercise::CHECK_WIDTH;
+
+/// CPU time a frame gives the ray caster.
+const TRACE_BUDGET: Duration = Duration::from_millis(6);
+
+/// A figure: the view measured at `width × height`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Agreement {
+    pub width: u32,
+    pub height: u32,
+    /// The shader version it was measured with.
+    pub version: u64,
+    pub stats: MaskStats,
+}
+
+type Key = (State, u64, u32, u32);
+
+/// A measurement under way: its mask on the way back, its truth being traced.
+struct Running {
+    key: Key,
+    readback: Option<Readback>,
+    mask: Option<Vec<u8>>,
+    tracer: Tracer,
+}
+
+#[derive(Default)]
+pub struct Probe {
+    target: Option<Target>,
+    running: Option<Running>,
+    measured: Option<Key>,
+    pub last: Option<Agreement>,
+}
+
+impl Probe {
+    /// Measure the stage's view again when its state or its shader (`version`)
+    /// changed, carry on with a measurement under way, and say whether a new
+    /// figure arrived. `aspect` is the view's width over its height.
+    pub fn update(&mut self, gpu: &Gpu, stage: &mut Stage, version: u64, aspect: f32) -> bool {
+        let (w, h) = (PROBE_WIDTH, ((PROBE_WIDTH as f32 / aspect.max(0.1)).round() as u32).clamp(16, 320));
+        let key = (stage.state.clone(), version, w, h);
+        if self.running.is_none() && self.measured.as_ref() != Some(&key) && stage.progress().is_none() {
+            self.start(gpu, stage, key);
+        }
+        let Some(run) = &mut self.running else { return false };
+        if let Some(result) = run.readback.as_ref().and_then(Readback::try_take) {
+            run.readback = None;
+            match result {
+                Ok(pixels) => run.mask = Some(pixels),
+                Err(e) => {
+                    log::warn!("the truth probe's read-back failed: {e}");
+                    self.measured = Some(run.key.clone());
+                    self.running = None;
+                    return false;
+                }
+            }
+        }
+        let start = Instant::now();
+        while !run.tracer.done() && start.elapsed() < TRACE_BUDGET {
+            run.tracer.rows(4);
+        }
+        if !(run.tracer.done() && run.mask.is_some()) {
+            return false;
+        }
+        let Some(Running { key, mask: Some(mask), tracer, .. }) = self.running.take() else { return false };
+        let (stats, _) = MaskStats::compare(&mask, &tracer.finish(), None);
+        self.last = Some(Agreement { width: key.2, height: key.3, version: key.1, stats });
+        self.measured = Some(key);
+        true
+    }
+
+    /// The last figure, if it was measured with the shader `version` (one of an
+    /// earlier shader is not this one's).
+    pub fn figure(&self, version: u64) -> Option<&Agreement> {
+        self.last.as_ref().filter(|a| a.version == version)
+    }
+
+    /// The last figure, if it is of `state` drawn with the shader `version` (and
+    /// nothing newer is being measured).
+    pub fn current(&self, state: &State, version: u64) -> Option<&Agreement> {
+        let key = self.measured.as_ref()?;
+        (self.running.is_none() && key.0 == *state && key.1 == version).then_some(())?;
+        self.last.as_ref()
+    }
+
+    /// Whether a measurement is under way (the app keeps repainting for it).
+    pub fn busy(&self) -> bool {
+        self.running.is_some()
+    }
+
+    fn start(&mut self, gpu: &Gpu, stage: &mut Stage, key: Key) {
+        let (w, h) = (key.2, key.3);
+        if self.target.as_ref().is_none_or(|t| (t.width, t.height) != (w, h)) {
+            match Target::new(gpu, w, h) {
+                Ok(t) => self.target = Some(t),
+                Err(e) => {
+                    log::warn!("the truth probe cannot render at {w}×{h}: {e}");
+                    self.measured = Some(key);
+                    return;
+                }
+            }
+        }
+        let Some(target) = &self.target else { return };
+        // Made by `Target::new`, so it has its mask; the `else` only spells that out.
+        let Ok(mask) = target.mask() else { return };
+        stage.render(gpu, target);
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        let mut readback = Readback::copy(gpu, &mut encoder, mask);
+        gpu.queue.submit([encoder.finish()]);
+        readback.request();
+        let state = &key.0;
+        let scene = Scene::demo((state.desc().receiver)(state));
+        let tracer = Tracer::new(
+            &TruthMesh::from_scene(&scene),
+            state.clip_from_world(w, h),
+            state.common.light,
+            w,
+            h,
+        );
+        self.running = Some(Running { key, readback: Some(readback), mask: None, tracer });
+    }
+}

@@ -1,0 +1,13 @@
+//! Pure math and the truth: the scene, the camera, the lights, the planar
+//! projection, silhouettes and clipping, and the CPU ray caster that says which
+//! points are really in shadow. No GPU, no state, no UI.
+
+pub mod camera;
+pub mod clip;
+pub mod lights;
+pub mod projection;
+pub mod raycast;
+pub mod reference;
+pub mod scene;
+pub mod silhouette;
+pub mod visibility;

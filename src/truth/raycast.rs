@@ -1,0 +1,251 @@
+//! Ray casting over triangles with a bounding volume hierarchy: the ground truth the
+//! tests compare every technique against, and the visibility queries of the
+//! vertex-shadow and light-map lessons. Plain Rust + glam, no GPU.
+
+use glam::Vec3;
+
+/// A ray–triangle hit: distance along the (not necessarily unit) direction and the
+/// index of the triangle in the order given to [`Bvh::new`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    pub t: f32,
+    pub triangle: usize,
+}
+
+/// Möller–Trumbore ray–triangle intersection ("Fast, Minimum Storage Ray/Triangle
+/// Intersection", 1997). Two-sided. Returns t > `t_min`.
+pub fn intersect_triangle(origin: Vec3, dir: Vec3, tri: &[Vec3; 3], t_min: f32) -> Option<f32> {
+    let e1 = tri[1] - tri[0];
+    let e2 = tri[2] - tri[0];
+    let p = dir.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = origin - tri[0];
+    let u = s.dot(p) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let q = s.cross(e1);
+    let v = dir.dot(q) * inv;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    let t = e2.dot(q) * inv;
+    (t > t_min).then_some(t)
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Aabb {
+    lo: Vec3,
+    hi: Vec3,
+}
+
+impl Aabb {
+    const EMPTY: Aabb = Aabb { lo: Vec3::splat(f32::MAX), hi: Vec3::splat(f32::MIN) };
+
+    fn grow(self, p: Vec3) -> Aabb {
+        Aabb { lo: self.lo.min(p), hi: self.hi.max(p) }
+    }
+
+    fn union(self, o: Aabb) -> Aabb {
+        Aabb { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi) }
+    }
+
+    /// Slab test; returns the entry distance if the ray meets the box before `t_max`.
+    fn hit(&self, origin: Vec3, inv_dir: Vec3, t_max: f32) -> Option<f32> {
+        let t0 = (self.lo - origin) * inv_dir;
+        let t1 = (self.hi - origin) * inv_dir;
+        let near = t0.min(t1).max_element().max(0.0);
+        let far = t0.max(t1).min_element().min(t_max);
+        (near <= far).then_some(near)
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    bounds: Aabb,
+    /// Leaf: first triangle in `order`; inner: index of the left child (right = left + 1).
+    start: u32,
+    /// Leaf: triangle count; inner: 0.
+    count: u32,
+}
+
+/// A binary BVH, split at the median centroid along the longest axis.
+pub struct Bvh {
+    triangles: Vec<[Vec3; 3]>,
+    order: Vec<u32>,
+    nodes: Vec<Node>,
+}
+
+const LEAF_SIZE: usize = 4;
+
+impl Bvh {
+    pub fn new(triangles: Vec<[Vec3; 3]>) -> Self {
+        let mut order: Vec<u32> = (0..triangles.len() as u32).collect();
+        let centroids: Vec<Vec3> = triangles.iter().map(|t| (t[0] + t[1] + t[2]) / 3.0).collect();
+        let mut nodes = vec![Node { bounds: Aabb::EMPTY, start: 0, count: 0 }];
+        if !triangles.is_empty() {
+            build(&triangles, &centroids, &mut order, &mut nodes, 0, 0, triangles.len());
+        }
+        Self { triangles, order, nodes }
+    }
+
+    pub fn triangles(&self) -> &[[Vec3; 3]] {
+        &self.triangles
+    }
+
+    /// The nearest hit with t in (t_min, t_max).
+    pub fn closest_hit(&self, origin: Vec3, dir: Vec3, t_min: f32, t_max: f32) -> Option<Hit> {
+        let mut best: Option<Hit> = None;
+        self.traverse(origin, dir, t_max, |tri, limit| {
+            if let Some(t) = intersect_triangle(origin, dir, &self.triangles[tri], t_min) {
+                if t < limit {
+                    best = Some(Hit { t, triangle: tri });
+                    return Step::Shrink(t);
+                }
+            }
+            Step::Continue
+        });
+        best
+    }
+
+    /// Whether anything is hit with t in (t_min, t_max): a shadow ray.
+    pub fn any_hit(&self, origin: Vec3, dir: Vec3, t_min: f32, t_max: f32) -> bool {
+        let mut found = false;
+        self.traverse(origin, dir, t_max, |tri, limit| {
+            match intersect_triangle(origin, dir, &self.triangles[tri], t_min) {
+                Some(t) if t < limit => {
+                    found = true;
+                    Step::Stop
+                }
+                _ => Step::Continue,
+            }
+        });
+        found
+    }
+
+    fn traverse(&self, origin: Vec3, dir: Vec3, t_max: f32, mut visit: impl FnMut(usize, f32) -> Step) {
+        if self.triangles.is_empty() {
+            return;
+        }
+        let inv_dir = dir.recip();
+        let mut limit = t_max;
+        let mut stack = [0u32; 64];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let node = self.nodes[stack[top] as usize];
+            if node.bounds.hit(origin, inv_dir, limit).is_none() {
+                continue;
+            }
+            if node.count > 0 {
+                for &tri in &self.order[node.start as usize..(node.start + node.count) as usize] {
+                    match visit(tri as usize, limit) {
+                        Step::Continue => {}
+                        Step::Shrink(t) => limit = t,
+                        Step::Stop => return,
+                    }
+                }
+            } else {
+                stack[top] = node.start;
+                stack[top + 1] = node.start + 1;
+                top += 2;
+            }
+        }
+    }
+}
+
+enum Step {
+    Continue,
+    Shrink(f32),
+    Stop,
+}
+
+fn build(
+    tris: &[[Vec3; 3]],
+    centroids: &[Vec3],
+    order: &mut [u32],
+    nodes: &mut Vec<Node>,
+    node: usize,
+    start: usize,
+    end: usize,
+) {
+    let slice = &mut order[start..end];
+    let bounds = slice.iter().fold(Aabb::EMPTY, |b, &i| {
+        let t = &tris[i as usize];
+        b.grow(t[0]).grow(t[1]).grow(t[2])
+    });
+    if slice.len() <= LEAF_SIZE {
+        nodes[node] = Node { bounds, start: start as u32, count: slice.len() as u32 };
+        return;
+    }
+    let cb = slice.iter().fold(Aabb::EMPTY, |b, &i| b.grow(centroids[i as usize]));
+    let extent = cb.hi - cb.lo;
+    let axis = if extent.x >= extent.y && extent.x >= extent.z {
+        0
+    } else if extent.y >= extent.z {
+        1
+    } else {
+        2
+    };
+    let mid = slice.len() / 2;
+    slice.select_nth_unstable_by(mid, |&a, &b| {
+        centroids[a as usize][axis].total_cmp(&centroids[b as usize][axis])
+    });
+    let left = nodes.len();
+    nodes.push(Node { bounds: Aabb::EMPTY, start: 0, count: 0 });
+    nodes.push(Node { bounds: Aabb::EMPTY, start: 0, count: 0 });
+    nodes[node] = Node { bounds, start: left as u32, count: 0 };
+    build(tris, centroids, order, nodes, left, start, start + mid);
+    build(tris, centroids, order, nodes, left + 1, start + mid, end);
+    debug_assert!({
+        let b = nodes[left].bounds.union(nodes[left + 1].bounds);
+        (b.lo - bounds.lo).abs().max_element() < 1e-3
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    use crate::truth::clip::TestRng;
+
+    fn brute_closest(tris: &[[Vec3; 3]], o: Vec3, d: Vec3) -> Option<f32> {
+        tris.iter()
+            .filter_map(|t| intersect_triangle(o, d, t, 1e-4))
+            .fold(None, |a: Option<f32>, t| Some(a.map_or(t, |a| a.min(t))))
+    }
+
+    #[test]
+    fn bvh_matches_brute_force_on_random_soup() {
+        let mut rng = TestRng(0x5eed_0007);
+        let tris: Vec<[Vec3; 3]> = (0..500)
+            .map(|_| {
+                let c = rng.v(5.0);
+                [c + rng.v(0.6), c + rng.v(0.6), c + rng.v(0.6)]
+            })
+            .collect();
+        let bvh = Bvh::new(tris.clone());
+        for _ in 0..2000 {
+            let o = rng.v(8.0);
+            let d = rng.v(1.0);
+            let expected = brute_closest(&tris, o, d);
+            let got = bvh.closest_hit(o, d, 1e-4, f32::MAX).map(|h| h.t);
+            assert_eq!(expected.is_some(), got.is_some());
+            if let (Some(e), Some(g)) = (expected, got) {
+                assert!((e - g).abs() < 1e-4);
+            }
+            assert_eq!(bvh.any_hit(o, d, 1e-4, 1.0), expected.is_some_and(|t| t < 1.0));
+        }
+    }
+
+    #[test]
+    fn empty_bvh_hits_nothing() {
+        let bvh = Bvh::new(Vec::new());
+        assert!(bvh.closest_hit(Vec3::ZERO, Vec3::X, 0.0, 1.0).is_none());
+        assert!(!bvh.any_hit(Vec3::ZERO, Vec3::X, 0.0, 1.0));
+    }
+}

@@ -1,0 +1,208 @@
+//! The Exercises tab (page and desktop app): each of the lesson's exercises with a
+//! Check button (the truth measured at [`crate::state::exercise::CHECK_SIZE`] in the
+//! background, as `shadowlab exercise` measures it) or, for a question, its options
+//! and a Reveal button once one is chosen; "Show me" sets the state that meets the
+//! goal (or shows the answer).
+
+use crate::course::lesson::State;
+use crate::course::lesson::{Check, Exercise};
+use crate::course::probe::Probe;
+use crate::course::stage::Stage;
+use crate::gpu::Gpu;
+use crate::i18n::{tr, Lang, Tr};
+use crate::state::exercise::{Figures, CHECK_SIZE};
+
+const CHECK: Tr = tr("Check", "Проверить");
+const SHOW: Tr = tr("Show me", "Показать");
+const TRY: Tr = tr("Try it", "Попробовать");
+const REVEAL: Tr = tr("Reveal the answer", "Открыть ответ");
+const MEASURING: Tr = tr("Measuring against the ray tracer…", "Сверяю с трассировкой…");
+const RIGHT: Tr = tr("Right.", "Верно.");
+const WRONG: Tr = tr("Not quite.", "Не совсем.");
+const INTRO: Tr = tr(
+    "Each goal is decided by the ray tracer: Check measures the current view against it. Questions: choose an answer, try the state, then reveal.",
+    "Каждую цель проверяет трассировщик: «Проверить» сверяет с ним текущий вид. Вопросы: выберите ответ, попробуйте состояние, затем откройте ответ.",
+);
+
+/// What the student did with one exercise.
+#[derive(Clone, Default)]
+struct Progress {
+    /// The last check's verdict and the state it was made in (stale once it changes).
+    verdict: Option<(State, bool, Figures)>,
+    answer: Option<usize>,
+    revealed: bool,
+}
+
+#[derive(Default)]
+pub struct ExercisesPanel {
+    probe: Probe,
+    /// The exercise being checked, while its measurement runs.
+    pending: Option<usize>,
+    progress: Vec<Progress>,
+}
+
+impl ExercisesPanel {
+    pub fn new(exercises: &[Exercise]) -> Self {
+        Self { progress: vec![Progress::default(); exercises.len()], ..Default::default() }
+    }
+
+    /// Check exercise `i` (from 0) in the current state; the verdict comes once the
+    /// truth is measured. Questions are not checked (they are revealed).
+    pub fn check(&mut self, exercises: &[Exercise], i: usize) -> bool {
+        if exercises.get(i).is_none_or(Exercise::is_question) {
+            return false;
+        }
+        self.progress[i].verdict = None;
+        self.pending = Some(i);
+        true
+    }
+
+    /// Answer question `i` with option `k` and reveal it (the page's test hook does
+    /// what a student's choice and Reveal do).
+    pub fn answer(&mut self, exercises: &[Exercise], i: usize, k: usize) -> bool {
+        match exercises.get(i).map(|e| &e.check) {
+            Some(Check::Predict { options, .. }) if k < options.len() => {
+                self.progress[i].answer = Some(k);
+                self.progress[i].revealed = true;
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// Carry a check on (call every frame); true when a verdict arrived.
+    pub fn update(&mut self, gpu: &Gpu, stage: &mut Stage, version: u64, exercises: &[Exercise]) -> bool {
+        let Some(i) = self.pending else { return false };
+        self.probe.update(gpu, stage, version, CHECK_SIZE.0 as f32 / CHECK_SIZE.1 as f32);
+        let Some(agreement) = self.probe.current(&stage.state, version) else { return false };
+        let figures = Figures::of(&agreement.stats);
+        let met = exercises[i].met(&stage.state, &figures);
+        self.progress[i].verdict = Some((stage.state.clone(), met, figures));
+        self.pending = None;
+        true
+    }
+
+    pub fn busy(&self) -> bool {
+        self.pending.is_some()
+    }
+
+    /// The verdicts as the page reports them: `1=met;2=not-met;3=checking;4=right`
+    /// (`-` not checked, or checked in another state; a question: `right`, `wrong`,
+    /// `-` until revealed).
+    pub fn report(&self, state: &State, exercises: &[Exercise]) -> String {
+        let mut parts = Vec::new();
+        for (i, (ex, p)) in exercises.iter().zip(&self.progress).enumerate() {
+            let word = match (&ex.check, &p.verdict) {
+                _ if self.pending == Some(i) => "checking",
+                (Check::Predict { answer, .. }, _) => match (p.revealed, p.answer) {
+                    (true, Some(a)) if a == *answer => "right",
+                    (true, Some(_)) => "wrong",
+                    _ => "-",
+                },
+                (Check::Truth(_), Some((at, met, _))) if at == state => {
+                    if *met {
+                        "met"
+                    } else {
+                        "not-met"
+                    }
+                }
+                _ => "-",
+            };
+            parts.push(format!("{}={word}", i + 1));
+        }
+        parts.join(";")
+    }
+
+    /// The tab. Returns a state (URL query) to apply: a solution or a question's state.
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        state: &State,
+        exercises: &[Exercise],
+        lang: Lang,
+    ) -> Option<&'static str> {
+        let mut apply = None;
+        ui.add(egui::Label::new(egui::RichText::new(INTRO.get(lang)).weak()).wrap());
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            for (i, ex) in exercises.iter().enumerate() {
+                ui.separator();
+                ui.add(
+                    egui::Label::new(
+                        egui::RichText::new(format!("{}. {}", i + 1, ex.goal.get(lang))).strong(),
+                    )
+                    .wrap(),
+                );
+                match ex.check {
+                    Check::Truth(_) => {
+                        ui.horizontal(|ui| {
+                            if ui.button(CHECK.get(lang)).clicked() {
+                                self.check(exercises, i);
+                            }
+                            if ui.button(SHOW.get(lang)).clicked() {
+                                apply = Some(ex.solution);
+                            }
+                        });
+                        let progress = &self.progress[i];
+                        if self.pending == Some(i) {
+                            ui.add(egui::Spinner::new());
+                            ui.weak(MEASURING.get(lang));
+                        } else if let Some((_, met, f)) =
+                            progress.verdict.as_ref().filter(|(at, ..)| at == state)
+                        {
+                            let figures = format!("{:.1}%", f.agreement * 100.0);
+                            if *met {
+                                ui.colored_label(
+                                    egui::Color32::LIGHT_GREEN,
+                                    format!("\u{2714} {} ({figures})", crate::state::exercise::MET.get(lang)),
+                                );
+                            } else {
+                                ui.add(
+                                    egui::Label::new(
+                                        egui::RichText::new(format!(
+                                            "\u{2718} {figures}. {}",
+                                            ex.hint.get(lang)
+                                        ))
+                                        .color(egui::Color32::from_rgb(240, 170, 90)),
+                                    )
+                                    .wrap(),
+                                );
+                            }
+                        }
+                    }
+                    Check::Predict { options, answer } => {
+                        let progress = &mut self.progress[i];
+                        for (k, option) in options.iter().enumerate() {
+                            if ui.radio(progress.answer == Some(k), option.get(lang)).clicked()
+                                && !progress.revealed
+                            {
+                                progress.answer = Some(k);
+                            }
+                        }
+                        ui.horizontal(|ui| {
+                            if ui.button(TRY.get(lang)).clicked() {
+                                apply = Some(ex.solution);
+                            }
+                            let can_reveal = progress.answer.is_some() && !progress.revealed;
+                            if ui.add_enabled(can_reveal, egui::Button::new(REVEAL.get(lang))).clicked() {
+                                progress.revealed = true;
+                            }
+                        });
+                        if progress.revealed {
+                            let verdict = if progress.answer == Some(answer) { RIGHT } else { WRONG };
+                            ui.add(
+                                egui::Label::new(format!(
+                                    "{} {} {}",
+                                    verdict.get(lang),
+                                    options[answer].get(lang),
+                                    ex.hint.get(lang)
+                                ))
+                                .wrap(),
+                            );
+                        }
+                    }
+                }
+            }
+        });
+        apply
+    }
+}
