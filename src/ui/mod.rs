@@ -13,3 +13,5 @@ pub mod fonts;
 pub mod markdown;
 pub mod schedule;
 pub mod shader_editor;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod tex;

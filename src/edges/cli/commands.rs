@@ -1,0 +1,349 @@
+//! The CLI's commands that render: each lesson's picture, thumbnails, the decks'
+//! stills, exercises, the benchmark and the comparison of every technique against
+//! the ray tracer, all on a headless GPU.
+
+use super::*;
+
+/// `shadowlab compare`: every technique on the overview's state, timed and measured
+/// against the ray tracer through `measure` (the tests' code path).
+pub fn compare(settings: &[(String, String)], frames: usize, (w, h): (u32, u32)) -> anyhow::Result<()> {
+    let gpu = headless_gpu()?;
+    let overview = state_from(&gpu, "overview", settings)?;
+    let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
+    println!(
+        "# adapter: {} ({:?}); size {w}x{h}; frame_ms = median of {frames} frames, render + GPU wait",
+        gpu.adapter_info.name, gpu.adapter_info.backend
+    );
+    for desc in lessons::techniques() {
+        let id = desc.id;
+        let Some(state) = desc.tile_state(&overview, gpu.max_texture_size()) else { continue };
+        let m = crate::course::measure::measure(&gpu, state.clone(), w, h, None)?;
+        let mut stage = Stage::with_state(&gpu, state);
+        let frame_ms = time_frames(&gpu, &mut stage, &target, frames, false);
+        let pct = |n: usize| 100.0 * n as f64 / m.stats.covered.max(1) as f64;
+        println!(
+            "compare technique={id} res={} frame_ms={frame_ms:.2} error_pct={:.3} false_shadow_pct={:.3} missed_shadow_pct={:.3} covered={}",
+            stage.state.resolution().map_or(0, |(_, res)| res),
+            pct(m.stats.covered - m.stats.agree),
+            pct(m.stats.false_shadow),
+            pct(m.stats.missed_shadow),
+            m.stats.covered
+        );
+    }
+    Ok(())
+}
+
+/// Set when the GPU reported an error the command did not catch (wgpu would
+/// otherwise panic); [`run`] then fails with exit code 1 instead of a crash.
+pub(super) static GPU_FAILED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+pub fn headless_gpu() -> anyhow::Result<Gpu> {
+    let gpu = pollster::block_on(Gpu::headless()).context("cannot render")?;
+    gpu.device.on_uncaptured_error(std::sync::Arc::new(|e| {
+        eprintln!("error: the GPU reported: {e}");
+        GPU_FAILED.store(true, std::sync::atomic::Ordering::SeqCst);
+    }));
+    Ok(gpu)
+}
+
+/// Build a state from key=value settings; print notes about adjusted values.
+pub fn state_from(gpu: &Gpu, lesson: &str, settings: &[(String, String)]) -> anyhow::Result<State> {
+    let desc = lessons::find(lesson).ok_or_else(|| usage(format!("unknown lesson `{lesson}`")))?;
+    let mut state = State::new(desc, gpu.max_texture_size());
+    let notes = state
+        .apply_all(settings.iter().map(|(k, v)| (k.as_str(), v.as_str())))
+        .map_err(|e| usage(e.to_string()))?;
+    for note in notes {
+        eprintln!("note: {note}");
+    }
+    Ok(state)
+}
+
+pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
+    let gpu = headless_gpu()?;
+    let state = state_from(&gpu, &args.lesson, &args.settings)?;
+    let (w, h) = args.size;
+    let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
+    let mut stage = match &args.shader {
+        None => Stage::with_state(&gpu, state),
+        Some(path) => Stage::with_lesson(&gpu, state.clone(), edited_lesson(&gpu, state.desc(), path)?),
+    };
+    stage.render(&gpu, &target);
+    let color = read_texture_rgba8(&gpu, &target.color)?;
+    image::save_buffer(&args.out, &color, w, h, image::ColorType::Rgba8)
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    if let Some(path) = &args.mask {
+        let mask = read_texture_rgba8(&gpu, target.mask()?)?;
+        let la: Vec<u8> = mask.chunks_exact(4).flat_map(|p| [p[0], if p[3] > 0 { 255 } else { 0 }]).collect();
+        image::save_buffer(path, &la, w, h, image::ColorType::La8)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(path) = &args.scene {
+        let clip = stage.state.clip_from_world(w, h);
+        let light = stage.state.common.light;
+        let json = SceneJson::new(&args.lesson, stage.scene(&gpu), clip, light, w, h);
+        std::fs::write(path, serde_json::to_string(&json)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// The lesson built with the shader in `path`, or every problem with it.
+fn edited_lesson(
+    gpu: &Gpu,
+    desc: &'static crate::course::lesson::LessonDesc,
+    path: &std::path::Path,
+) -> anyhow::Result<Box<dyn crate::course::lesson::Lesson>> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| usage(format!("--shader: cannot read {name}: {e}")))?;
+    let problems = match crate::course::shader_edit::text_of(&bytes) {
+        Err(problem) => vec![problem],
+        Ok(text) => match pollster::block_on(crate::course::shader_edit::compile(gpu, desc, &text)) {
+            Ok(lesson) => return Ok(lesson),
+            Err(problems) => problems,
+        },
+    };
+    Err(anyhow::Error::new(ShaderError(problems.iter().map(|p| p.render(&name)).collect())))
+}
+
+/// A lesson's thumbnail: its card's state rendered at [`THUMBNAIL_SIZE`], RGBA8.
+pub fn render_thumbnail(
+    gpu: &Gpu,
+    desc: &'static crate::course::lesson::LessonDesc,
+) -> anyhow::Result<Vec<u8>> {
+    let (w, h) = crate::course::lesson::THUMBNAIL_SIZE;
+    let mut state = State::new(desc, gpu.max_texture_size());
+    state
+        .apply_all(crate::course::lesson::query_pairs(desc.card.thumbnail))
+        .with_context(|| format!("{}: the thumbnail's state", desc.id))?;
+    let target = Target::new(gpu, w, h)?;
+    let mut stage = Stage::with_state(gpu, state);
+    // Slow work (a bake) finishes first: the CLI has no frame budget.
+    stage.render(gpu, &target);
+    Ok(read_texture_rgba8(gpu, &target.color)?)
+}
+
+/// The UI language of the command line: `LANG=ru…` gives Russian.
+pub(super) fn lang_of_env() -> Lang {
+    match std::env::var("LANG") {
+        Ok(l) if l.starts_with("ru") => Lang::Ru,
+        _ => Lang::En,
+    }
+}
+
+/// The truth's figures for `state` at [`crate::state::exercise::CHECK_SIZE`]: what a check decides on.
+pub fn exercise_figures(gpu: &Gpu, state: State) -> anyhow::Result<crate::state::exercise::Figures> {
+    let (w, h) = crate::state::exercise::CHECK_SIZE;
+    let m = crate::course::measure::measure(gpu, state, w, h, None)?;
+    Ok(crate::state::exercise::Figures::of(&m.stats))
+}
+
+/// `shadowlab exercise`: list the lesson's exercises, or check one in a state.
+pub(super) fn exercise(
+    lesson: &str,
+    check: Option<usize>,
+    answer: Option<usize>,
+    settings: &[(String, String)],
+    lang: Lang,
+) -> anyhow::Result<()> {
+    let desc = lessons::find(lesson).expect("checked by the parser");
+    let Some(n) = check else {
+        if desc.exercises.is_empty() {
+            println!("{lesson} has no exercises");
+        }
+        for (i, ex) in desc.exercises.iter().enumerate() {
+            println!("{}. {}", i + 1, ex.goal.get(lang));
+            if let crate::state::exercise::Check::Predict { options, .. } = ex.check {
+                for (k, option) in options.iter().enumerate() {
+                    println!("   {}) {}", k + 1, option.get(lang));
+                }
+            }
+            println!("   (try: --set {})", ex.solution.replace('&', " --set "));
+        }
+        return Ok(());
+    };
+    let ex = desc
+        .exercises
+        .get(n - 1)
+        .ok_or_else(|| usage(format!("--check {n}: {lesson} has {} exercises", desc.exercises.len())))?;
+    if let crate::state::exercise::Check::Predict { options, answer: right } = ex.check {
+        let Some(k) = answer else {
+            return Err(usage(format!(
+                "exercise {n} is a question: answer it with --answer 1..{}",
+                options.len()
+            )));
+        };
+        let option = options.get(k - 1).ok_or_else(|| usage(format!("--answer: 1..{}", options.len())))?;
+        let right_option = options[right].get(lang);
+        println!(
+            "exercise lesson={lesson} n={n} answer={k} right={} answer_is={}",
+            if k - 1 == right { "yes" } else { "no" },
+            right + 1
+        );
+        println!("{}: {right_option}. {}", option.get(lang), ex.hint.get(lang));
+        return Ok(());
+    }
+    let gpu = headless_gpu()?;
+    let state = state_from(&gpu, lesson, settings)?;
+    let figures = exercise_figures(&gpu, state.clone())?;
+    let met = ex.met(&state, &figures);
+    println!(
+        "exercise lesson={lesson} n={n} met={} agreement_pct={:.2} false_shadow_pct={:.2} missed_shadow_pct={:.2} coverage_mismatch_pct={:.2}",
+        if met { "yes" } else { "no" },
+        figures.agreement * 100.0,
+        figures.false_shadow * 100.0,
+        figures.missed_shadow * 100.0,
+        figures.coverage_mismatch * 100.0,
+    );
+    println!("{}", if met { crate::state::exercise::MET.get(lang) } else { ex.hint.get(lang) });
+    Ok(())
+}
+
+/// A live slide's still for the print view: the lesson with every step of the slide
+/// shown, at [`crate::edges::deck::STILL_SIZE`], RGBA8.
+pub fn render_still(gpu: &Gpu, live: &crate::edges::deck::Live) -> anyhow::Result<Vec<u8>> {
+    let (w, h) = crate::edges::deck::STILL_SIZE;
+    let mut state = State::new(live.lesson, gpu.max_texture_size());
+    let query = live.final_state();
+    state
+        .apply_all(crate::course::lesson::query_pairs(&query))
+        .with_context(|| format!("{}: the slide's state {query}", live.lesson.id))?;
+    let target = Target::new(gpu, w, h)?;
+    let mut stage = Stage::with_state(gpu, state);
+    stage.render(gpu, &target);
+    Ok(read_texture_rgba8(gpu, &target.color)?)
+}
+
+/// `shadowlab stills --out DIR`: DIR/slide-NN.png for every live slide of the decks
+/// (both languages show the same states; the Russian deck is read).
+pub fn stills(out: &std::path::Path) -> anyhow::Result<()> {
+    let deck = crate::edges::deck::deck(Lang::Ru).map_err(anyhow::Error::msg)?;
+    let gpu = headless_gpu()?;
+    let (w, h) = crate::edges::deck::STILL_SIZE;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    for (i, slide) in deck.slides.iter().enumerate() {
+        let Some(live) = &slide.live else { continue };
+        let path = out.join(crate::edges::deck::still_name(i + 1));
+        save_png(&path, &render_still(&gpu, live)?, w, h)?;
+        println!("{} {} bytes", path.display(), std::fs::metadata(&path)?.len());
+    }
+    Ok(())
+}
+
+/// `shadowlab thumbnails --out DIR`: DIR/<id>/thumbnail.png for every lesson.
+pub fn thumbnails(out: &std::path::Path) -> anyhow::Result<()> {
+    let gpu = headless_gpu()?;
+    let (w, h) = crate::course::lesson::THUMBNAIL_SIZE;
+    for desc in LESSONS {
+        let pixels = render_thumbnail(&gpu, desc)?;
+        let dir = out.join(desc.id);
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        let path = dir.join("thumbnail.png");
+        save_png(&path, &pixels, w, h)?;
+        println!("{} {} bytes", path.display(), std::fs::metadata(&path)?.len());
+    }
+    Ok(())
+}
+
+/// An opaque RGBA8 image as a small RGB PNG (best compression, adaptive filters).
+pub fn save_png(path: &std::path::Path, rgba: &[u8], w: u32, h: u32) -> anyhow::Result<()> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    use image::ImageEncoder;
+    let rgb: Vec<u8> = rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+    let file = std::fs::File::create(path).with_context(|| format!("writing {}", path.display()))?;
+    PngEncoder::new_with_quality(std::io::BufWriter::new(file), CompressionType::Best, FilterType::Adaptive)
+        .write_image(&rgb, w, h, image::ExtendedColorType::Rgb8)
+        .with_context(|| format!("writing {}", path.display()))
+}
+
+/// `shadowlab shader`: the lesson's own WGSL, with the prelude first if asked.
+pub fn shader(lesson: &str, with_prelude: bool) -> anyhow::Result<()> {
+    let desc = lessons::find(lesson).ok_or_else(|| usage(format!("unknown lesson `{lesson}`")))?;
+    let shader = crate::course::shader_edit::lesson_shader(desc).ok_or_else(|| {
+        usage(format!("the lesson `{lesson}` has no shader of its own (it shows the others')"))
+    })?;
+    if with_prelude {
+        print!("{}", shader.full_source());
+    } else {
+        print!("{}", shader.source);
+    }
+    Ok(())
+}
+
+pub fn lessons() {
+    for desc in LESSONS {
+        println!("{}", desc.describe());
+    }
+}
+
+/// Median wall time of `frames` frames, each rendered and waited for. With
+/// `moving`, the light steps back and forth every frame, so the lesson redoes
+/// whatever depends on it (visibility, projections, bakes).
+pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize, moving: bool) -> f64 {
+    let light = stage.state.common.light;
+    let mut times = Vec::with_capacity(frames);
+    for i in 0..frames + 3 {
+        if moving {
+            // Through `apply`, so what follows the light (a re-bake) follows it here too.
+            let moved = light + glam::Vec3::X * if i % 2 == 0 { 0.05 } else { -0.05 };
+            if let Err(e) = stage.state.apply("light", &crate::state::params::format_vec3(moved)) {
+                log::warn!("bench: cannot move the light: {e}");
+            }
+        }
+        if i == frames + 2 {
+            // The timer reads one frame back at a time (the first one's is waiting):
+            // take it, so the last frame's is read. Only the last frame pays for that.
+            if let Some(timer) = &target.timer {
+                timer.poll();
+            }
+        }
+        let start = Instant::now();
+        stage.render(gpu, target);
+        if let Err(e) = gpu.device.poll(wgpu::PollType::wait_indefinitely()) {
+            log::error!("bench: waiting for the GPU: {e}");
+        }
+        if i >= 3 {
+            times.push(start.elapsed().as_secs_f64() * 1e3); // first three frames warm caches and pipelines
+        }
+    }
+    // The last frame's pass times: its own wait above has mapped them.
+    if let Some(timer) = &target.timer {
+        timer.poll();
+    }
+    // The light we started from was valid, so this only puts it back.
+    let _ = stage.state.apply("light", &crate::state::params::format_vec3(light));
+    crate::ui::bench::median(&mut times)
+}
+
+pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow::Result<()> {
+    let gpu = headless_gpu()?;
+    let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
+    println!(
+        "# adapter: {} ({:?}, {})",
+        gpu.adapter_info.name, gpu.adapter_info.backend, gpu.adapter_info.driver
+    );
+    for desc in LESSONS.iter().filter(|d| lesson.is_none_or(|l| l == d.id)) {
+        let mut stage = Stage::new(&gpu, desc);
+        // Every frame drawn whole, as a changed one is (the overview keeps unchanged tiles).
+        stage.redraw = true;
+        let (default, cap) = (stage.state.resolution(), stage.state.resolution_cap().unwrap_or(1));
+        let resolutions: Vec<u32> = match default {
+            None => vec![0],
+            Some((_, res)) if desc.bench_res.is_empty() => vec![res, cap],
+            Some(_) => desc.bench_res.iter().map(|r| (*r).min(cap)).collect(),
+        };
+        for res in resolutions {
+            if let Some((spec, _)) = default {
+                stage.state.set_value(spec.key, crate::state::params::Value::Int(res as i32));
+            }
+            let median_ms = time_frames(&gpu, &mut stage, &target, frames, false);
+            let moving_ms = time_frames(&gpu, &mut stage, &target, frames, true);
+            let mut extra: String = stage.timings().iter().map(|(k, v)| format!(" {k}={v:.2}")).collect();
+            if let Some(gpu_ms) = stage.frame_times(&target).gpu_total() {
+                extra.push_str(&format!(" gpu_ms={gpu_ms:.2}"));
+            }
+            println!("bench lesson={} res={res} size={w}x{h} median_ms={median_ms:.2} moving_light_ms={moving_ms:.2} frames={frames}{extra}", desc.id);
+        }
+    }
+    Ok(())
+}
