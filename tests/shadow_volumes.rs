@@ -1,5 +1,5 @@
 //! The shadow-volumes lesson against the ray-traced truth, on lavapipe, 640×360.
-//! The silhouette and watertightness tests are unit tests in src/silhouette.rs.
+//! The silhouette and watertightness tests are unit tests in src/truth/silhouette.rs.
 
 mod common;
 

@@ -9,7 +9,7 @@
 //               frame median (`?bench=N`): for both pages the scene's frame alone,
 //               finished on the GPU (ours: the lesson's passes and the copy to the
 //               screen, with the controls folded away so that the view has three.js's
-//               1280×720 pixels; see src/bench.rs), and ours again without the lesson's
+//               1280×720 pixels; see src/ui/bench.rs), and ours again without the lesson's
 //               depth-map inset (`bench_no_inset`: the same picture as three.js's);
 //               (b) end-to-end frames driven by key presses, measured from outside
 //               the page, ours with its controls shown;

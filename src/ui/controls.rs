@@ -115,30 +115,32 @@ fn normal_ui(ui: &mut egui::Ui, state: &State, lang: Lang, changes: &mut Vec<Cha
 /// light and the plane (what it sizes is its label).
 fn res_ui(ui: &mut egui::Ui, state: &State, lang: Lang, changes: &mut Vec<Change>) {
     let Some((spec, res)) = state.resolution() else { return };
-    ui.strong(spec.label.get(lang));
+    let heading = ui.strong(spec.label.get(lang));
     let mut res = res as i32;
-    if let Some(v) = size_ui(ui, spec, &mut res, (None, lang), state.max_texture) {
+    if let Some(v) = size_ui(ui, spec, &mut res, (Err(heading.id), lang), state.max_texture) {
         changes.push(Change::Setting(spec.key, v));
     }
 }
 
 /// A [`Kind::Size`] slider: logarithmic, up to the device's cap, saying so where
-/// the cap is below the setting's range.
+/// the cap is below the setting's range. Its label is its text (`Ok`), or a
+/// heading above it (`Err(the heading's id)`), which names it for screen readers.
 fn size_ui(
     ui: &mut egui::Ui,
     spec: &Spec,
     v: &mut i32,
-    (label, lang): (Option<&str>, Lang),
+    (label, lang): (Result<&str, egui::Id>, Lang),
     max_texture: u32,
 ) -> Option<Value> {
     let (Kind::Size { min, max, .. }, Some(cap)) = (spec.kind, spec.size_cap(max_texture)) else {
         return None;
     };
-    let mut slider = egui::Slider::new(v, min..=cap).logarithmic(true);
-    if let Some(label) = label {
-        slider = slider.text(label);
-    }
-    let changed = ui.add(slider).changed().then_some(Value::Int(*v));
+    let slider = egui::Slider::new(v, min..=cap).logarithmic(true);
+    let response = match label {
+        Ok(text) => ui.add(slider.text(text)),
+        Err(heading) => ui.add(slider).labelled_by(heading),
+    };
+    let changed = response.changed().then_some(Value::Int(*v));
     if cap < max {
         ui.weak(format!("{} {cap}", LIMITED.get(lang)));
     }
@@ -156,7 +158,7 @@ fn spec_ui(ui: &mut egui::Ui, spec: &Spec, value: Value, lang: Lang, max_texture
         (Kind::Int { min, max }, Value::Int(mut v)) => {
             ui.add(egui::Slider::new(&mut v, min..=max).text(label)).changed().then_some(Value::Int(v))
         }
-        (Kind::Size { .. }, Value::Int(mut v)) => size_ui(ui, spec, &mut v, (Some(label), lang), max_texture),
+        (Kind::Size { .. }, Value::Int(mut v)) => size_ui(ui, spec, &mut v, (Ok(label), lang), max_texture),
         (Kind::Bool, Value::Bool(mut v)) => ui.checkbox(&mut v, label).changed().then_some(Value::Bool(v)),
         (Kind::Point, Value::Point(p)) => {
             ui.label(label);
@@ -167,13 +169,15 @@ fn spec_ui(ui: &mut egui::Ui, spec: &Spec, value: Value, lang: Lang, max_texture
             let selected = options.get(c).map_or("", |o| o.1.get(lang));
             // The label above its box: beside a long choice ("z-fail («реверс Кармака»),
             // с крышками") a narrow panel leaves the label one letter per line.
-            ui.label(label);
+            let heading = ui.label(label);
             let combo = egui::ComboBox::from_id_salt(spec.key).selected_text(selected).truncate();
-            combo.width(ui.available_width()).show_ui(ui, |ui| {
+            let shown = combo.width(ui.available_width()).show_ui(ui, |ui| {
                 for (k, (_, text)) in options.iter().enumerate() {
                     changed |= ui.selectable_value(&mut c, k, text.get(lang)).changed();
                 }
             });
+            // The label above names the box for screen readers.
+            shown.response.labelled_by(heading.id);
             changed.then_some(Value::Choice(c))
         }
         _ => None,
@@ -189,5 +193,56 @@ fn message_ui(ui: &mut egui::Ui, message: &Message) {
         Message::Error(text) => {
             ui.colored_label(egui::Color32::from_rgb(240, 110, 100), text.as_str());
         }
+    }
+}
+
+/// The panel as a user meets it (egui_kittest): widgets found by the label they
+/// show, clicked, and the state read back.
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::course::lessons::find;
+    use egui_kittest::kittest::Queryable;
+    use egui_kittest::Harness;
+
+    fn panel(lesson: &str, max_texture: u32, lang: Lang) -> Harness<'static, (State, Message)> {
+        let state = State::new(find(lesson).expect("a lesson"), max_texture);
+        let mut harness = Harness::builder()
+            .with_size(egui::vec2(360.0, 2000.0))
+            .with_context_setup(|ctx| ctx.set_fonts(crate::ui::fonts::embedded()))
+            .build_ui_state(
+                move |ui, (state, message): &mut (State, Message)| {
+                    controls_ui(ui, state, lang, message);
+                },
+                (state, Message::None),
+            );
+        harness.run();
+        harness
+    }
+
+    #[test]
+    fn a_checkbox_click_sets_the_setting_and_reset_undoes_it() {
+        let mut harness = panel("shadow-maps", 8192, Lang::En);
+        assert!(harness.state().0.settings::<crate::course::lessons::shadow_maps::Settings>().inset);
+        harness.get_by_label("Show the depth map").click();
+        harness.run();
+        let s: crate::course::lessons::shadow_maps::Settings = harness.state().0.settings();
+        assert!(!s.inset, "the click turned the inset off");
+        assert_eq!(harness.state().1, Message::None);
+        harness.get_by_label("Reset").click();
+        harness.run();
+        assert!(harness.state().0.settings::<crate::course::lessons::shadow_maps::Settings>().inset);
+    }
+
+    #[test]
+    fn the_resolution_says_what_it_sizes_and_where_the_device_stops_it() {
+        let harness = panel("shadow-maps", 2048, Lang::En);
+        // The heading, and the slider it names for a screen reader.
+        assert_eq!(harness.query_all_by_label("Shadow map size").count(), 2);
+        assert!(harness.query_by_label_contains("limited by this device to 2048").is_some());
+        let harness = panel("vertex-shadows", 2048, Lang::Ru);
+        assert_eq!(harness.query_all_by_label("Ячеек приёмника по стороне").count(), 2);
+        assert!(harness.query_by_label_contains("ограничено").is_none(), "a cell count has no device cap");
+        assert!(harness.query_by_label("Сбросить").is_some());
     }
 }

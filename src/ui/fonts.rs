@@ -60,7 +60,8 @@ pub fn embedded() -> egui::FontDefinitions {
 /// (markdown, CLI) are left out: the desktop has the whole fonts.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn web_source_chars(root: &std::path::Path) -> std::io::Result<std::collections::BTreeMap<char, String>> {
-    const DESKTOP_ONLY: [&str; 5] = ["markdown.rs", "cli.rs", "export.rs", "measure.rs", "main.rs"];
+    const DESKTOP_ONLY: [&str; 7] =
+        ["markdown.rs", "tex.rs", "cli.rs", "cli/commands.rs", "export.rs", "measure.rs", "main.rs"];
     let mut chars = std::collections::BTreeMap::new();
     let mut stack = vec![root.join("src"), root.join("lessons")];
     while let Some(dir) = stack.pop() {

@@ -346,98 +346,58 @@ fn table_ui(ui: &mut egui::Ui, table: &[Vec<String>]) {
     ui.add_space(6.0);
 }
 
+/// The text panel as a user meets it (egui_kittest): links and buttons found by
+/// the words they show, clicked; what a preset link asked for read back.
 #[cfg(test)]
 mod tests {
     use super::*;
+    use egui::accesskit::Role::{self, Button, Link};
+    use egui_kittest::kittest::Queryable;
+    use egui_kittest::Harness;
 
-    /// The text panel as a user meets it: one frame of egui at a time, the widgets
-    /// found by the text they show, clicked where egui drew them.
-    struct Panel {
-        ctx: egui::Context,
-        /// The text shapes of the last frame: what they say, where.
-        shown: Vec<(String, egui::Rect)>,
+    fn panel(text: &'static str) -> Harness<'static, Option<String>> {
+        let mut harness = Harness::builder()
+            .with_size(egui::vec2(640.0, 480.0))
+            .with_context_setup(|ctx| ctx.set_fonts(crate::ui::fonts::embedded()))
+            .build_ui_state(
+                move |ui, asked: &mut Option<String>| {
+                    if let Some(state) = markdown_ui(ui, text, Lang::En) {
+                        *asked = Some(state);
+                    }
+                },
+                None,
+            );
+        harness.run();
+        harness
     }
 
-    impl Panel {
-        fn new() -> Self {
-            let ctx = egui::Context::default();
-            ctx.set_fonts(crate::ui::fonts::embedded());
-            Panel { ctx, shown: Vec::new() }
-        }
+    /// Click the link or button (`role`) that says `what`; the state a preset link
+    /// asked for, if any.
+    fn click(harness: &mut Harness<'static, Option<String>>, role: Role, what: &str) -> Option<String> {
+        harness.get_by_role_and_label(role, what).click();
+        harness.run();
+        harness.state_mut().take()
+    }
 
-        /// One frame of `text`, with `events`; the state a preset link asked for.
-        fn frame(&mut self, text: &str, events: Vec<egui::Event>) -> Option<String> {
-            let input = egui::RawInput {
-                screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(640.0, 480.0))),
-                events,
-                ..Default::default()
-            };
-            let mut clicked = None;
-            let mut out =
-                self.ctx.run_ui(input, |ui| clicked = clicked.take().or(markdown_ui(ui, text, Lang::En)));
-            out.textures_delta.clear();
-            self.shown = out
-                .shapes
-                .iter()
-                .filter_map(|s| match &s.shape {
-                    egui::Shape::Text(t) => Some((t.galley.text().to_string(), t.visual_bounding_rect())),
-                    _ => None,
-                })
-                .collect();
-            clicked
-        }
-
-        fn shows(&self, what: &str) -> bool {
-            self.shown.iter().any(|(t, _)| t.contains(what))
-        }
-
-        /// Click the last text shape that says exactly `what` (a link or a button):
-        /// the press and the release, over two frames.
-        fn click(&mut self, text: &str, what: &str) -> Option<String> {
-            let (_, rect) = self
-                .shown
-                .iter()
-                .rev()
-                .find(|(t, _)| t == what)
-                .unwrap_or_else(|| panic!("no `{what}` shown"));
-            let at = rect.center();
-            let button = |pressed| egui::Event::PointerButton {
-                pos: at,
-                button: egui::PointerButton::Primary,
-                pressed,
-                modifiers: Default::default(),
-            };
-            let mut asked = self.frame(text, vec![egui::Event::PointerMoved(at), button(true)]);
-            asked = asked.or(self.frame(text, vec![button(false)]));
-            asked.or(self.frame(text, vec![]))
-        }
+    fn shows(harness: &Harness<'static, Option<String>>, what: &str) -> bool {
+        harness.query_by_label_contains(what).is_some()
     }
 
     #[test]
     fn a_predicting_link_asks_first_and_applies_once_answered() {
-        let text = "Try it: [lower the light](?light=6,1.6,3 \"predict: What happens to the fill? | It grows* | It shrinks\").\n\n[plain](?res=8)\n";
-        let mut panel = Panel::new();
-        assert_eq!(panel.frame(text, vec![]), None);
-        assert!(!panel.shows("What happens to the fill?"), "no question before the click");
+        let text = "Try it: [lower the light](?light=6,1.6,3 \"predict: What happens to the fill? | It grows* | It shrinks\").\n\n[plain](?map-size=8)\n";
+        let mut panel = panel(text);
+        assert!(!shows(&panel, "What happens to the fill?"), "no question before the click");
         // The link asks; nothing is applied yet.
-        assert_eq!(panel.click(text, "lower the light"), None);
-        assert!(panel.shows("What happens to the fill?"));
-        assert!(panel.shows("Skip: just show me"));
+        assert_eq!(click(&mut panel, Link, "lower the light"), None);
+        assert!(shows(&panel, "What happens to the fill?"));
+        assert!(shows(&panel, "Skip: just show me"));
         // A wrong answer applies the state and says what happens instead.
-        assert_eq!(panel.click(text, "It shrinks").as_deref(), Some("light=6,1.6,3"));
-        assert!(panel.shows("Not this time. What happens: It grows"), "{:?}", panel.shown);
-        assert!(!panel.shows("Skip: just show me"));
+        assert_eq!(click(&mut panel, Button, "It shrinks").as_deref(), Some("light=6,1.6,3"));
+        assert!(shows(&panel, "Not this time. What happens: It grows"));
+        assert!(!shows(&panel, "Skip: just show me"));
         // Answered: the link applies at once from now on; a plain link always did.
-        assert_eq!(panel.click(text, "lower the light").as_deref(), Some("light=6,1.6,3"));
-        assert_eq!(panel.click(text, "plain").as_deref(), Some("res=8"));
-    }
-
-    #[test]
-    fn formulas_become_readable() {
-        assert_eq!(tex_to_unicode(r"B = L + (A - L)\,t"), "B = L + (A − L) t");
-        assert_eq!(tex_to_unicode(r"t = -\frac{N \cdot L}{N \cdot (A - L)}"), "t = −(N · L) / (N · (A − L))");
-        assert_eq!(tex_to_unicode(r"M = (P \cdot L) I - L P^T"), "M = (P · L) I − L Pᵀ");
-        assert_eq!(tex_to_unicode(r"N^2 \times 4"), "N² × 4");
-        assert_eq!(tex_to_unicode(r"h_1 + h_2"), "h₁ + h₂");
+        assert_eq!(click(&mut panel, Link, "lower the light").as_deref(), Some("light=6,1.6,3"));
+        assert_eq!(click(&mut panel, Link, "plain").as_deref(), Some("map-size=8"));
     }
 }

@@ -177,3 +177,17 @@ fn script(s: &str, sup: bool) -> String {
         None => format!("_{s}"),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn formulas_become_readable() {
+        assert_eq!(tex_to_unicode(r"B = L + (A - L)\,t"), "B = L + (A − L) t");
+        assert_eq!(tex_to_unicode(r"t = -\frac{N \cdot L}{N \cdot (A - L)}"), "t = −(N · L) / (N · (A − L))");
+        assert_eq!(tex_to_unicode(r"M = (P \cdot L) I - L P^T"), "M = (P · L) I − L Pᵀ");
+        assert_eq!(tex_to_unicode(r"N^2 \times 4"), "N² × 4");
+        assert_eq!(tex_to_unicode(r"h_1 + h_2"), "h₁ + h₂");
+    }
+}
