@@ -246,3 +246,47 @@ fn render_takes_an_edited_shader_and_names_its_problems() {
         assert!(!err.contains("panicked"), "{name}: {err}");
     }
 }
+
+/// `inspect` explains one pixel as `key=value` lines (always `visibility`, `truth`,
+/// `verdict`) or JSON: an acne pixel of a bias-free map names acne; the sky has no
+/// surface; a pixel outside the view is a usage error.
+#[test]
+fn inspect_explains_a_pixel_and_refuses_one_outside_the_view() {
+    let acne = shadowlab(&[
+        "inspect",
+        "--lesson",
+        "shadow-maps",
+        "--pixel",
+        "175,179",
+        "--size",
+        "320x180",
+        "--set",
+        "bias=0",
+        "--set",
+        "slope=0",
+    ]);
+    assert!(acne.status.success(), "{}", stderr(&acne));
+    let text = String::from_utf8(acne.stdout).unwrap();
+    for key in ["visibility=", "truth=lit", "verdict=false_shadow", "tap=", "fragment_depth=", "cause=Acne"] {
+        assert!(text.lines().any(|l| l.starts_with(key)), "no {key} in:\n{text}");
+    }
+    let sky = shadowlab(&[
+        "inspect",
+        "--lesson",
+        "shadow-volumes",
+        "--pixel",
+        "2,1",
+        "--size",
+        "320x180",
+        "--json",
+    ]);
+    assert!(sky.status.success(), "{}", stderr(&sky));
+    let json: serde_json::Value = serde_json::from_slice(&sky.stdout).unwrap();
+    assert_eq!(json["verdict"], "no_surface");
+    assert_eq!(json["truth"], "none");
+    for bad in [["--pixel", "320,10"], ["--pixel", "a,b"]] {
+        let o = shadowlab(&["inspect", "--lesson", "shadow-maps", "--size", "320x180", bad[0], bad[1]]);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
+        assert_eq!(stderr(&o).lines().count(), 1, "one line: {}", stderr(&o));
+    }
+}

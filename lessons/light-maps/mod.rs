@@ -8,6 +8,7 @@
 //! stays where it was until "Re-bake now". A big bake runs progressively over
 //! frames with a progress bar (no threads on the web) and restarts on any change.
 
+mod inspect;
 mod render;
 
 pub use render::*;
@@ -117,6 +118,7 @@ const EXERCISES: &[Exercise] = &[
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
+    inspect: Some(inspect::inspect),
     resolution: Some("texels"),
     normalize: follow_lights,
     actions: &[Action { label: tr("Re-bake now", "Пересчитать сейчас"), apply: rebake }],

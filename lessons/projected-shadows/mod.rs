@@ -13,6 +13,7 @@
 //! 2. for each light sample, project every occluder triangle onto the plane
 //!    (`crate::truth::projection`), and draw it dark where the stencil test allows.
 
+mod inspect;
 mod render;
 
 pub use render::*;
@@ -113,6 +114,7 @@ const EXERCISES: &[Exercise] = &[
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
+    inspect: Some(inspect::inspect),
     resolution: Some("samples"),
     receiver: |state| ReceiverDesc {
         plane: state.common.plane(),

@@ -11,6 +11,7 @@
 //! 1. render the scene from the light into a depth texture (the shadow map);
 //! 2. render from the camera, projecting the map onto the objects and comparing.
 
+mod inspect;
 mod render;
 
 pub use render::*;
@@ -143,6 +144,7 @@ const EXERCISES: &[Exercise] = &[
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
+    inspect: Some(inspect::inspect),
     resolution: Some("map-size"),
     shaders: &[SHADER],
     text_en: crate::lesson_text!("en.md"),

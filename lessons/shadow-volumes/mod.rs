@@ -12,6 +12,7 @@
 //! 2. the volumes into the stencil buffer, depth test on, depth writes off;
 //! 3. the lit scene where the stencil is zero.
 
+mod inspect;
 mod render;
 
 pub use render::*;
@@ -128,6 +129,7 @@ const EXERCISES: &[Exercise] = &[
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
+    inspect: Some(inspect::inspect),
     resolution: Some("segments"),
     receiver: |state| crate::truth::scene::ReceiverDesc {
         plane: state.common.plane(),

@@ -9,6 +9,7 @@
 //! sharpens. Two lights, each with its own switch: where one is blocked and the
 //! other not, the surface is half lit.
 
+mod inspect;
 mod render;
 
 pub use render::*;
@@ -107,6 +108,7 @@ const EXERCISES: &[Exercise] = &[
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
+    inspect: Some(inspect::inspect),
     resolution: Some("cells"),
     receiver: |state| ReceiverDesc {
         plane: state.common.plane(),

@@ -135,6 +135,9 @@ pub struct LessonDesc {
     pub card: Card,
     /// What a student does in the lesson, each decided by the truth.
     pub exercises: &'static [Exercise],
+    /// The technique's arithmetic at one pixel, on the CPU (`lessons/<id>/inspect.rs`,
+    /// see [`crate::course::inspect`]); `None`: the pixel inspector shows the truth only.
+    pub inspect: Option<fn(&crate::course::inspect::Probe<'_>) -> crate::course::inspect::Explanation>,
 }
 
 /// A lesson on the landing page: its thumbnail, what it teaches, and its row of the
@@ -180,7 +183,8 @@ impl LessonDesc {
     /// A row with what every lesson must say (its id, title, settings and GPU side)
     /// and the defaults for the rest: the standard receiver, nothing to keep in
     /// step, no buttons, no shaders of its own, its camera pass recorded as draws
-    /// (`on_screen`), no text, no tile in the overview, an empty card, no exercises.
+    /// (`on_screen`), no text, no tile in the overview, an empty card, no exercises,
+    /// no pixel inspector.
     pub const fn new(
         id: &'static str,
         title: Tr,
@@ -204,6 +208,7 @@ impl LessonDesc {
             overview: None,
             card: Card { thumbnail: "", outcome: Tr::new("", ""), pros: &[], cons: &[] },
             exercises: &[],
+            inspect: None,
         }
     }
 

@@ -2,6 +2,7 @@
 //! `lessons/`), a lesson's `State`, the stage that renders a lesson's state, a lesson rebuilt from an
 //! edited shader, and the measurement of a frame against the ray tracer.
 
+pub mod inspect;
 pub mod lesson;
 pub mod lessons;
 #[cfg(not(target_arch = "wasm32"))]

@@ -42,6 +42,10 @@ usage:
                     [--size WxH] [--set key=value]... [--frames N]
                                                  each technique's time and error against the
                                                  ray tracer, one line each (keys: shadowlab lessons, overview)
+  shadowlab inspect --lesson ID --pixel X,Y [--size WxH] [--json] [STATE as for render]
+                                                 why this pixel is lit or in shadow: the technique's
+                                                 arithmetic there and the ray tracer's answer, as
+                                                 key=value lines (visibility=, truth=, verdict=)
 ";
 
 /// A usage error: exit code 2.
@@ -74,16 +78,46 @@ impl std::error::Error for ShaderError {}
 /// What to do, parsed from the arguments.
 #[derive(Debug, PartialEq)]
 pub enum Command {
-    App { lesson: Option<String>, lang: Lang },
+    App {
+        lesson: Option<String>,
+        lang: Lang,
+    },
     Lessons,
-    Shader { lesson: String, with_prelude: bool },
-    Thumbnails { out: PathBuf },
-    Stills { out: PathBuf },
+    Shader {
+        lesson: String,
+        with_prelude: bool,
+    },
+    Thumbnails {
+        out: PathBuf,
+    },
+    Stills {
+        out: PathBuf,
+    },
     ExerciseStates,
-    Exercise { lesson: String, check: Option<usize>, answer: Option<usize>, settings: Vec<(String, String)> },
+    Exercise {
+        lesson: String,
+        check: Option<usize>,
+        answer: Option<usize>,
+        settings: Vec<(String, String)>,
+    },
     Render(RenderArgs),
-    Bench { lesson: Option<String>, frames: usize, size: (u32, u32) },
-    Compare { settings: Vec<(String, String)>, frames: usize, size: (u32, u32) },
+    Bench {
+        lesson: Option<String>,
+        frames: usize,
+        size: (u32, u32),
+    },
+    Compare {
+        settings: Vec<(String, String)>,
+        frames: usize,
+        size: (u32, u32),
+    },
+    Inspect {
+        lesson: String,
+        pixel: (u32, u32),
+        size: (u32, u32),
+        settings: Vec<(String, String)>,
+        json: bool,
+    },
     Help,
 }
 
@@ -122,7 +156,7 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
         if flag == "--help" || flag == "-h" {
             return Ok(Command::Help);
         }
-        if flag == "--with-prelude" || flag == "--states" {
+        if flag == "--with-prelude" || flag == "--states" || flag == "--json" {
             flags.push((flag.clone(), String::new()));
             continue;
         }
@@ -226,6 +260,33 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
             done(&flags)?;
             Command::Render(RenderArgs { lesson, out, mask, scene, size, settings, shader })
         }
+        "inspect" => {
+            let lesson = check_lesson(
+                &take_flag(&mut flags, "--lesson").ok_or_else(|| usage("inspect needs --lesson ID"))?,
+            )?;
+            let size =
+                take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((640, 360));
+            let text = take_flag(&mut flags, "--pixel").ok_or_else(|| usage("inspect needs --pixel X,Y"))?;
+            let pixel = text
+                .split_once(',')
+                .and_then(|(x, y)| Some((x.trim().parse::<u32>().ok()?, y.trim().parse::<u32>().ok()?)))
+                .ok_or_else(|| usage(format!("--pixel: expected X,Y (whole pixels), got `{text}`")))?;
+            if pixel.0 >= size.0 || pixel.1 >= size.1 {
+                return Err(usage(format!(
+                    "--pixel {},{} is outside the {}x{} view (0..{}, 0..{})",
+                    pixel.0,
+                    pixel.1,
+                    size.0,
+                    size.1,
+                    size.0 - 1,
+                    size.1 - 1
+                )));
+            }
+            let json = take_flag(&mut flags, "--json").is_some();
+            let settings = take_settings(&mut flags)?;
+            done(&flags)?;
+            Command::Inspect { lesson, pixel, size, settings, json }
+        }
         "bench" => {
             let lesson = take_flag(&mut flags, "--lesson").map(|l| check_lesson(&l)).transpose()?;
             let frames = take_frames(&mut flags)?;
@@ -307,6 +368,9 @@ pub fn run(command: &Command) -> anyhow::Result<()> {
         Command::Render(args) => render(args)?,
         Command::Bench { lesson, frames, size } => bench(lesson.as_deref(), *frames, *size)?,
         Command::Compare { settings, frames, size } => compare(settings, *frames, *size)?,
+        Command::Inspect { lesson, pixel, size, settings, json } => {
+            inspect(lesson, *pixel, *size, settings, *json)?
+        }
         Command::App { .. } => bail!("the app is started by main"),
     }
     if GPU_FAILED.load(std::sync::atomic::Ordering::SeqCst) {

@@ -18,7 +18,7 @@ pub const MIN_DISTANCE: f32 = 2.0;
 pub const MAX_DISTANCE: f32 = 60.0;
 const MAX_PITCH: f32 = 1.55; // just short of straight down, where look_at degenerates
 const MIN_PITCH: f32 = -1.2;
-const NEAR: f32 = 0.05;
+pub const NEAR: f32 = 0.05;
 const FAR: f32 = 200.0;
 
 impl Default for OrbitCamera {

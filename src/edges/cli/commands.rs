@@ -347,3 +347,42 @@ pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow:
     }
     Ok(())
 }
+
+/// `shadowlab inspect`: one pixel explained, on the CPU (no GPU needed), as
+/// `key=value` lines or one JSON object.
+pub fn inspect(
+    lesson: &str,
+    pixel: (u32, u32),
+    size: (u32, u32),
+    settings: &[(String, String)],
+    json: bool,
+) -> anyhow::Result<()> {
+    let desc = lessons::find(lesson).context("a lesson checked by parse")?;
+    let mut state = State::new(desc, u32::MAX);
+    for note in state.apply_all(settings.iter().map(|(k, v)| (k.as_str(), v.as_str())))? {
+        eprintln!("note: {note}");
+    }
+    let scene = crate::truth::scene::Scene::demo((desc.receiver)(&state));
+    let pick = crate::course::inspect::Pick::at_pixel(pixel, size).context("a pixel checked by parse")?;
+    let inspection = crate::course::inspect::inspect(&state, &scene, pick, size);
+    let pairs = inspection.pairs();
+    if json {
+        let mut object = serde_json::Map::new();
+        for (key, value) in pairs {
+            match object.get_mut(key) {
+                // Repeated keys (taps, crossings, vertices) become arrays, in order.
+                Some(serde_json::Value::Array(items)) => items.push(value.into()),
+                Some(first) => *first = serde_json::Value::Array(vec![first.take(), value.into()]),
+                None => {
+                    object.insert(key.to_string(), value.into());
+                }
+            }
+        }
+        println!("{}", serde_json::Value::Object(object));
+    } else {
+        for (key, value) in pairs {
+            println!("{key}={value}");
+        }
+    }
+    Ok(())
+}

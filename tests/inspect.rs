@@ -1,0 +1,165 @@
+//! The pixel inspector (src/course/inspect.rs and each lesson's `inspect.rs`) is the
+//! technique's real arithmetic, not a story: over several states of each lesson,
+//! its failure states among them, random pixels' final values must be the GPU
+//! mask's (the lesson rendered on lavapipe) within one 8-bit level, and its truth
+//! the reference ray tracer's. Bar: 99.5% of the pixels per lesson; every
+//! disagreement is printed. Where the two may part: a pixel whose sample falls on a
+//! triangle's edge (the rasteriser's tie rule), and a depth comparison closer than
+//! float rounding (the GPU interpolates the point, the CPU intersects the ray).
+//! The states with the shadow map's hardware 2×2 filter are held to three levels
+//! instead of one, and this is why: the sampler keeps the four weights in fixed
+//! point (the inspector takes them to 1/256, which matched best; measured, 8 of the
+//! 220 pixels of those two states then differ by 2 or 3 levels, none by more).
+
+mod common;
+
+use common::{gpu, state};
+use shadowlab::course::inspect::{inspect_with, Pick, Rays, Verdict};
+use shadowlab::course::measure::measure;
+use shadowlab::truth::scene::Scene;
+
+const W: u32 = 320;
+const H: u32 = 180;
+
+/// A deterministic stream of pixels (a linear congruential generator).
+struct Pixels(u64);
+
+impl Iterator for Pixels {
+    type Item = (u32, u32);
+    fn next(&mut self) -> Option<(u32, u32)> {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let r = (self.0 >> 33) as u32;
+        Some((r % W, (r / W) % H))
+    }
+}
+
+/// Check `per_state` covered pixels of each state, each within its number of 8-bit
+/// levels of the mask.
+fn check(lesson: &str, states: &[(&[(&str, &str)], i32)], per_state: usize) {
+    let gpu = gpu();
+    let (mut compared, mut agreeing) = (0, 0);
+    let mut listed = Vec::new();
+    for (k, &(pairs, levels)) in states.iter().enumerate() {
+        let state = state(&gpu, lesson, pairs);
+        let m = measure(&gpu, state.clone(), W, H, None).unwrap();
+        let scene = Scene::demo((state.desc().receiver)(&state));
+        let rays = Rays::new(&scene);
+        let mut taken = 0;
+        for (i, j) in Pixels(k as u64 * 7919 + 17).take(per_state * 20) {
+            let index = (j * W + i) as usize;
+            let covered = m.mask[index * 4 + 3] > 0;
+            let truth = m.truth.pixels[index];
+            if !covered || truth.mesh.is_none() {
+                continue;
+            }
+            let inspection =
+                inspect_with(&state, &scene, &rays, Pick::at_pixel((i, j), (W, H)).unwrap(), (W, H));
+            assert_ne!(
+                inspection.verdict,
+                Verdict::NoSurface,
+                "{lesson} {pairs:?} {i},{j}: a surface in the truth"
+            );
+            let explanation = inspection.explanation.as_ref().expect("every lesson has an inspector");
+            let gpu_value = m.mask[index * 4];
+            let cpu_value = (explanation.visibility * 255.0).round() as i32;
+            let truth_agrees = inspection.truth.is_some_and(|t| t.lit == truth.lit);
+            compared += 1;
+            if (cpu_value - gpu_value as i32).abs() <= levels && truth_agrees {
+                agreeing += 1;
+            } else {
+                listed.push(format!(
+                    "{lesson} {pairs:?} pixel {i},{j}: inspector {cpu_value}, GPU mask {gpu_value}; truth {} vs reference {}",
+                    inspection.truth.is_some_and(|t| t.lit),
+                    truth.lit
+                ));
+            }
+            taken += 1;
+            if taken == per_state {
+                break;
+            }
+        }
+        assert_eq!(taken, per_state, "{lesson} {pairs:?}: too few covered pixels");
+    }
+    for line in &listed {
+        eprintln!("{line}");
+    }
+    let share = agreeing as f64 / compared as f64;
+    eprintln!("{lesson}: {agreeing} of {compared} pixels agree ({:.2}%)", 100.0 * share);
+    assert!(compared >= 500, "{lesson}: {compared} pixels compared");
+    assert!(share >= 0.995, "{lesson}: {agreeing} of {compared} agree");
+}
+
+#[test]
+fn shadow_maps_inspector_is_the_mask() {
+    check(
+        "shadow-maps",
+        &[
+            (&[], 3),
+            (&[("bias", "0"), ("slope", "0")], 3),
+            (&[("map-size", "64"), ("filter", "none")], 1),
+            (&[("filter", "pcf"), ("pcf", "5")], 1),
+            (&[("bias", "0.4"), ("light", "-3,3,2"), ("filter", "none")], 1),
+        ],
+        110,
+    );
+}
+
+#[test]
+fn shadow_volumes_inspector_is_the_mask() {
+    check(
+        "shadow-volumes",
+        &[
+            (&[], 1),
+            (&[("method", "zpass")], 1),
+            (&[("method", "zpass"), ("view", "inside")], 1),
+            (&[("view", "inside")], 1),
+            (&[("segments", "8")], 1),
+        ],
+        110,
+    );
+}
+
+#[test]
+fn projected_shadows_inspector_is_the_mask() {
+    check(
+        "projected-shadows",
+        &[
+            (&[], 1),
+            (&[("blend-once", "0"), ("samples", "8")], 1),
+            (&[("clip", "0")], 1),
+            (&[("samples", "16"), ("radius", "1")], 1),
+            (&[("formula", "slide")], 1),
+        ],
+        110,
+    );
+}
+
+#[test]
+fn vertex_shadows_inspector_is_the_mask() {
+    check(
+        "vertex-shadows",
+        &[
+            (&[], 1),
+            (&[("cells", "4"), ("light2-on", "0")], 1),
+            (&[("cells", "64")], 1),
+            (&[("light", "-2,3,1")], 1),
+            (&[("cells", "1")], 1),
+        ],
+        110,
+    );
+}
+
+#[test]
+fn light_maps_inspector_is_the_mask() {
+    check(
+        "light-maps",
+        &[
+            (&[], 1),
+            (&[("filter", "nearest"), ("texels", "32")], 1),
+            (&[("rebake", "0"), ("moved-light", "-2,5,1")], 1),
+            (&[("light2-on", "1")], 1),
+            (&[("samples", "8"), ("texels", "64")], 1),
+        ],
+        110,
+    );
+}
