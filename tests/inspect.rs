@@ -163,3 +163,103 @@ fn light_maps_inspector_is_the_mask() {
         110,
     );
 }
+
+/// Every "ask a pixel why" link in the texts pins a pixel that shows what its
+/// paragraph says, at several view sizes (a page, an embed, a phone, the CLI's), and
+/// the paragraph's fix makes the same pixel agree (or, for double blending, leaves
+/// one layer).
+#[test]
+fn every_inspect_link_in_the_texts_shows_what_its_paragraph_says() {
+    use shadowlab::course::inspect::{inspect, Inspection, PIN_KEY};
+    use shadowlab::course::lesson::{query_pairs, State};
+    use shadowlab::i18n::Lang;
+    type Claim = fn(&Inspection) -> bool;
+    // The lesson, what the link shows, the paragraph's fix and what it shows then.
+    let claims: [(&str, Claim, &[(&str, &str)], Claim); 5] = [
+        (
+            "shadow-maps",
+            |i| {
+                i.verdict == Verdict::FalseShadow
+                    && i.explanation
+                        .as_ref()
+                        .and_then(|e| e.cause.as_ref())
+                        .is_some_and(|c| c.0.starts_with("Acne"))
+            },
+            &[("bias", "0.02"), ("slope", "1.5")],
+            |i| i.verdict == Verdict::Agree,
+        ),
+        (
+            "shadow-volumes",
+            |i| {
+                i.verdict == Verdict::FalseShadow
+                    && i.explanation
+                        .as_ref()
+                        .is_some_and(|e| e.steps.iter().any(|s| s.key == "camera_inside"))
+            },
+            &[("method", "zfail")],
+            |i| i.verdict == Verdict::Agree,
+        ),
+        (
+            "projected-shadows",
+            |i| {
+                i.explanation
+                    .as_ref()
+                    .is_some_and(|e| e.steps.iter().any(|s| s.key == "layers" && s.value == "2"))
+            },
+            &[("blend-once", "1")],
+            |i| {
+                i.explanation
+                    .as_ref()
+                    .is_some_and(|e| e.steps.iter().any(|s| s.key == "layers" && s.value == "1"))
+            },
+        ),
+        (
+            "vertex-shadows",
+            |i| i.verdict == Verdict::MissedShadow,
+            &[("cells", "64")],
+            |i| i.verdict == Verdict::Agree,
+        ),
+        (
+            "light-maps",
+            |i| {
+                i.verdict == Verdict::FalseShadow
+                    && i.explanation
+                        .as_ref()
+                        .is_some_and(|e| e.steps.iter().any(|s| s.key == "stale" && s.value == "1"))
+            },
+            &[("rebake", "1")],
+            |i| i.verdict == Verdict::Agree,
+        ),
+    ];
+    for (lesson, shows, fix, fixed) in claims {
+        let desc = shadowlab::course::lessons::find(lesson).unwrap();
+        let text = desc.text(Lang::En);
+        let links: Vec<&str> = text
+            .split("](?")
+            .skip(1)
+            .filter_map(|rest| rest.split(')').next())
+            .map(|q| q.split(" \"").next().unwrap_or(q))
+            .filter(|q| q.contains(&format!("{PIN_KEY}=")))
+            .collect();
+        assert_eq!(links.len(), 1, "{lesson}: one inspect link, got {links:?}");
+        for size in [(640, 360), (900, 700), (1280, 720), (535, 461)] {
+            let mut state = State::new(desc, 8192);
+            let mut pick = None;
+            for (k, v) in query_pairs(links[0]) {
+                if k == PIN_KEY {
+                    pick = Some(Pick::parse(v).unwrap());
+                } else {
+                    state.apply(k, v).unwrap();
+                }
+            }
+            let pick = pick.unwrap();
+            let scene = Scene::demo((desc.receiver)(&state));
+            let seen = inspect(&state, &scene, pick, size);
+            assert!(shows(&seen), "{lesson} at {size:?}: the link shows {:?}", seen.pairs());
+            state.apply_all(fix.iter().copied()).unwrap();
+            let scene = Scene::demo((desc.receiver)(&state));
+            let after = inspect(&state, &scene, pick, size);
+            assert!(fixed(&after), "{lesson} at {size:?}: after {fix:?}: {:?}", after.pairs());
+        }
+    }
+}

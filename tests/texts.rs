@@ -41,6 +41,13 @@ fn every_preset_link_and_set_mention_is_a_state_of_its_lesson() {
                 count += 1;
                 let mut state = State::new(desc, 8192);
                 for (k, v) in query_pairs(query) {
+                    // A pinned pixel is not state: fractions of the view.
+                    if k == shadowlab::course::inspect::PIN_KEY {
+                        if let Err(e) = shadowlab::course::inspect::Pick::parse(v) {
+                            failures.push(format!("{} ({lang:?}): `{query}`: {e}", desc.id));
+                        }
+                        continue;
+                    }
                     match state.apply(k, v) {
                         Ok(None) => {}
                         Ok(Some(note)) => failures.push(format!("{} ({lang:?}): `{query}`: {note}", desc.id)),

@@ -21,7 +21,21 @@ pub struct Pick {
     pub y: f32,
 }
 
+/// The key of a pinned pixel in preset links, page URLs and the embed API's
+/// `shadowlab:set`: `inspect=X,Y`, fractions of the view. It is not state: it pins
+/// a pixel of whatever the state shows.
+pub const PIN_KEY: &str = "inspect";
+
 impl Pick {
+    /// `X,Y` (fractions of the view, 0..1), or why not.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let bad = || format!("inspect={text} ignored: X,Y, fractions of the view (0..1)");
+        let (x, y) = text.split_once(',').ok_or_else(bad)?;
+        let (x, y) =
+            (x.trim().parse::<f32>().map_err(|_| bad())?, y.trim().parse::<f32>().map_err(|_| bad())?);
+        Self::new(x, y).ok_or_else(bad)
+    }
+
     /// The fractions, if both are finite and within the view.
     pub fn new(x: f32, y: f32) -> Option<Self> {
         ((0.0..=1.0).contains(&x) && (0.0..=1.0).contains(&y)).then_some(Self { x, y })

@@ -149,6 +149,14 @@ impl Host for PageHost {
         }
     }
 
+    /// `data-inspection`: the pinned pixel's `key=value` lines, one per line.
+    fn inspected(&mut self, pairs: &[(&'static str, String)]) {
+        if let Some(canvas) = self.canvas() {
+            let text: Vec<String> = pairs.iter().map(|(k, v)| format!("{k}={v}")).collect();
+            set_attribute(&canvas, "data-inspection", &text.join("\n"));
+        }
+    }
+
     fn share_label(&self) -> Tr {
         tr("Copy link to this view", "Копировать ссылку на этот вид")
     }
@@ -413,7 +421,7 @@ impl WebHandle {
                     if desc.on_screen {
                         app.draw_on_screen();
                     }
-                    for problem in app.apply_settings(&settings) {
+                    for problem in app.apply_pairs(&settings) {
                         warn(&format!("shadowlab: {problem}"));
                     }
                     let backend = match backend_name(app.gpu()) {
@@ -483,7 +491,7 @@ impl WebHandle {
                 pairs.push((k, v));
             }
         }
-        problems.extend(app.apply_settings(&pairs));
+        problems.extend(app.apply_pairs(&pairs));
         app.request_frame();
         problems
     }
@@ -492,6 +500,13 @@ impl WebHandle {
     /// `shadowlabCheck(n)`); the verdict arrives in `data-exercises`.
     pub fn check_exercise(&self, n: usize) -> bool {
         self.runner.app_mut::<App>().is_some_and(|mut app| app.check_exercise(n))
+    }
+
+    /// The embed API's `shadowlab:inspect`: pin the pixel at (x, y), fractions of
+    /// the view; its explanation arrives in `data-inspection`. `false` outside the
+    /// view, or in a lesson without an inspector (the overview).
+    pub fn inspect(&self, x: f32, y: f32) -> bool {
+        self.runner.app_mut::<App>().is_some_and(|mut app| app.inspect_at(x, y))
     }
 
     /// Answer question `n` with option `k` (both from 1) and reveal it.

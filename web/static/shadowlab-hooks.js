@@ -6,6 +6,10 @@
 export function installTestHooks(page) {
   window.shadowlabCheck = (n) => !!page.handle && page.handle.check_exercise(n);
   window.shadowlabAnswer = (n, k) => !!page.handle && page.handle.answer_exercise(n, k);
+  // The pixel inspector and the state, as the embed API's messages do (for lesson
+  // pages, which take no messages): the explanation is in the canvas's data-inspection.
+  window.shadowlabInspect = (x, y) => !!page.handle && page.handle.inspect(x, y);
+  window.shadowlabSet = (query) => (page.handle ? page.handle.set_state(query) : ['not running']);
 
   // For the soak test: the wasm's linear memory and (in Chromium) the JS heap, in bytes.
   window.shadowlabMemory = () => ({

@@ -3,7 +3,8 @@
 // slide's lesson draws, each step (fragment) puts the lesson in its state and a
 // step back restores the one before; keys go to the deck until the lesson is
 // clicked, Esc gives them back; the print view shows a still on every live slide.
-// The API: a parent page sets, resets and switches lessons and hears every state;
+// The API: a parent page sets, resets and switches lessons and hears every state,
+// points at a pixel and hears its explanation;
 // malformed messages change nothing. And the browser soak (300 resolution changes,
 // 100 lesson switches in one page, wasm memory and JS heap level off).
 import { test, before, after } from 'node:test';
@@ -206,6 +207,30 @@ test('embed API: set, reset and lesson from a parent page; every change is poste
   const error = await next('shadowlab:error', n);
   assert.match(error.error, /unknown lesson/);
   assert.equal(await frame.evaluate(() => document.getElementById('lesson-canvas').dataset.lesson), 'shadow-volumes');
+  await page.close();
+  assert.deepEqual(problems, []);
+});
+
+test('embed API: a slide points at a pixel and hears its explanation', async () => {
+  const { page, problems, next, heardCount, tell } = await parent();
+  let n = await heardCount();
+  await tell({ type: 'shadowlab:inspect', x: 0.5, y: 0.75 });
+  const heard = await next('shadowlab:inspection', n, 30_000);
+  assert.equal(heard.lesson, 'shadow-maps');
+  for (const key of ['pixel', 'visibility', 'truth', 'verdict']) assert.ok(key in heard.inspection, `${key}: ${JSON.stringify(heard.inspection)}`);
+  assert.match(heard.inspection.verdict, /^(agree|false_shadow|missed_shadow|no_surface)$/);
+  // A changed state explains the same pixel again.
+  n = await heardCount();
+  await tell({ type: 'shadowlab:set', state: 'bias=0&slope=0' });
+  const again = await next('shadowlab:inspection', n, 30_000);
+  assert.equal(again.inspection.pixel, heard.inspection.pixel);
+  assert.ok(again.inspection.tap || again.inspection.faces_light || again.inspection.outside, JSON.stringify(again.inspection));
+  for (const bad of [{ x: 2, y: 0.5 }, { x: 'a', y: 0.5 }, { y: 0.5 }]) {
+    n = await heardCount();
+    await tell({ type: 'shadowlab:inspect', ...bad });
+    const error = await next('shadowlab:error', n);
+    assert.match(error.error, /fractions of the view/);
+  }
   await page.close();
   assert.deepEqual(problems, []);
 });

@@ -121,6 +121,42 @@ for (const backend of ['webgpu', 'webgl2']) {
     });
   }
 
+  // The pixel inspector as a student meets it: I, then a click in the view, pins a
+  // pixel and explains it; at bias 0 some lit receiver pixel is acne and says so;
+  // with the default bias the same pixel agrees with the ray tracer.
+  test(`${backend}: the inspector names acne at bias 0 and agrees once the bias is back`, async () => {
+    const { page, problems } = await open(backend, '/en/shadow-maps.html?bias=0&slope=0&controls=0&inset=0', { width: 900, height: 700 });
+    await firstFrame(page);
+    const canvas = page.locator('#lesson-canvas');
+    const box = await canvas.boundingBox();
+    await canvas.click({ position: { x: 5, y: 5 } }); // focus, as a user clicks first
+    await page.keyboard.press('i');
+    await canvas.click({ position: { x: box.width * 0.5, y: box.height * 0.8 } });
+    await page.waitForFunction(() => !!document.getElementById('lesson-canvas').dataset.inspection, null, { timeout: 30_000 });
+    const inspection = () => page.evaluate(() => document.getElementById('lesson-canvas').dataset.inspection);
+    const read = (text) => Object.fromEntries(text.split('\n').map((l) => [l.slice(0, l.indexOf('=')), l.slice(l.indexOf('=') + 1)]));
+    assert.match(await inspection(), /^verdict=/m, 'a click pinned a pixel');
+    // Scan the receiver's near half for an acne pixel.
+    let acne = null;
+    for (let k = 0; k < 60 && !acne; k++) {
+      const [x, y] = [0.2 + 0.6 * ((k * 0.618) % 1), 0.6 + 0.35 * ((k * 0.382) % 1)];
+      const before = await inspection();
+      assert.ok(await page.evaluate(([x, y]) => window.shadowlabInspect(x, y), [x, y]));
+      await page.waitForFunction((b) => document.getElementById('lesson-canvas').dataset.inspection !== b, before, { timeout: 20_000 }).catch(() => {});
+      const got = read(await inspection());
+      if (got.verdict === 'false_shadow' && /^Acne/.test(got.cause || '')) acne = { x, y, got };
+    }
+    assert.ok(acne, 'no acne pixel found at bias 0');
+    assert.equal(acne.got.truth, 'lit');
+    assert.ok(Number(acne.got.visibility) < 0.5, JSON.stringify(acne.got));
+    assert.deepEqual(await page.evaluate(() => window.shadowlabSet('bias=0.02&slope=1.5')), []);
+    await page.waitForFunction(() => /^verdict=agree$/m.test(document.getElementById('lesson-canvas').dataset.inspection || ''), null, { timeout: 30_000 });
+    assert.equal(read(await inspection()).pixel, acne.got.pixel, 'the same pixel, pinned through the change');
+    await canvas.screenshot({ path: path.join(out, `${backend}-inspector.png`) });
+    await page.close();
+    assert.deepEqual(problems, []);
+  });
+
   test(`${backend}: state in the URL is reproduced`, async () => {
     const { page, problems } = await open(backend, '/en/shadow-maps.html?light=2,4,1&normal=0,1,0&res=512&pcf=3&filter=pcf');
     await firstFrame(page);

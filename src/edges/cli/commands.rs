@@ -342,6 +342,26 @@ pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow:
             if let Some(gpu_ms) = stage.frame_times(&target).gpu_total() {
                 extra.push_str(&format!(" gpu_ms={gpu_ms:.2}"));
             }
+            // The pixel inspector's CPU time for one pinned pixel of this state
+            // (what a change costs on top of its frame while a pixel is pinned).
+            if desc.inspect.is_some() {
+                let scene = stage.scene(&gpu).clone();
+                let pick = crate::course::inspect::Pick { x: 0.5, y: 0.6 };
+                let mut times: Vec<f64> = (0..5)
+                    .map(|_| {
+                        let start = Instant::now();
+                        std::hint::black_box(crate::course::inspect::inspect(
+                            &stage.state,
+                            &scene,
+                            pick,
+                            (w, h),
+                        ));
+                        start.elapsed().as_secs_f64() * 1e3
+                    })
+                    .collect();
+                times.sort_by(f64::total_cmp);
+                extra.push_str(&format!(" inspect_ms={:.2}", times[2]));
+            }
             println!("bench lesson={} res={res} size={w}x{h} median_ms={median_ms:.2} moving_light_ms={moving_ms:.2} frames={frames}{extra}", desc.id);
         }
     }

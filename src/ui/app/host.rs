@@ -47,6 +47,9 @@ pub trait Host {
     fn shader_report(&mut self, _status: &str, _problems: &[String], _agreement: Option<f64>) {}
     /// The Exercises tab's verdicts, when they change (`1=met;2=not-met;3=-;4=right`).
     fn exercise_report(&mut self, _report: &str) {}
+    /// The pinned pixel's explanation, when it is computed (`key=value` pairs, see
+    /// [`crate::course::inspect::Inspection::pairs`]).
+    fn inspected(&mut self, _pairs: &[(&'static str, String)]) {}
 }
 
 /// Where the app put things, in CSS px (egui points) from the canvas's top left.

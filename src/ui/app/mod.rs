@@ -7,6 +7,7 @@
 //! what the page hears in `host`; when a frame is drawn is `crate::ui::schedule`'s.
 
 mod host;
+mod inspector;
 mod panels;
 mod shortcuts;
 mod viewport;
@@ -121,6 +122,8 @@ pub struct App {
     editor_rect: Option<egui::Rect>,
     /// The agreement figure the Shader tab shows.
     probe: crate::course::probe::Probe,
+    /// The pixel inspector: pick mode and the pinned pixel.
+    inspector: inspector::Inspector,
     /// Where the toggle button and the light's dot were drawn this frame.
     toggle: Option<egui::Rect>,
     light_dot: Option<egui::Pos2>,
@@ -186,6 +189,7 @@ impl App {
             editor: None,
             editor_rect: None,
             probe: Default::default(),
+            inspector: Default::default(),
             exercises: Default::default(),
             toggle: None,
             light_dot: None,
@@ -273,9 +277,27 @@ impl App {
             .into_iter()
             .map(|(k, v)| (k.to_string(), v.to_string()))
             .collect();
-        for problem in self.apply_settings(&pairs) {
+        for problem in self.apply_pairs(&pairs) {
             self.message = Message::Error(problem);
         }
+    }
+
+    /// State pairs applied as [`App::apply_settings`] does, and an `inspect=X,Y`
+    /// among them pinning that pixel; what was refused, each with its reason.
+    pub fn apply_pairs(&mut self, pairs: &[(String, String)]) -> Vec<String> {
+        let pin_key = crate::course::inspect::PIN_KEY;
+        let (pins, state): (Vec<_>, Vec<_>) = pairs.iter().cloned().partition(|(k, _)| k == pin_key);
+        let mut problems = self.apply_settings(&state);
+        for (_, value) in pins {
+            match crate::course::inspect::Pick::parse(&value) {
+                Ok(pick) if self.inspect_at(pick.x, pick.y) => {}
+                Ok(_) => {
+                    problems.push(format!("inspect={value} ignored: this lesson has no pixel inspector"))
+                }
+                Err(problem) => problems.push(problem),
+            }
+        }
+        problems
     }
 
     /// Check exercise `n` (from 1) in the current state, as its Check button does;
@@ -351,6 +373,19 @@ impl App {
         self.bench = Bench::Wanted(frames, motion, finish);
     }
 
+    /// Pin the pixel at (x, y), fractions of the view (the embed API's
+    /// `shadowlab:inspect`); `false` outside the view or in a lesson without an
+    /// inspector. Its explanation goes to the host with the next frame.
+    pub fn inspect_at(&mut self, x: f32, y: f32) -> bool {
+        let Some(pick) = crate::course::inspect::Pick::new(x, y) else { return false };
+        if self.stage.desc().inspect.is_none() {
+            return false;
+        }
+        self.inspector.pin = Some(pick);
+        self.request_frame();
+        true
+    }
+
     /// Another lesson in the same window (the desktop's lesson list, the embed API).
     /// The light, the plane and the camera stay where they were.
     pub fn switch_lesson(&mut self, id: &str) {
@@ -360,6 +395,9 @@ impl App {
             self.stage.budget = Some(FRAME_BUDGET);
             // Keep where the learner put the light, plane and camera across lessons.
             self.stage.state.common = common;
+            if desc.inspect.is_none() {
+                self.inspector.leave();
+            }
             self.schedule.invalidate();
             self.message = Message::None;
             self.open_editor();

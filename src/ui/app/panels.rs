@@ -138,6 +138,10 @@ impl App {
             return;
         }
         egui::ScrollArea::vertical().show(ui, |ui| {
+            if self.stage.desc().inspect.is_some() {
+                self.inspector.panel_ui(ui, self.lang);
+                ui.separator();
+            }
             controls_ui(ui, &mut self.stage.state, self.lang, &mut self.message);
             ui.separator();
             if let Some(progress) = self.stage.progress() {

@@ -5,7 +5,8 @@ use super::*;
 use crate::course::lesson::Change;
 
 /// The keys for slides: arrows and PgUp/PgDn move the light, [ and ] halve and
-/// double the resolution, H hides the controls, R resets.
+/// double the resolution, H hides the controls, R resets, I picks a pixel to
+/// inspect, Esc leaves that.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Shortcut {
     /// Move the light by this many steps along each axis.
@@ -14,10 +15,14 @@ pub enum Shortcut {
     Resolution(f32),
     ToggleControls,
     Reset,
+    /// The pixel inspector's pick mode on or off.
+    Inspect,
+    /// Leave pick mode and unpin the pixel.
+    Escape,
 }
 
 impl Shortcut {
-    const KEYS: [(egui::Key, Shortcut); 10] = {
+    const KEYS: [(egui::Key, Shortcut); 12] = {
         use egui::Key;
         use glam::Vec3;
         [
@@ -31,6 +36,8 @@ impl Shortcut {
             (Key::OpenBracket, Shortcut::Resolution(0.5)),
             (Key::H, Shortcut::ToggleControls),
             (Key::R, Shortcut::Reset),
+            (Key::I, Shortcut::Inspect),
+            (Key::Escape, Shortcut::Escape),
         ]
     };
 
@@ -93,6 +100,14 @@ impl App {
             }
             Shortcut::Reset => {
                 state.reset();
+                Ok(None)
+            }
+            Shortcut::Inspect => {
+                self.inspector.toggle();
+                Ok(None)
+            }
+            Shortcut::Escape => {
+                self.inspector.leave();
                 Ok(None)
             }
         };

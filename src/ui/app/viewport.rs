@@ -252,6 +252,13 @@ impl App {
             ui.painter().text(at, egui::Align2::LEFT_TOP, &text, font, egui::Color32::WHITE);
         }
         self.view_input_ui(ui, rect, &response);
+        // The pinned pixel explained (recomputed only when something changed), over the view.
+        if self.inspector.pin.is_some() {
+            if let Some(inspection) = self.inspector.update(&mut self.stage, &self.gpu, (w, h)) {
+                self.host.inspected(&inspection.pairs());
+            }
+            self.inspector.paint(&ui.painter_at(rect), rect, &self.stage.state, (w, h));
+        }
         if self.schedule.is_shown() {
             self.bench_ui((w, h), smooth);
         }
@@ -278,6 +285,16 @@ impl App {
                 egui::Color32::from_rgb(255, 214, 90),
                 egui::Stroke::new(2.0, egui::Color32::BLACK),
             );
+        }
+        // Pick mode: a click or a long press pins the pixel under it.
+        if self.inspector.picking
+            && self.stage.desc().inspect.is_some()
+            && (response.clicked() || response.long_touched())
+        {
+            if let Some(p) = response.interact_pointer_pos() {
+                let at = (p - rect.min) / rect.size();
+                self.inspector.pin = crate::course::inspect::Pick::new(at.x, at.y);
+            }
         }
         if response.drag_started() {
             let origin = ui.input(|i| i.pointer.press_origin());

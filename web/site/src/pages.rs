@@ -296,8 +296,8 @@ pub fn embed_page(base_url: Option<&str>) -> String {
 <div id="lesson-canvas-fallback" class="fallback" hidden><p class="text"></p><p class="why"></p></div>
 <p id="lesson-canvas-status" class="status" hidden></p>
 <details class="help"><summary>?</summary>
-<p lang="en">Keys (click the canvas first): arrows and PgUp/PgDn move the light, [ and ] halve and double the resolution, H hides or shows the controls, R resets. URL: <code>?lesson=ID&amp;lang=en|ru&amp;scale=1.5&amp;controls=0</code> and any control, e.g. <code>&amp;light=2,4,1&amp;res=512</code>.</p>
-<p lang="ru">Клавиши (сначала щёлкните по холсту): стрелки и PgUp/PgDn двигают свет, [ и ] делят и удваивают разрешение, H прячет и показывает панель, R сбрасывает. Адрес: <code>?lesson=ID&amp;lang=en|ru&amp;scale=1.5&amp;controls=0</code> и любой регулятор, например <code>&amp;light=2,4,1&amp;res=512</code>.</p>
+<p lang="en">Keys (click the canvas first): arrows and PgUp/PgDn move the light, [ and ] halve and double the resolution, H hides or shows the controls, R resets, I picks a pixel to inspect (click it; Esc leaves). URL: <code>?lesson=ID&amp;lang=en|ru&amp;scale=1.5&amp;controls=0</code> and any control, e.g. <code>&amp;light=2,4,1&amp;res=512</code>.</p>
+<p lang="ru">Клавиши (сначала щёлкните по холсту): стрелки и PgUp/PgDn двигают свет, [ и ] делят и удваивают разрешение, H прячет и показывает панель, R сбрасывает, I выбирает пиксель для исследования (щёлкните по нему; Esc — выход). Адрес: <code>?lesson=ID&amp;lang=en|ru&amp;scale=1.5&amp;controls=0</code> и любой регулятор, например <code>&amp;light=2,4,1&amp;res=512</code>.</p>
 </details>
 {preload}<script type="module" src="shadowlab-page.js"></script>
 </body>

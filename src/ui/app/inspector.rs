@@ -1,0 +1,120 @@
+//! The pixel inspector in the app: a pick mode (the controls' toggle, the `I` key,
+//! a long press on a touch screen), a pixel pinned in view fractions (so a resize
+//! keeps it on the same spot), its explanation ([`crate::course::inspect`])
+//! recomputed only when the state, the view's size or the pin changes, drawn over
+//! the view (a ring at the pin and the segments it talks about) and listed in the
+//! controls panel. Nothing of it runs while no pixel is pinned.
+
+use super::*;
+use crate::course::inspect::{inspect_with, to_view, Inspection, Pick, Rays, Verdict};
+
+pub(super) const INSPECT: Tr =
+    tr("Inspect a pixel (I): click the view", "Исследовать пиксель (I): щёлкните по виду");
+const UNPIN: Tr = tr("Unpin", "Открепить");
+const HINT: Tr = tr(
+    "Click (or long-press) a pixel of the view to ask why it is lit or dark.",
+    "Щёлкните (или нажмите и удерживайте) пиксель вида, чтобы узнать, почему он светлый или тёмный.",
+);
+
+#[derive(Default)]
+pub(super) struct Inspector {
+    /// Pick mode: a click in the view pins the pixel under it.
+    pub(super) picking: bool,
+    pub(super) pin: Option<Pick>,
+    /// The last explanation and what it was for.
+    shown: Option<((State, u32, u32, Pick), Inspection)>,
+    /// The scene's rays, kept while the scene stays (a moved light keeps them).
+    rays: Option<(crate::truth::scene::ReceiverDesc, Rays)>,
+}
+
+impl Inspector {
+    pub(super) fn toggle(&mut self) {
+        self.picking = !self.picking;
+    }
+
+    /// Leave the mode and forget the pin (Esc).
+    pub(super) fn leave(&mut self) {
+        self.picking = false;
+        self.pin = None;
+        self.shown = None;
+    }
+
+    /// The explanation for the pin in this state at the view's size, computed when
+    /// any of them changed: `Some` then, `None` when it stands.
+    pub(super) fn update(&mut self, stage: &mut Stage, gpu: &Gpu, (w, h): (u32, u32)) -> Option<&Inspection> {
+        let pin = self.pin?;
+        let key = (stage.state.clone(), w, h, pin);
+        if self.shown.as_ref().is_some_and(|(k, _)| *k == key) {
+            return None;
+        }
+        let state = stage.state.clone();
+        let scene = stage.scene(gpu);
+        if self.rays.as_ref().is_none_or(|(r, _)| *r != scene.receiver) {
+            self.rays = Some((scene.receiver, Rays::new(scene)));
+        }
+        let rays = &self.rays.as_ref()?.1;
+        let inspection = inspect_with(&state, scene, rays, pin, (w, h));
+        self.shown = Some((key, inspection));
+        self.shown.as_ref().map(|(_, i)| i)
+    }
+
+    pub(super) fn inspection(&self) -> Option<&Inspection> {
+        self.pin.and(self.shown.as_ref().map(|(_, i)| i))
+    }
+
+    /// The toggle and, with a pixel pinned, its explanation (the controls tab).
+    pub(super) fn panel_ui(&mut self, ui: &mut egui::Ui, lang: Lang) {
+        ui.checkbox(&mut self.picking, INSPECT.get(lang));
+        if self.picking && self.pin.is_none() {
+            ui.weak(HINT.get(lang));
+        }
+        let Some(inspection) = self.inspection() else { return };
+        let colour = verdict_colour(inspection.verdict);
+        let lines = inspection.lines(lang);
+        let mut unpin = false;
+        egui::Frame::group(ui.style()).stroke(egui::Stroke::new(1.5, colour)).show(ui, |ui| {
+            for line in &lines {
+                ui.label(egui::RichText::new(line).small());
+            }
+            unpin = ui.small_button(UNPIN.get(lang)).clicked();
+        });
+        if unpin {
+            self.pin = None;
+            self.shown = None;
+        }
+    }
+
+    /// The ring at the pin and the explanation's segments, over the view `rect`
+    /// (the state's camera at the view's pixel size).
+    pub(super) fn paint(&self, painter: &egui::Painter, rect: egui::Rect, state: &State, (w, h): (u32, u32)) {
+        let Some(pin) = self.pin else { return };
+        let scale = egui::vec2(rect.width() / w as f32, rect.height() / h as f32);
+        let at = |p: glam::Vec2| rect.min + egui::vec2(p.x * scale.x, p.y * scale.y);
+        if let Some(explanation) = self.inspection().and_then(|i| i.explanation.as_ref()) {
+            let clip = state.clip_from_world(w, h);
+            for mark in explanation.marks.iter().take(200) {
+                let (Some(a), Some(b)) = (to_view(clip, mark.from, (w, h)), to_view(clip, mark.to, (w, h)))
+                else {
+                    continue;
+                };
+                let [r, g, b_] = mark.colour;
+                painter
+                    .line_segment([at(a), at(b)], egui::Stroke::new(1.5, egui::Color32::from_rgb(r, g, b_)));
+            }
+        }
+        let centre = rect.min + egui::vec2(pin.x * rect.width(), pin.y * rect.height());
+        let colour = self.inspection().map_or(egui::Color32::WHITE, |i| verdict_colour(i.verdict));
+        painter.circle_stroke(centre, 7.0, egui::Stroke::new(3.0, egui::Color32::BLACK));
+        painter.circle_stroke(centre, 7.0, egui::Stroke::new(1.5, colour));
+    }
+}
+
+/// The heatmap's colours: agree white, false shadow red, missed shadow blue.
+fn verdict_colour(verdict: Verdict) -> egui::Color32 {
+    match verdict {
+        Verdict::Agree => egui::Color32::from_rgb(235, 235, 235),
+        Verdict::FalseShadow => egui::Color32::from_rgb(255, 70, 70),
+        Verdict::MissedShadow => egui::Color32::from_rgb(70, 140, 255),
+        Verdict::NoSurface => egui::Color32::GRAY,
+    }
+}
