@@ -174,8 +174,9 @@ fn every_inspect_link_in_the_texts_shows_what_its_paragraph_says() {
     use shadowlab::course::lesson::{query_pairs, State};
     use shadowlab::i18n::Lang;
     type Claim = fn(&Inspection) -> bool;
-    // The lesson, what the link shows, the paragraph's fix and what it shows then.
-    let claims: [(&str, Claim, &[(&str, &str)], Claim); 5] = [
+    /// The lesson, what its link shows, the paragraph's fix and what it shows then.
+    type Row = (&'static str, Claim, &'static [(&'static str, &'static str)], Claim);
+    let claims: [Row; 5] = [
         (
             "shadow-maps",
             |i| {
