@@ -157,6 +157,24 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.deepEqual(problems, []);
   });
 
+  // Each lesson's "ask a pixel why" link, opened as a page URL: the pixel is pinned
+  // and explained in the panel (screenshots for a person to look at).
+  for (const id of lessons.filter((id) => id !== 'overview')) {
+    test(`${backend}: ${id}'s inspect link pins and explains its pixel`, async () => {
+      const text = fs.readFileSync(path.join(root, 'lessons', id, 'en.md'), 'utf8');
+      const query = text.match(/\]\(\?([^)\s"]*inspect=[^)\s"]*)/)[1];
+      const { page, problems } = await open(backend, `/en/${id}.html?${query}`, { width: 1300, height: 800 });
+      await page.waitForFunction(() => /^verdict=/m.test(document.getElementById('lesson-canvas').dataset.inspection || ''), null, { timeout: 60_000 });
+      const inspection = await attr(page, 'data-inspection');
+      assert.match(inspection, /^visibility=/m);
+      assert.match(inspection, /^truth=(lit|shadow)$/m);
+      await page.waitForTimeout(300);
+      await page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-inspector-${id}.png`) });
+      await page.close();
+      assert.deepEqual(problems, []);
+    });
+  }
+
   test(`${backend}: state in the URL is reproduced`, async () => {
     const { page, problems } = await open(backend, '/en/shadow-maps.html?light=2,4,1&normal=0,1,0&res=512&pcf=3&filter=pcf');
     await firstFrame(page);
