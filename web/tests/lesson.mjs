@@ -36,6 +36,8 @@ export function holds(have, want) {
   return Object.entries(wanted).every(([k, v]) => {
     if (inside && k === 'view') return state.camera !== DEFAULT_CAMERA;
     if (inside && k === 'camera') return true;
+    // A pinned pixel is not state: it shows in data-inspection, not data-state.
+    if (k === 'inspect') return true;
     const got = state[k === 'res' ? resolutionKey(state) : k];
     if (got === undefined) return false;
     let a = got.split(',').map(Number), b = v.split(',').map(Number);

@@ -3,7 +3,11 @@
 //! keeps it on the same spot), its explanation ([`crate::course::inspect`])
 //! recomputed only when the state, the view's size or the pin changes, drawn over
 //! the view (a ring at the pin and the segments it talks about) and listed in the
-//! controls panel. Nothing of it runs while no pixel is pinned.
+//! controls panel. Nothing of it runs while no pixel is pinned, and nothing while
+//! the learner is still changing the state: a slider's frames cost what they do
+//! unpinned, and the pin is explained once the state rests (a large state's
+//! explanation takes a while: shadow volumes at 512 segments cast against 240 000
+//! volume faces).
 
 use super::*;
 use crate::course::inspect::{inspect_with, to_view, Inspection, Pick, Rays, Verdict};
@@ -25,7 +29,12 @@ pub(super) struct Inspector {
     shown: Option<((State, u32, u32, Pick), Inspection)>,
     /// The scene's rays, kept while the scene stays (a moved light keeps them).
     rays: Option<(crate::truth::scene::ReceiverDesc, Rays)>,
+    /// A changed state waiting to rest, and since when it has not changed.
+    pending: Option<((State, u32, u32, Pick), web_time::Instant)>,
 }
+
+/// How long a changed state must rest before a pinned pixel is explained again.
+pub(super) const REST: web_time::Duration = crate::ui::schedule::SETTLING_PAUSE;
 
 impl Inspector {
     pub(super) fn toggle(&mut self) {
@@ -39,14 +48,35 @@ impl Inspector {
         self.shown = None;
     }
 
+    /// Whether a changed state waits to rest before the pin is explained again (the
+    /// view asks for a frame after [`REST`]).
+    pub(super) fn waiting(&self) -> bool {
+        self.pin.is_some() && self.pending.is_some()
+    }
+
     /// The explanation for the pin in this state at the view's size, computed when
-    /// any of them changed: `Some` then, `None` when it stands.
+    /// any of them changed: `Some` then, `None` when it stands. A new pin or size is
+    /// explained at once; a changed state once it has rested for [`REST`].
     pub(super) fn update(&mut self, stage: &mut Stage, gpu: &Gpu, (w, h): (u32, u32)) -> Option<&Inspection> {
         let pin = self.pin?;
         let key = (stage.state.clone(), w, h, pin);
         if self.shown.as_ref().is_some_and(|(k, _)| *k == key) {
+            self.pending = None;
             return None;
         }
+        let same_pin = self.shown.as_ref().is_some_and(|((_, sw, sh, p), _)| (*sw, *sh, *p) == (w, h, pin));
+        if same_pin {
+            let now = web_time::Instant::now();
+            match &self.pending {
+                Some((k, since)) if *k == key && now.duration_since(*since) >= REST => {}
+                Some((k, _)) if *k == key => return None,
+                _ => {
+                    self.pending = Some((key, now));
+                    return None;
+                }
+            }
+        }
+        self.pending = None;
         let state = stage.state.clone();
         let scene = stage.scene(gpu);
         if self.rays.as_ref().is_none_or(|(r, _)| *r != scene.receiver) {

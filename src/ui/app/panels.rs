@@ -138,12 +138,13 @@ impl App {
             return;
         }
         egui::ScrollArea::vertical().show(ui, |ui| {
+            controls_ui(ui, &mut self.stage.state, self.lang, &mut self.message);
+            ui.separator();
+            // After the controls, so that Tab reaches the light's slider first.
             if self.stage.desc().inspect.is_some() {
                 self.inspector.panel_ui(ui, self.lang);
                 ui.separator();
             }
-            controls_ui(ui, &mut self.stage.state, self.lang, &mut self.message);
-            ui.separator();
             if let Some(progress) = self.stage.progress() {
                 ui.add(egui::ProgressBar::new(progress).show_percentage());
             }

@@ -258,6 +258,9 @@ impl App {
                 self.host.inspected(&inspection.pairs());
             }
             self.inspector.paint(&ui.painter_at(rect), rect, &self.stage.state, (w, h));
+            if self.inspector.waiting() {
+                ui.ctx().request_repaint_after(inspector::REST);
+            }
         }
         if self.schedule.is_shown() {
             self.bench_ui((w, h), smooth);
