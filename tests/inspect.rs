@@ -165,7 +165,8 @@ fn light_maps_inspector_is_the_mask() {
 }
 
 /// Every "ask a pixel why" link in the texts pins a pixel that shows what its
-/// paragraph says, at several view sizes (a page, an embed, a phone, the CLI's), and
+/// paragraph says, at several view sizes (a page, an embed, a phone, the CLI's; the
+/// overview's among views of its link's shape), and
 /// the paragraph's fix makes the same pixel agree (or, for double blending, leaves
 /// one layer).
 #[test]
@@ -176,7 +177,7 @@ fn every_inspect_link_in_the_texts_shows_what_its_paragraph_says() {
     type Claim = fn(&Inspection) -> bool;
     /// The lesson, what its link shows, the paragraph's fix and what it shows then.
     type Row = (&'static str, Claim, &'static [(&'static str, &'static str)], Claim);
-    let claims: [Row; 5] = [
+    let claims: [Row; 6] = [
         (
             "shadow-maps",
             |i| {
@@ -231,6 +232,17 @@ fn every_inspect_link_in_the_texts_shows_what_its_paragraph_says() {
             &[("rebake", "1")],
             |i| i.verdict == Verdict::Agree,
         ),
+        (
+            "overview",
+            |i| {
+                let tile = |id: &str| i.views.iter().find(|v| v.id == id).map(|v| v.verdict);
+                tile("vertex-shadows") == Some(Verdict::MissedShadow)
+                    && tile("shadow-volumes") == Some(Verdict::Agree)
+                    && tile("shadow-maps") == Some(Verdict::Agree)
+            },
+            &[("vs-cells", "64")],
+            |i| i.views.iter().any(|v| v.id == "vertex-shadows" && v.verdict == Verdict::Agree),
+        ),
     ];
     for (lesson, shows, fix, fixed) in claims {
         let desc = shadowlab::course::lessons::find(lesson).unwrap();
@@ -243,7 +255,14 @@ fn every_inspect_link_in_the_texts_shows_what_its_paragraph_says() {
             .filter(|q| q.contains(&format!("{PIN_KEY}=")))
             .collect();
         assert_eq!(links.len(), 1, "{lesson}: one inspect link, got {links:?}");
-        for size in [(640, 360), (900, 700), (1280, 720), (535, 461)] {
+        // The overview's grid follows the view's shape (3×2 when wide, 2×3 when tall),
+        // so its pin keeps its tile among views of one shape: 16:9 ones.
+        let sizes = if lesson == "overview" {
+            [(640, 360), (1280, 720), (960, 540), (1600, 900)]
+        } else {
+            [(640, 360), (900, 700), (1280, 720), (535, 461)]
+        };
+        for size in sizes {
             let mut state = State::new(desc, 8192);
             let mut pick = None;
             for (k, v) in query_pairs(links[0]) {
@@ -263,4 +282,65 @@ fn every_inspect_link_in_the_texts_shows_what_its_paragraph_says() {
             assert!(fixed(&after), "{lesson} at {size:?}: after {fix:?}: {:?}", after.pairs());
         }
     }
+}
+
+/// The overview: a pick in any tile explains the same spot of every tile, each by
+/// its own technique, and each tile's value is what that tile's mask holds there
+/// (the tiles' masks are composed into the view's mask at the tiles' places). The
+/// bar is the lessons' own: one level, three for the shadow map's hardware 2×2
+/// filter (its tile keeps the lesson's default filter); 99.5% of the comparisons.
+#[test]
+fn overview_pick_is_every_tiles_mask_at_the_same_spot() {
+    use shadowlab::course::inspect::inspect;
+    use shadowlab::course::stage::Stage;
+    use shadowlab::gpu::{read_texture_rgba8, Target};
+    const VIEW: (u32, u32) = (960, 540);
+    let gpu = gpu();
+    let state = state(&gpu, "overview", &[]);
+    let mut stage = Stage::with_state(&gpu, state.clone());
+    let target = Target::new(&gpu, VIEW.0, VIEW.1).unwrap();
+    stage.render(&gpu, &target);
+    let mask = read_texture_rgba8(&gpu, target.mask().unwrap()).unwrap();
+    let scene = Scene::demo((state.desc().receiver)(&state));
+    let (mut compared, mut agreeing, mut picks) = (0, 0, 0);
+    let mut listed = Vec::new();
+    let mut seed = 99u64;
+    while picks < 120 {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let r = (seed >> 33) as u32;
+        let pick = Pick::at_pixel((r % VIEW.0, (r / VIEW.0) % VIEW.1), VIEW).unwrap();
+        let inspection = inspect(&state, &scene, pick, VIEW);
+        if inspection.verdict == Verdict::NoSurface {
+            continue;
+        }
+        picks += 1;
+        let area = inspection.area;
+        let within = (inspection.pixel.0 - area.x, inspection.pixel.1 - area.y);
+        let explanation = inspection.explanation.as_ref().unwrap();
+        assert_eq!(inspection.views.len(), 6, "five techniques and the reference");
+        for view in inspection.views.iter().filter(|v| v.id != "reference") {
+            assert_eq!(view.area.size(), area.size(), "tiles share one size");
+            let (x, y) = (view.area.x + within.0, view.area.y + within.1);
+            let index = ((y * VIEW.0 + x) * 4) as usize;
+            if mask[index + 3] == 0 {
+                continue; // the rasteriser's edge: the tile has no surface at this pixel
+            }
+            let value = explanation.number(view.id).expect("every tile's value");
+            let cpu = (value * 255.0).round() as i32;
+            let levels = if view.id == "shadow-maps" { 3 } else { 1 };
+            compared += 1;
+            if (cpu - mask[index] as i32).abs() <= levels {
+                agreeing += 1;
+            } else {
+                listed.push(format!("{} at {x},{y}: inspector {cpu}, tile mask {}", view.id, mask[index]));
+            }
+        }
+    }
+    for line in &listed {
+        eprintln!("{line}");
+    }
+    let share = agreeing as f64 / compared as f64;
+    eprintln!("overview: {agreeing} of {compared} tile values agree ({:.2}%)", 100.0 * share);
+    assert!(compared >= 500, "{compared} compared");
+    assert!(share >= 0.995, "{agreeing} of {compared}");
 }

@@ -24,7 +24,9 @@
 //               the light stepped every frame as a key press steps it: the same work
 //               for the moved light, so key_to_moving is what the page's shell adds);
 //               shell_to_moving is the same with the blank page's time taken off the
-//               key press: (key − keyfloor) / moving, the page's own part of it.
+//               key press: (key − keyfloor) / moving, the page's own part of it;
+//               pinned_key_ms is the key-press frame with a pixel pinned in the
+//               inspector (`inspect=0.5,0.6`), pinned_to_key its ratio to the unpinned one.
 // Needs a built dist/ (`cargo site build`).
 import fs from 'node:fs';
 import path from 'node:path';
@@ -260,8 +262,11 @@ for (const backend of ['webgpu', 'webgl2']) {
     const bench = await pageBench(context, OURS.bench(lesson, ''), OURS.counter);
     const moving = await pageBench(context, OURS.moving(lesson, ''), OURS.counter);
     const keys = await keyFrames(context, OURS.live(lesson, ''), OURS.counter);
+    // The same presses with a pixel pinned in the inspector (explained again once
+    // the state rests): what a pin adds to a change's frame.
+    const pinned = await keyFrames(context, OURS.live(lesson, 'inspect=0.5,0.6'), OURS.counter);
     const shell = Math.max(keys - blank, 0) / moving;
-    console.log(`lesson backend=${backend} lesson=${lesson} bench_ms=${fmt(bench)} moving_ms=${fmt(moving)} key_ms=${fmt(keys)} key_to_bench=${(keys / bench).toFixed(2)} key_to_moving=${(keys / moving).toFixed(2)} shell_to_moving=${shell.toFixed(2)} size=1280x720`);
+    console.log(`lesson backend=${backend} lesson=${lesson} bench_ms=${fmt(bench)} moving_ms=${fmt(moving)} key_ms=${fmt(keys)} key_to_bench=${(keys / bench).toFixed(2)} key_to_moving=${(keys / moving).toFixed(2)} shell_to_moving=${shell.toFixed(2)} pinned_key_ms=${fmt(pinned)} pinned_to_key=${(pinned / keys).toFixed(2)} size=1280x720`);
   }
   await context.close();
   await browser.close();

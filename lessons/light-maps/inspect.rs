@@ -58,12 +58,16 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
             .flatten()
             .filter(|l| occlusion.visible(*centre, receiver.plane.normal, **l))
             .count();
-        e.steps.push(Step::new(
+        e.steps.push(Step {
+            // The share of the light's samples the texel sees.
+            number: Some(seen as f32 / samples.max(1) as f32),
+            ..Step::new(
             "texel",
             format!("{i},{j}:{g}:{seen}/{samples}:{w:.4}"),
             format!("  texel ({i}, {j}) of {n}×{n}: sees {seen} of {samples} light samples, baked visibility {:.3}, weight {w:.3}", *g as f32 / 255.0),
             format!("  тексель ({i}, {j}) из {n}×{n}: видит {seen} из {samples} выборок света, запечённая видимость {:.3}, вес {w:.3}", *g as f32 / 255.0),
-        ));
+        )
+        });
         for l in input.lights.iter().flatten().take(4) {
             let sees = occlusion.visible(*centre, receiver.plane.normal, *l);
             e.marks.push(Mark {

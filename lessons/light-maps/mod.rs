@@ -15,6 +15,7 @@ pub use render::*;
 
 pub mod bake;
 
+use crate::course::inspect::Inspector;
 use crate::course::lesson::{Action, Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::course::lesson::{Check, Exercise};
 use crate::gpu::shaders::Shader;
@@ -115,10 +116,25 @@ const EXERCISES: &[Exercise] = &[
         solution: "texels=256",
         counter: "texels=128",
     },
+    Exercise {
+        goal: tr(
+            "Find the penumbra in the bake: with an area light of several samples, pin (I) a pixel of the floor whose texel sees some of the light's samples but not all.",
+            "Найдите полутень в расчёте: с протяжённым источником из нескольких выборок закрепите (I) пиксель пола, тексель которого видит часть выборок источника, но не все.",
+        ),
+        hint: tr(
+            "Raise the samples per texel, let it re-bake, and pin a pixel at the soft edge of a shadow on the floor; the inspector says k of m.",
+            "Увеличьте число выборок на тексель, дождитесь пересчёта и закрепите пиксель на мягком краю тени на полу; инспектор покажет k из m.",
+        ),
+        check: Check::Pixel(|_, i| {
+            i.explanation.as_ref().is_some_and(|e| e.numbers("texel").any(|seen| seen > 0.0 && seen < 1.0))
+        }),
+        solution: "samples=16&radius=1&inspect=0.5,0.633",
+        counter: "samples=16&radius=1&inspect=0.55,0.767",
+    },
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
-    inspect: Some(inspect::inspect),
+    inspect: Some(Inspector::Surface(inspect::inspect)),
     resolution: Some("texels"),
     normalize: follow_lights,
     actions: &[Action { label: tr("Re-bake now", "Пересчитать сейчас"), apply: rebake }],

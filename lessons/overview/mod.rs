@@ -9,6 +9,7 @@
 //! The error figures come from the same `Truth` and `MaskStats::compare` as every
 //! lesson's own tests (`measure`), on the same states: one code path, not two.
 
+mod inspect;
 mod render;
 
 pub use render::*;
@@ -51,6 +52,8 @@ pub static DESC: LessonDesc = LessonDesc {
     }],
     // Tiles, each a target of its own, composed into the view: a target only.
     on_screen: false,
+    // A pick shows what each tile's technique decided for the same spot.
+    inspect: Some(crate::course::inspect::Inspector::Views(inspect::inspect)),
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
     card: CARD,

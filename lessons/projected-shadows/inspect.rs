@@ -74,12 +74,15 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
         if !covering.is_empty() {
             let at = covering[0];
             e.marks.push(Mark { from: at, to: lights[k], colour: [255, 160, 60] });
-            e.steps.push(Step::new(
+            e.steps.push(Step {
+                number: Some(blended as f32),
+                ..Step::new(
                 "sample",
                 format!("{k}:{}:{blended}", covering.len()),
                 format!("  sample {k}: {} flattened triangle(s) cover the pixel at ({:.2}, {:.2}, {:.2}); {blended} blend{}", covering.len(), at.x, at.y, at.z, if s.clip && !on_receiver { " (not the receiver: clipped)" } else { "" }),
                 format!("  выборка {k}: плоских треугольников над пикселем: {} в ({:.2}, {:.2}, {:.2}); смешано: {blended}{}", covering.len(), at.x, at.y, at.z, if s.clip && !on_receiver { " (не приёмник: отсечено)" } else { "" }),
-            ));
+            )
+            });
         }
     }
     // The blend subtracts 1/N from the stored 8-bit value, layer by layer.
@@ -88,9 +91,9 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
         v = (v - 255.0 / n as f32).round().max(0.0);
     }
     e.visibility = v / 255.0;
-    e.steps.push(Step::new(
+    e.steps.push(Step::count(
         "layers",
-        layers,
+        layers as i32,
         format!("{layers} layer(s) blended: visibility {} − {layers}/{n} = {:.3}", faces as u8, e.visibility),
         format!("Смешано слоёв: {layers}: видимость {} − {layers}/{n} = {:.3}", faces as u8, e.visibility),
     ));

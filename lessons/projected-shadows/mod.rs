@@ -18,6 +18,7 @@ mod render;
 
 pub use render::*;
 
+use crate::course::inspect::Inspector;
 use crate::course::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
 use crate::course::lesson::{Check, Exercise};
 use crate::gpu::shaders::Shader;
@@ -111,10 +112,25 @@ const EXERCISES: &[Exercise] = &[
         solution: "blend-once=0&opacity=0.6",
         counter: "blend-once=1",
     },
+    Exercise {
+        goal: tr(
+            "Find the double blend: with \"blend once\" off, pin (I) a pixel where the flattened triangles of one light sample darken it twice.",
+            "Найдите двойное смешение: выключите «смешивать один раз» и закрепите (I) пиксель, который плоские треугольники одной выборки света затемняют дважды.",
+        ),
+        hint: tr(
+            "Two flattened triangles of one object overlap where its outline folds over itself: look inside the torus's shadow.",
+            "Два плоских треугольника одного объекта перекрываются там, где его контур накладывается сам на себя: ищите внутри тени тора.",
+        ),
+        check: Check::Pixel(|_, i| {
+            i.explanation.as_ref().is_some_and(|e| e.numbers("sample").any(|blended| blended >= 2.0))
+        }),
+        solution: "blend-once=0&inspect=0.6,0.5",
+        counter: "blend-once=1&inspect=0.6,0.5",
+    },
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
-    inspect: Some(inspect::inspect),
+    inspect: Some(Inspector::Surface(inspect::inspect)),
     resolution: Some("samples"),
     receiver: |state| ReceiverDesc {
         plane: state.common.plane(),

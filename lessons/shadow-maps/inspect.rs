@@ -143,9 +143,9 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
     let reference = ndc.z;
     let (u, v) = (ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
     let n = s.map_size as f32;
-    e.steps.push(Step::new(
+    e.steps.push(Step::number(
         "fragment_depth",
-        f4(reference),
+        reference,
         format!("The fragment's depth from the light: {}", f4(reference)),
         format!("Глубина фрагмента от источника: {}", f4(reference)),
     ));
@@ -200,9 +200,9 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
                 name(tap.seen)
             ),
         ));
-        e.steps.push(Step::new(
+        e.steps.push(Step::number(
             "stored_depth",
-            f4(tap.stored),
+            tap.stored,
             comparison(reference, tap, Lang2::En),
             comparison(reference, tap, Lang2::Ru),
         ));

@@ -20,6 +20,7 @@ mod frustum;
 
 pub use frustum::{LightFrustum, MAX_FOV_DEGREES};
 
+use crate::course::inspect::{Inspector, Verdict};
 use crate::course::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
 use crate::course::lesson::{Check, Exercise};
 use crate::gpu::shaders::Shader;
@@ -141,10 +142,26 @@ const EXERCISES: &[Exercise] = &[
         solution: "map-size=64&filter=none",
         counter: "map-size=1024",
     },
+    Exercise {
+        goal: tr(
+            "Catch acne in the act: with a 64² map, no filtering and no bias, pin (I) a pixel of the floor drawn in false shadow whose map texel stores a depth in front of the fragment's by less than 0.01 (the floor itself, not an occluder above it).",
+            "Поймайте «акне»: при карте 64² без фильтрации и без смещения закрепите (I) пиксель пола в ложной тени, у которого тексель карты хранит глубину ближе глубины фрагмента меньше чем на 0,01 (сам пол, а не объект над ним).",
+        ),
+        hint: tr(
+            "Set the map to 64, both biases to 0 and filtering to none, then pin a pixel of a dark stripe on the floor; the inspector lists the stored depth and the fragment's.",
+            "Поставьте карту 64, оба смещения в 0 и отключите фильтрацию, затем закрепите пиксель тёмной полосы на полу; инспектор покажет глубину в карте и глубину фрагмента.",
+        ),
+        check: Check::Pixel(|_, i| {
+            let gap = i.number("fragment_depth").zip(i.number("stored_depth")).map(|(f, s)| f - s);
+            i.verdict == Verdict::FalseShadow && gap.is_some_and(|d| d > 0.0 && d < 0.01)
+        }),
+        solution: "map-size=64&bias=0&slope=0&filter=none&inspect=0.55,0.767",
+        counter: "map-size=64&bias=0.02&slope=1.5&filter=none&inspect=0.55,0.767",
+    },
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
-    inspect: Some(inspect::inspect),
+    inspect: Some(Inspector::Surface(inspect::inspect)),
     resolution: Some("map-size"),
     shaders: &[SHADER],
     text_en: crate::lesson_text!("en.md"),

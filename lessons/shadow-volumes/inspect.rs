@@ -28,24 +28,31 @@ struct Crossing {
 /// The plane through three homogeneous points, oriented as the winding of
 /// a, b, c for finite points: (n, −n·a) with n = (b − a) × (c − a).
 fn plane([a, b, c]: [Vec4; 3]) -> Vec4 {
+    // The 3×3 minor without component `skip` (no allocation: this runs for every
+    // face of every volume, 240 000 of them at 512 segments).
     let minor = |skip: usize| {
-        let rows: Vec<Vec3> = [a, b, c]
-            .iter()
-            .map(|p| {
-                let v = p.to_array();
-                let kept: Vec<f32> = (0..4).filter(|&k| k != skip).map(|k| v[k]).collect();
-                Vec3::new(kept[0], kept[1], kept[2])
-            })
-            .collect();
-        Mat3::from_cols(rows[0], rows[1], rows[2]).determinant()
+        let keep = |p: Vec4| {
+            let v = p.to_array();
+            let mut kept = [0.0; 3];
+            let mut n = 0;
+            for (k, x) in v.into_iter().enumerate() {
+                if k != skip {
+                    kept[n] = x;
+                    n += 1;
+                }
+            }
+            Vec3::from_array(kept)
+        };
+        Mat3::from_cols(keep(a), keep(b), keep(c)).determinant()
     };
     // Cofactor expansion of det[X; a; b; c] along X: the plane's coefficients.
     Vec4::new(minor(0), -minor(1), minor(2), -minor(3))
 }
 
 /// Where the ray `eye + t·dir` (unit `dir`) crosses the homogeneous triangle, if
-/// it does, as t (infinite for a triangle at infinity the ray points into).
-fn crossing(eye: Vec3, dir: Vec3, tri: [Vec4; 3]) -> Option<f32> {
+/// it does, as t (infinite for a triangle at infinity the ray points into), and
+/// whether the ray enters the volume there (the face, wound outward, faces the eye).
+fn crossing(eye: Vec3, dir: Vec3, tri: [Vec4; 3]) -> Option<(f32, bool)> {
     let p = plane(tri);
     let at_infinity = tri.iter().all(|v| v.w == 0.0);
     let (x, t) = if at_infinity {
@@ -65,7 +72,37 @@ fn crossing(eye: Vec3, dir: Vec3, tri: [Vec4; 3]) -> Option<f32> {
     let m = glam::Mat4::from_cols(tri[0], tri[1], tri[2], p);
     let coefficients = m.inverse() * x;
     let inside = coefficients.x >= 0.0 && coefficients.y >= 0.0 && coefficients.z >= 0.0;
-    inside.then_some(t)
+    inside.then_some((t, p.dot(eye.extend(1.0)) > 0.0))
+}
+
+/// A mesh's edge adjacency, kept for the meshes seen last: it depends on the
+/// triangles only, not on the light or the camera, and at 512 segments building it
+/// is most of an explanation's time. The key is a hash of the whole mesh.
+fn adjacency_of(mesh: &crate::truth::scene::Mesh) -> Result<std::rc::Rc<Adjacency>, String> {
+    use std::hash::{Hash, Hasher};
+    type Kept = Vec<(u64, Result<std::rc::Rc<Adjacency>, String>)>;
+    thread_local! {
+        static KEPT: std::cell::RefCell<Kept> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    let mut hasher = std::hash::DefaultHasher::new();
+    mesh.name.hash(&mut hasher);
+    mesh.indices.hash(&mut hasher);
+    for p in &mesh.positions {
+        p.to_array().map(f32::to_bits).hash(&mut hasher);
+    }
+    let key = hasher.finish();
+    KEPT.with_borrow_mut(|kept| {
+        if let Some((_, found)) = kept.iter().find(|(k, _)| *k == key) {
+            return found.clone();
+        }
+        let built = Adjacency::new(mesh).map(std::rc::Rc::new).map_err(|e| e.to_string());
+        // The demo scene's three occluders, and room for a change of tessellation.
+        if kept.len() >= 6 {
+            drop(kept.remove(0));
+        }
+        kept.push((key, built.clone()));
+        built
+    })
 }
 
 pub fn inspect(probe: &Probe<'_>) -> Explanation {
@@ -82,18 +119,17 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
     let mut crossings = Vec::new();
     let mut skipped = Vec::new();
     for mesh in probe.scene.occluders() {
-        let adjacency = match Adjacency::new(mesh) {
+        let adjacency = match adjacency_of(mesh) {
             Ok(a) => a,
             Err(e) => {
-                skipped.push(e.to_string());
+                skipped.push(e);
                 continue;
             }
         };
         // The caps too: z-fail draws them; z-pass does not, and is counted without.
         let volume = shadow_volume(&adjacency, light, VOLUME_INSET);
         for (k, tri) in volume.sides.iter().chain(&volume.caps).enumerate() {
-            if let Some(t) = crossing(eye, dir, *tri) {
-                let enters = plane(*tri).dot(eye.extend(1.0)) > 0.0;
+            if let Some((t, enters)) = crossing(eye, dir, *tri) {
                 crossings.push(Crossing {
                     distance: t,
                     enters,
@@ -171,13 +207,19 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
     let stencil = count.rem_euclid(256);
     let faces = probe.surface.normal.dot(light - point) > 0.0;
     e.visibility = if stencil == 0 && faces { 1.0 } else { 0.0 };
-    e.steps.push(Step::new(
+    e.steps.push(Step::count(
+        "before",
+        before.len() as i32,
+        format!("The eye ray crosses {} volume face(s) between the near plane and the point", before.len()),
+        format!("Луч глаза пересекает граней объёмов между ближней плоскостью и точкой: {}", before.len()),
+    ));
+    e.steps.push(Step::count(
         "zpass",
         zpass,
         format!("z-pass count (crossings in front of the point): {zpass}"),
         format!("Счёт z-pass (пересечения перед точкой): {zpass}"),
     ));
-    e.steps.push(Step::new(
+    e.steps.push(Step::count(
         "zfail",
         zfail_count,
         format!("z-fail count (crossings behind the point, to infinity): {zfail_count}"),
@@ -256,7 +298,7 @@ mod tests {
         assert!(p.dot(Vec4::new(0.3, 0.3, 0.0, 1.0)).abs() < 1e-6);
         // A ray down the z axis through the triangle crosses it at z = 0.
         let t = crossing(Vec3::new(0.2, 0.2, 5.0), -Vec3::Z, [a, b, c].map(|p| p.extend(1.0)));
-        assert!((t.unwrap() - 5.0).abs() < 1e-5);
+        assert!((t.unwrap().0 - 5.0).abs() < 1e-5);
         assert!(crossing(Vec3::new(2.0, 2.0, 5.0), -Vec3::Z, [a, b, c].map(|p| p.extend(1.0))).is_none());
     }
 }

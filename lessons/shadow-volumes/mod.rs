@@ -17,6 +17,7 @@ mod render;
 
 pub use render::*;
 
+use crate::course::inspect::{Inspector, Verdict};
 use crate::course::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::course::lesson::{Check, Exercise};
 use crate::gpu::shaders::Shader;
@@ -126,10 +127,28 @@ const EXERCISES: &[Exercise] = &[
         solution: "segments=8",
         counter: "segments=512",
     },
+    Exercise {
+        goal: tr(
+            "Count by hand: pin (I) a lit pixel whose eye ray enters a shadow volume and leaves it again before reaching the surface (at least two crossings in front of the point, a z-pass count of 0).",
+            "Посчитайте сами: закрепите (I) освещённый пиксель, луч глаза к которому входит в теневой объём и выходит из него до поверхности (не меньше двух пересечений перед точкой, счёт z-pass 0).",
+        ),
+        hint: tr(
+            "Turn on the volumes and look for the floor seen through the column of shadow between an object and the floor, beside its shadow.",
+            "Включите показ объёмов и найдите пол, видный сквозь столб тени между объектом и полом, рядом с его тенью.",
+        ),
+        check: Check::Pixel(|_, i| {
+            i.verdict == Verdict::Agree
+                && i.truth.is_some_and(|t| t.lit)
+                && i.number("before").is_some_and(|n| n >= 2.0)
+                && i.number("zpass") == Some(0.0)
+        }),
+        solution: "method=zpass&show-volumes=1&inspect=0.45,0.5",
+        counter: "method=zpass&show-volumes=1&inspect=0.55,0.767",
+    },
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
-    inspect: Some(inspect::inspect),
+    inspect: Some(Inspector::Surface(inspect::inspect)),
     resolution: Some("segments"),
     receiver: |state| crate::truth::scene::ReceiverDesc {
         plane: state.common.plane(),

@@ -70,9 +70,9 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
         e.marks.push(Mark { from: p(k), to: p((k + 1) % 3), colour: [120, 220, 255] });
     }
     e.visibility = value.clamp(0.0, 1.0);
-    e.steps.push(Step::new(
+    e.steps.push(Step::number(
         "interpolated",
-        format!("{:.4}", e.visibility),
+        e.visibility,
         format!(
             "Interpolated: {:.3}·{} + {:.3}·{} + {:.3}·{} = {:.3}",
             b[0], seen[0], b[1], seen[1], b[2], seen[2], e.visibility

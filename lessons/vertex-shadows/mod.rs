@@ -14,6 +14,7 @@ mod render;
 
 pub use render::*;
 
+use crate::course::inspect::{Inspector, Verdict};
 use crate::course::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
 use crate::course::lesson::{Check, Exercise};
 use crate::gpu::shaders::Shader;
@@ -105,10 +106,25 @@ const EXERCISES: &[Exercise] = &[
         solution: "cells=64&light2-on=0",
         counter: "cells=32&light2-on=0",
     },
+    Exercise {
+        goal: tr(
+            "Find the smear: pin (I) a pixel drawn wrong whose triangle's corners disagree, so its value is a blend strictly between 0.1 and 0.9.",
+            "Найдите размытие: закрепите (I) неверно нарисованный пиксель, у треугольника которого вершины не согласны, так что его значение — смесь строго между 0,1 и 0,9.",
+        ),
+        hint: tr(
+            "On a coarse grid the shadow's edge runs through triangles: pin a grey pixel near the edge of a shadow on the floor.",
+            "На крупной сетке край тени проходит через треугольники: закрепите серый пиксель у края тени на полу.",
+        ),
+        check: Check::Pixel(|_, i| {
+            i.verdict != Verdict::Agree && i.number("interpolated").is_some_and(|v| v > 0.1 && v < 0.9)
+        }),
+        solution: "cells=4&light2-on=0&inspect=0.525,0.5",
+        counter: "cells=4&light2-on=0&inspect=0.55,0.767",
+    },
 ];
 
 pub static DESC: LessonDesc = LessonDesc {
-    inspect: Some(inspect::inspect),
+    inspect: Some(Inspector::Surface(inspect::inspect)),
     resolution: Some("cells"),
     receiver: |state| ReceiverDesc {
         plane: state.common.plane(),

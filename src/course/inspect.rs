@@ -120,6 +120,9 @@ impl Verdict {
 pub struct Step {
     pub key: &'static str,
     pub value: String,
+    /// The step's number, where it is one (a depth, a count): what an exercise
+    /// reads, typed, not parsed back from `value`.
+    pub number: Option<f32>,
     pub en: String,
     pub ru: String,
 }
@@ -131,7 +134,17 @@ impl Step {
         en: impl Into<String>,
         ru: impl Into<String>,
     ) -> Self {
-        Self { key, value: value.to_string(), en: en.into(), ru: ru.into() }
+        Self { key, value: value.to_string(), number: None, en: en.into(), ru: ru.into() }
+    }
+
+    /// A step whose value is a number: written with four decimals, kept as it is.
+    pub fn number(key: &'static str, value: f32, en: impl Into<String>, ru: impl Into<String>) -> Self {
+        Self { number: Some(value), ..Self::new(key, f4(value), en, ru) }
+    }
+
+    /// A step whose value is a count.
+    pub fn count(key: &'static str, value: i32, en: impl Into<String>, ru: impl Into<String>) -> Self {
+        Self { number: Some(value as f32), ..Self::new(key, value, en, ru) }
     }
 
     pub fn text(&self, lang: Lang) -> &str {
@@ -161,6 +174,58 @@ pub struct Explanation {
     pub marks: Vec<Mark>,
     /// Where it disagrees with the truth, why, in the lesson's terms (en, ru).
     pub cause: Option<(String, String)>,
+}
+
+impl Explanation {
+    /// The first step with this key that holds a number.
+    pub fn number(&self, key: &str) -> Option<f32> {
+        self.steps.iter().filter(|s| s.key == key).find_map(|s| s.number)
+    }
+
+    /// Every number of the steps with this key (a tap per texel, a crossing per face).
+    pub fn numbers<'a>(&'a self, key: &'a str) -> impl Iterator<Item = f32> + 'a {
+        self.steps.iter().filter(move |s| s.key == key).filter_map(|s| s.number)
+    }
+}
+
+/// How a lesson explains a pixel of its view.
+#[derive(Clone, Copy)]
+pub enum Inspector {
+    /// The technique's arithmetic at the surface under the pixel, which
+    /// [`inspect_with`] finds (`lessons/<id>/inspect.rs`).
+    Surface(fn(&Probe<'_>) -> Explanation),
+    /// A view made of other lessons' views (the overview's tiles): where the pick
+    /// falls, and each view's own inspection of the same spot.
+    Views(fn(&State, Pick, (u32, u32)) -> Inspection),
+}
+
+/// A rectangle of the view, in pixels from its top left.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Area {
+    pub x: u32,
+    pub y: u32,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl Area {
+    /// The whole of a `size` view.
+    pub fn all((width, height): (u32, u32)) -> Self {
+        Self { x: 0, y: 0, width, height }
+    }
+
+    pub fn size(self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+}
+
+/// One of the views a pick was explained in (an overview tile), for the rings the
+/// app draws at the same spot of each.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ViewVerdict {
+    pub area: Area,
+    pub id: &'static str,
+    pub verdict: Verdict,
 }
 
 /// What a lesson's inspector gets: the state, the scene, the pixel and what lies
@@ -197,12 +262,26 @@ impl Probe<'_> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Inspection {
     pub pixel: (u32, u32),
+    /// The part of the view whose picture the pixel belongs to, which the
+    /// explanation's marks are drawn in: the whole view, or an overview tile (the
+    /// state's camera at that area's size).
+    pub area: Area,
+    /// The same spot in each view of a view of views (the overview's tiles; empty
+    /// otherwise).
+    pub views: Vec<ViewVerdict>,
     pub surface: Option<(Surface, &'static str, Role)>,
     pub truth: Option<TruthAt>,
     /// The technique's explanation; `None` on no surface, or for a lesson without
     /// an inspector.
     pub explanation: Option<Explanation>,
     pub verdict: Verdict,
+}
+
+impl Inspection {
+    /// A number of the technique's steps (see [`Explanation::number`]).
+    pub fn number(&self, key: &str) -> Option<f32> {
+        self.explanation.as_ref()?.number(key)
+    }
 }
 
 impl PartialEq for Surface {
@@ -358,19 +437,38 @@ pub fn barycentric(p: Vec3, [a, b, c]: [Vec3; 3]) -> Vec3 {
     Vec3::new(1.0 - v - w, v, w)
 }
 
-/// Explain `pick` of a `size` view of `state`.
+/// Explain `pick` of a `size` view of `state`, as its lesson's inspector does.
 pub fn inspect(state: &State, scene: &Scene, pick: Pick, size: (u32, u32)) -> Inspection {
-    let rays = Rays::new(scene);
-    inspect_with(state, scene, &rays, pick, size)
+    match state.desc().inspect {
+        Some(Inspector::Views(views)) => views(state, pick, size),
+        _ => inspect_with(state, scene, &Rays::new(scene), pick, size),
+    }
 }
 
 /// [`inspect`] with the scene's rays built once (many pixels of one state).
+pub fn explain(state: &State, scene: &Scene, rays: &Rays, pick: Pick, size: (u32, u32)) -> Inspection {
+    match state.desc().inspect {
+        Some(Inspector::Views(views)) => views(state, pick, size),
+        _ => inspect_with(state, scene, rays, pick, size),
+    }
+}
+
+/// The surface under `pick` of a `size` view of `state`, its truth, and the
+/// lesson's [`Inspector::Surface`] there.
 pub fn inspect_with(state: &State, scene: &Scene, rays: &Rays, pick: Pick, size: (u32, u32)) -> Inspection {
     let pixel = pick.pixel(size);
     let clip_from_world = state.clip_from_world(size.0, size.1);
     let (near, dir) = camera_ray(clip_from_world, pixel, size);
-    let nothing =
-        Inspection { pixel, surface: None, truth: None, explanation: None, verdict: Verdict::NoSurface };
+    let area = Area::all(size);
+    let nothing = Inspection {
+        pixel,
+        area,
+        views: Vec::new(),
+        surface: None,
+        truth: None,
+        explanation: None,
+        verdict: Verdict::NoSurface,
+    };
     let Some((mesh_index, triangle, t)) = rays.first(near, dir, 0.0, 1.0) else { return nothing };
     let mesh = &scene.meshes[mesh_index];
     let tri = mesh.triangles().nth(triangle).expect("the hit's triangle");
@@ -398,7 +496,10 @@ pub fn inspect_with(state: &State, scene: &Scene, rays: &Rays, pick: Pick, size:
         .flatten();
     let truth = TruthAt { lit, blocker, faces_light };
     let probe = Probe { state, scene, rays, clip_from_world, size, pixel, surface, truth };
-    let explanation = state.desc().inspect.map(|f| f(&probe));
+    let explanation = match state.desc().inspect {
+        Some(Inspector::Surface(f)) => Some(f(&probe)),
+        _ => None,
+    };
     let verdict = match &explanation {
         Some(e) => match (e.visibility >= 0.5, lit) {
             (a, b) if a == b => Verdict::Agree,
@@ -409,6 +510,8 @@ pub fn inspect_with(state: &State, scene: &Scene, rays: &Rays, pick: Pick, size:
     };
     Inspection {
         pixel,
+        area,
+        views: Vec::new(),
         surface: Some((surface, mesh.name, mesh.role)),
         truth: Some(truth),
         explanation,

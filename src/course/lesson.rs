@@ -12,9 +12,9 @@ use glam::Mat4;
 
 pub use super::state::{Change, LessonRef, State, COMMON_KEYS};
 /// An exercise on a lesson's state (`crate::state::exercise`).
-pub type Exercise = crate::state::exercise::Exercise<State>;
+pub type Exercise = crate::state::exercise::Exercise<State, crate::course::inspect::Inspection>;
 /// How an exercise on a lesson's state is decided.
-pub type Check = crate::state::exercise::Check<State>;
+pub type Check = crate::state::exercise::Check<State, crate::course::inspect::Inspection>;
 
 /// A lesson's GPU side: it owns its pipelines and textures and records a frame.
 pub trait Lesson {
@@ -136,8 +136,8 @@ pub struct LessonDesc {
     /// What a student does in the lesson, each decided by the truth.
     pub exercises: &'static [Exercise],
     /// The technique's arithmetic at one pixel, on the CPU (`lessons/<id>/inspect.rs`,
-    /// see [`crate::course::inspect`]); `None`: the pixel inspector shows the truth only.
-    pub inspect: Option<fn(&crate::course::inspect::Probe<'_>) -> crate::course::inspect::Explanation>,
+    /// see [`crate::course::inspect`]); `None`: the lesson has no pixel inspector.
+    pub inspect: Option<crate::course::inspect::Inspector>,
 }
 
 /// A lesson on the landing page: its thumbnail, what it teaches, and its row of the

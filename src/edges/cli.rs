@@ -238,8 +238,10 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
         }
         "compare" => {
             let frames = take_frames(&mut flags)?;
-            let size =
-                take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((640, 360));
+            let size = take_flag(&mut flags, "--size")
+                .map(|s| parse_size(&s))
+                .transpose()?
+                .unwrap_or(commands::EXERCISE_VIEW);
             let settings = take_settings(&mut flags)?;
             done(&flags)?;
             Command::Compare { settings, frames, size }
@@ -264,8 +266,10 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
             let lesson = check_lesson(
                 &take_flag(&mut flags, "--lesson").ok_or_else(|| usage("inspect needs --lesson ID"))?,
             )?;
-            let size =
-                take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((640, 360));
+            let size = take_flag(&mut flags, "--size")
+                .map(|s| parse_size(&s))
+                .transpose()?
+                .unwrap_or(commands::EXERCISE_VIEW);
             let text = take_flag(&mut flags, "--pixel").ok_or_else(|| usage("inspect needs --pixel X,Y"))?;
             let pixel = text
                 .split_once(',')
@@ -353,7 +357,8 @@ pub fn run(command: &Command) -> anyhow::Result<()> {
                     .map(|ex| {
                         let answer = match ex.check {
                             crate::state::exercise::Check::Predict { answer, .. } => Some(answer),
-                            crate::state::exercise::Check::Truth(_) => None,
+                            crate::state::exercise::Check::Truth(_)
+                            | crate::state::exercise::Check::Pixel(_) => None,
                         };
                         serde_json::json!({ "solution": ex.solution, "counter": ex.counter, "answer": answer })
                     })

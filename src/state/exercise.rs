@@ -5,8 +5,13 @@
 //! `shadowlab exercise`); a *predict* exercise asks a question first, and the
 //! student answers it, tries the state that shows it, and reveals the answer.
 //!
-//! Every exercise names a state that meets it and one that does not; the tests
-//! check both verdicts, and the page offers the first as "show a solution".
+//! A *pixel* exercise asks the student to find a pixel: it is met when the pixel
+//! pinned in the inspector (`crate::course::inspect`) is explained as the goal
+//! says (its numbers, its verdict), in the current state.
+//!
+//! Every exercise names a state that meets it and one that does not (a pixel
+//! exercise's with its `inspect=X,Y` pin); the tests check both verdicts, and the
+//! page offers the first as "show a solution".
 
 use crate::i18n::{tr, Tr};
 use crate::truth::reference::MaskStats;
@@ -20,23 +25,26 @@ pub const CHECK_WIDTH: u32 = 160;
 
 pub const MET: Tr = tr("Met: the ray tracer agrees.", "Выполнено: трассировщик согласен.");
 
-/// An exercise on a state of type `S` (the lesson's `State`; course data does not
-/// need to know what a state holds, only that a check reads it).
-pub struct Exercise<S: 'static> {
+/// An exercise on a state of type `S` (the lesson's `State`) and a pixel explained
+/// of type `P` (the inspector's `Inspection`); course data does not need to know
+/// what either holds, only that a check reads them.
+pub struct Exercise<S: 'static, P: 'static = ()> {
     pub goal: Tr,
     /// Said when the goal is not met (or, for a question, after the answer).
     pub hint: Tr,
-    pub check: Check<S>,
+    pub check: Check<S, P>,
     /// A state (URL query) that meets the goal, or shows a question's answer.
     pub solution: &'static str,
     /// A state that does not meet it (the tests' counter-example).
     pub counter: &'static str,
 }
 
-pub enum Check<S: 'static> {
+pub enum Check<S: 'static, P: 'static = ()> {
     /// Met when this holds for the state (its typed settings) and the view's
     /// comparison with the truth.
     Truth(fn(&S, &Figures) -> bool),
+    /// Met when this holds for the state and the pinned pixel's explanation.
+    Pixel(fn(&S, &P) -> bool),
     /// A question: its options, and which one is right.
     Predict { options: &'static [Tr], answer: usize },
 }
@@ -64,16 +72,29 @@ impl Figures {
     }
 }
 
-impl<S> Exercise<S> {
+impl<S, P> Exercise<S, P> {
     pub fn is_question(&self) -> bool {
         matches!(self.check, Check::Predict { .. })
     }
 
-    /// Whether a truth exercise is met (a question is never "met": it is answered).
+    pub fn is_pixel(&self) -> bool {
+        matches!(self.check, Check::Pixel(_))
+    }
+
+    /// Whether a truth exercise is met (a question is never "met": it is answered;
+    /// a pixel exercise is met at a pixel, [`Exercise::met_at`]).
     pub fn met(&self, state: &S, figures: &Figures) -> bool {
         match self.check {
             Check::Truth(condition) => condition(state, figures),
-            Check::Predict { .. } => false,
+            Check::Pixel(_) | Check::Predict { .. } => false,
+        }
+    }
+
+    /// Whether a pixel exercise is met at this pinned pixel.
+    pub fn met_at(&self, state: &S, pixel: &P) -> bool {
+        match self.check {
+            Check::Pixel(condition) => condition(state, pixel),
+            Check::Truth(_) | Check::Predict { .. } => false,
         }
     }
 }

@@ -49,24 +49,24 @@ impl Adjacency {
             .chunks_exact(3)
             .map(|t| [remap[t[0] as usize], remap[t[1] as usize], remap[t[2] as usize]])
             .collect();
-        // Directed edge -> (triangle, edge index).
-        let mut directed: HashMap<(u32, u32), Vec<(u32, usize)>> = HashMap::new();
+        // Directed edge -> (triangle, edge index): one entry each, no list per edge
+        // (a sphere of 512 segments has 780 000 of them; a list each took most of
+        // the second this took).
+        let mut directed: HashMap<(u32, u32), (u32, usize)> = HashMap::with_capacity(triangles.len() * 3);
         for (t, tri) in triangles.iter().enumerate() {
             for k in 0..3 {
-                directed.entry((tri[k], tri[(k + 1) % 3])).or_default().push((t as u32, k));
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                if directed.insert((a, b), (t as u32, k)).is_some() {
+                    return Err(MeshError::Winding { name: mesh.name, a, b });
+                }
             }
         }
         let mut neighbours = vec![[u32::MAX; 3]; triangles.len()];
-        for (&(a, b), users) in &directed {
-            if users.len() > 1 {
-                return Err(MeshError::Winding { name: mesh.name, a, b });
-            }
-            let back = directed.get(&(b, a)).map_or(0, Vec::len);
-            if back != 1 {
-                return Err(MeshError::NotManifold { name: mesh.name, a, b, count: 1 + back });
-            }
-            let (t, k) = users[0];
-            neighbours[t as usize][k] = directed[&(b, a)][0].0;
+        for (&(a, b), &(t, k)) in &directed {
+            let Some(&(back, _)) = directed.get(&(b, a)) else {
+                return Err(MeshError::NotManifold { name: mesh.name, a, b, count: 1 });
+            };
+            neighbours[t as usize][k] = back;
         }
         Ok(Self { name: mesh.name, positions, triangles, neighbours })
     }

@@ -1,9 +1,11 @@
 //! The Exercises tab (page and desktop app): each of the lesson's exercises with a
 //! Check button (the truth measured at [`crate::state::exercise::CHECK_SIZE`] in the
 //! background, as `shadowlab exercise` measures it) or, for a question, its options
-//! and a Reveal button once one is chosen; "Show me" sets the state that meets the
-//! goal (or shows the answer).
+//! and a Reveal button once one is chosen, or, for a pixel exercise, a Check button
+//! that reads the pixel pinned in the inspector; "Show me" sets the state that
+//! meets the goal (or shows the answer; a pixel exercise's pins its pixel).
 
+use crate::course::inspect::Inspection;
 use crate::course::lesson::State;
 use crate::course::lesson::{Check, Exercise};
 use crate::course::probe::Probe;
@@ -19,6 +21,12 @@ const REVEAL: Tr = tr("Reveal the answer", "Открыть ответ");
 const MEASURING: Tr = tr("Measuring against the ray tracer…", "Сверяю с трассировкой…");
 const RIGHT: Tr = tr("Right.", "Верно.");
 const WRONG: Tr = tr("Not quite.", "Не совсем.");
+const NO_PIN: Tr = tr(
+    "No pixel is pinned: turn on \"Inspect a pixel\" (I) in the controls and click the view.",
+    "Пиксель не закреплён: включите «Исследовать пиксель» (I) на панели и щёлкните по виду.",
+);
+const PIXEL_MET: Tr =
+    tr("Met: the pinned pixel shows it.", "Выполнено: закреплённый пиксель это показывает.");
 const INTRO: Tr = tr(
     "Each goal is decided by the ray tracer: Check measures the current view against it. Questions: choose an answer, try the state, then reveal.",
     "Каждую цель проверяет трассировщик: «Проверить» сверяет с ним текущий вид. Вопросы: выберите ответ, попробуйте состояние, затем откройте ответ.",
@@ -31,6 +39,9 @@ struct Progress {
     verdict: Option<(State, bool, Figures)>,
     answer: Option<usize>,
     revealed: bool,
+    /// A pixel exercise's last check: the state, and whether the pinned pixel met
+    /// it (`None`: no pixel was pinned).
+    pixel: Option<(State, Option<bool>)>,
 }
 
 #[derive(Default)]
@@ -38,6 +49,8 @@ pub struct ExercisesPanel {
     probe: Probe,
     /// The exercise being checked, while its measurement runs.
     pending: Option<usize>,
+    /// The pixel exercise being checked, until the pin's explanation is current.
+    pending_pixel: Option<usize>,
     progress: Vec<Progress>,
 }
 
@@ -49,12 +62,48 @@ impl ExercisesPanel {
     /// Check exercise `i` (from 0) in the current state; the verdict comes once the
     /// truth is measured. Questions are not checked (they are revealed).
     pub fn check(&mut self, exercises: &[Exercise], i: usize) -> bool {
-        if exercises.get(i).is_none_or(Exercise::is_question) {
-            return false;
+        match exercises.get(i) {
+            None => false,
+            Some(ex) if ex.is_question() => false,
+            Some(ex) if ex.is_pixel() => {
+                self.progress[i].pixel = None;
+                self.pending_pixel = Some(i);
+                true
+            }
+            Some(_) => {
+                self.progress[i].verdict = None;
+                self.pending = Some(i);
+                true
+            }
         }
-        self.progress[i].verdict = None;
-        self.pending = Some(i);
+    }
+
+    /// Decide a pixel exercise being checked (call every frame, after the
+    /// inspector): `pinned` says whether a pixel is pinned, and `explained` is its
+    /// explanation and the state it is for. A pin not yet explained, or explained
+    /// for another state (the state rests before it is explained again), waits.
+    /// True when a verdict arrived.
+    pub fn update_pixel(
+        &mut self,
+        state: &State,
+        pinned: bool,
+        explained: Option<(&State, &Inspection)>,
+        exercises: &[Exercise],
+    ) -> bool {
+        let Some(i) = self.pending_pixel else { return false };
+        let met = match explained {
+            _ if !pinned => None,
+            Some((at, inspection)) if at == state => Some(exercises[i].met_at(state, inspection)),
+            _ => return false,
+        };
+        self.progress[i].pixel = Some((state.clone(), met));
+        self.pending_pixel = None;
         true
+    }
+
+    /// A pixel exercise waits for the pin's explanation.
+    pub fn pixel_pending(&self) -> bool {
+        self.pending_pixel.is_some()
     }
 
     /// Answer question `i` with option `k` and reveal it (the page's test hook does
@@ -93,7 +142,13 @@ impl ExercisesPanel {
         let mut parts = Vec::new();
         for (i, (ex, p)) in exercises.iter().zip(&self.progress).enumerate() {
             let word = match (&ex.check, &p.verdict) {
-                _ if self.pending == Some(i) => "checking",
+                _ if self.pending == Some(i) || self.pending_pixel == Some(i) => "checking",
+                (Check::Pixel(_), _) => match &p.pixel {
+                    Some((at, Some(true))) if at == state => "met",
+                    Some((at, Some(false))) if at == state => "not-met",
+                    Some((at, None)) if at == state => "no-pin",
+                    _ => "-",
+                },
                 (Check::Predict { answer, .. }, _) => match (p.revealed, p.answer) {
                     (true, Some(a)) if a == *answer => "right",
                     (true, Some(_)) => "wrong",
@@ -167,6 +222,35 @@ impl ExercisesPanel {
                                     .wrap(),
                                 );
                             }
+                        }
+                    }
+                    Check::Pixel(_) => {
+                        ui.horizontal(|ui| {
+                            if ui.button(CHECK.get(lang)).clicked() {
+                                self.check(exercises, i);
+                            }
+                            if ui.button(SHOW.get(lang)).clicked() {
+                                apply = Some(ex.solution);
+                            }
+                        });
+                        match self.progress[i].pixel.as_ref().filter(|(at, _)| at == state) {
+                            Some((_, Some(true))) => {
+                                ui.colored_label(
+                                    egui::Color32::LIGHT_GREEN,
+                                    format!("\u{2714} {}", PIXEL_MET.get(lang)),
+                                );
+                            }
+                            Some((_, met)) => {
+                                let why = if met.is_none() { NO_PIN.get(lang) } else { ex.hint.get(lang) };
+                                ui.add(
+                                    egui::Label::new(
+                                        egui::RichText::new(format!("\u{2718} {why}"))
+                                            .color(egui::Color32::from_rgb(240, 170, 90)),
+                                    )
+                                    .wrap(),
+                                );
+                            }
+                            None => {}
                         }
                     }
                     Check::Predict { options, answer } => {

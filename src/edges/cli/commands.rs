@@ -183,6 +183,35 @@ pub(super) fn exercise(
         println!("{}: {right_option}. {}", option.get(lang), ex.hint.get(lang));
         return Ok(());
     }
+    // A pixel exercise is decided at the pinned pixel (`--set inspect=X,Y`,
+    // fractions of the view), explained at the CLI inspector's view size.
+    let pin_key = crate::course::inspect::PIN_KEY;
+    let (pins, settings): (Vec<_>, Vec<_>) = settings.iter().cloned().partition(|(k, _)| k == pin_key);
+    let settings = &settings[..];
+    if ex.is_pixel() {
+        let Some((_, text)) = pins.last() else {
+            return Err(usage(format!(
+                "exercise {n} asks for a pixel: pin it with --set inspect=X,Y (fractions of the view)"
+            )));
+        };
+        let pick = crate::course::inspect::Pick::parse(text).map_err(usage)?;
+        let mut state = State::new(desc, u32::MAX);
+        for note in state.apply_all(settings.iter().map(|(k, v)| (k.as_str(), v.as_str())))? {
+            eprintln!("note: {note}");
+        }
+        let scene = crate::truth::scene::Scene::demo((desc.receiver)(&state));
+        let inspection = crate::course::inspect::inspect(&state, &scene, pick, EXERCISE_VIEW);
+        let met = ex.met_at(&state, &inspection);
+        println!(
+            "exercise lesson={lesson} n={n} met={} pixel={},{} verdict={}",
+            if met { "yes" } else { "no" },
+            inspection.pixel.0,
+            inspection.pixel.1,
+            inspection.verdict.key()
+        );
+        println!("{}", if met { crate::state::exercise::MET.get(lang) } else { ex.hint.get(lang) });
+        return Ok(());
+    }
     let gpu = headless_gpu()?;
     let state = state_from(&gpu, lesson, settings)?;
     let figures = exercise_figures(&gpu, state.clone())?;
@@ -367,6 +396,10 @@ pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow:
     }
     Ok(())
 }
+
+/// The view size `shadowlab inspect` and `shadowlab exercise` explain a pixel in
+/// by default (a pin is a fraction of the view, so any size finds the same spot).
+pub const EXERCISE_VIEW: (u32, u32) = (640, 360);
 
 /// `shadowlab inspect`: one pixel explained, on the CPU (no GPU needed), as
 /// `key=value` lines or one JSON object.

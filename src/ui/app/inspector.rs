@@ -10,7 +10,7 @@
 //! volume faces).
 
 use super::*;
-use crate::course::inspect::{inspect_with, to_view, Inspection, Pick, Rays, Verdict};
+use crate::course::inspect::{explain, to_view, Inspection, Pick, Rays, Verdict};
 
 pub(super) const INSPECT: Tr =
     tr("Inspect a pixel (I): click the view", "Исследовать пиксель (I): щёлкните по виду");
@@ -83,13 +83,19 @@ impl Inspector {
             self.rays = Some((scene.receiver, Rays::new(scene)));
         }
         let rays = &self.rays.as_ref()?.1;
-        let inspection = inspect_with(&state, scene, rays, pin, (w, h));
+        let inspection = explain(&state, scene, rays, pin, (w, h));
         self.shown = Some((key, inspection));
         self.shown.as_ref().map(|(_, i)| i)
     }
 
     pub(super) fn inspection(&self) -> Option<&Inspection> {
         self.pin.and(self.shown.as_ref().map(|(_, i)| i))
+    }
+
+    /// The pin's explanation and the state it explains (`None` with no pin).
+    pub(super) fn current(&self) -> Option<(&State, &Inspection)> {
+        let pin = self.pin?;
+        self.shown.as_ref().filter(|((_, _, _, p), _)| *p == pin).map(|((state, ..), i)| (state, i))
     }
 
     /// The toggle and, with a pixel pinned, its explanation (the controls tab).
@@ -114,28 +120,44 @@ impl Inspector {
         }
     }
 
-    /// The ring at the pin and the explanation's segments, over the view `rect`
-    /// (the state's camera at the view's pixel size).
+    /// The ring at the pin and the explanation's segments, over the view `rect` of
+    /// `w`×`h` pixels: the segments in the part of the view the pixel's picture
+    /// fills (the state's camera at that part's size), and in a view of views (the
+    /// overview) a ring at the same spot of each, in its verdict's colour.
     pub(super) fn paint(&self, painter: &egui::Painter, rect: egui::Rect, state: &State, (w, h): (u32, u32)) {
         let Some(pin) = self.pin else { return };
         let scale = egui::vec2(rect.width() / w as f32, rect.height() / h as f32);
         let at = |p: glam::Vec2| rect.min + egui::vec2(p.x * scale.x, p.y * scale.y);
-        if let Some(explanation) = self.inspection().and_then(|i| i.explanation.as_ref()) {
-            let clip = state.clip_from_world(w, h);
-            for mark in explanation.marks.iter().take(200) {
-                let (Some(a), Some(b)) = (to_view(clip, mark.from, (w, h)), to_view(clip, mark.to, (w, h)))
-                else {
-                    continue;
-                };
+        let ring = |centre: egui::Pos2, colour: egui::Color32| {
+            painter.circle_stroke(centre, 7.0, egui::Stroke::new(3.0, egui::Color32::BLACK));
+            painter.circle_stroke(centre, 7.0, egui::Stroke::new(1.5, colour));
+        };
+        let inspection = self.inspection();
+        if let Some(i) = inspection {
+            let area = i.area;
+            let offset = glam::Vec2::new(area.x as f32, area.y as f32);
+            let clip = state.clip_from_world(area.width, area.height);
+            for mark in i.explanation.iter().flat_map(|e| e.marks.iter()).take(200) {
+                let project = |p| to_view(clip, p, area.size()).map(|v| v + offset);
+                let (Some(a), Some(b)) = (project(mark.from), project(mark.to)) else { continue };
                 let [r, g, b_] = mark.colour;
                 painter
                     .line_segment([at(a), at(b)], egui::Stroke::new(1.5, egui::Color32::from_rgb(r, g, b_)));
             }
+            // The pin's spot within its area, at the same place of every other view.
+            let within = glam::Vec2::new(
+                i.pixel.0.saturating_sub(area.x) as f32 + 0.5,
+                i.pixel.1.saturating_sub(area.y) as f32 + 0.5,
+            );
+            for view in i.views.iter().filter(|v| v.area != area) {
+                ring(
+                    at(glam::Vec2::new(view.area.x as f32, view.area.y as f32) + within),
+                    verdict_colour(view.verdict),
+                );
+            }
         }
         let centre = rect.min + egui::vec2(pin.x * rect.width(), pin.y * rect.height());
-        let colour = self.inspection().map_or(egui::Color32::WHITE, |i| verdict_colour(i.verdict));
-        painter.circle_stroke(centre, 7.0, egui::Stroke::new(3.0, egui::Color32::BLACK));
-        painter.circle_stroke(centre, 7.0, egui::Stroke::new(1.5, colour));
+        ring(centre, inspection.map_or(egui::Color32::WHITE, |i| verdict_colour(i.verdict)));
     }
 }
 

@@ -262,6 +262,20 @@ impl App {
                 ui.ctx().request_repaint_after(inspector::REST);
             }
         }
+        // A pixel exercise being checked reads the pin's explanation once it is current.
+        if self.exercises.pixel_pending() {
+            let exercises = self.stage.desc().exercises;
+            if self.exercises.update_pixel(
+                &self.stage.state,
+                self.inspector.pin.is_some(),
+                self.inspector.current(),
+                exercises,
+            ) {
+                ui.ctx().request_repaint();
+            } else {
+                ui.ctx().request_repaint_after(inspector::REST);
+            }
+        }
         if self.schedule.is_shown() {
             self.bench_ui((w, h), smooth);
         }
