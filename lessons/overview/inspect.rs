@@ -12,7 +12,33 @@ use crate::course::inspect::{
 use crate::course::lesson::{LessonDesc, State};
 use crate::course::lessons::techniques;
 use crate::i18n::Lang;
-use crate::truth::scene::Scene;
+use crate::truth::scene::{ReceiverDesc, Scene};
+use std::cell::RefCell;
+use std::rc::Rc;
+
+/// A tile's scene and its rays, kept for the receivers seen last: a pin is
+/// explained again each time the state rests, and the light or the camera does not
+/// change the triangles.
+fn scene_of(receiver: ReceiverDesc) -> Rc<(Scene, Rays)> {
+    type Kept = Vec<(ReceiverDesc, Rc<(Scene, Rays)>)>;
+    thread_local! {
+        static KEPT: RefCell<Kept> = const { RefCell::new(Vec::new()) };
+    }
+    KEPT.with_borrow_mut(|kept| {
+        if let Some((_, found)) = kept.iter().find(|(r, _)| *r == receiver) {
+            return found.clone();
+        }
+        let scene = Scene::demo(receiver);
+        let rays = Rays::new(&scene);
+        let built = Rc::new((scene, rays));
+        // One receiver per technique, and room for a change of one of them.
+        if kept.len() >= 8 {
+            drop(kept.remove(0));
+        }
+        kept.push((receiver, built.clone()));
+        built
+    })
+}
 
 /// The tile under `pick` of a `size` overview, and every tile's inspection of the
 /// same spot.
@@ -50,8 +76,8 @@ pub fn inspect(state: &State, pick: Pick, size: (u32, u32)) -> Inspection {
     let mut any: Option<Inspection> = None;
     for (i, desc) in descs.iter().enumerate() {
         let Some(tile_state) = desc.tile_state(state, state.max_texture) else { continue };
-        let scene = Scene::demo((desc.receiver)(&tile_state));
-        let inspection = inspect_with(&tile_state, &scene, &Rays::new(&scene), spot, tile);
+        let scene = scene_of((desc.receiver)(&tile_state));
+        let inspection = inspect_with(&tile_state, &scene.0, &scene.1, spot, tile);
         let visibility = inspection.explanation.as_ref().map(|e| e.visibility);
         views.push(ViewVerdict { area: area_of(i as u32), id: desc.id, verdict: inspection.verdict });
         let title = |lang| desc.title.get(lang);

@@ -158,8 +158,9 @@ for (const backend of ['webgpu', 'webgl2']) {
   });
 
   // Each lesson's "ask a pixel why" link, opened as a page URL: the pixel is pinned
-  // and explained in the panel (screenshots for a person to look at).
-  for (const id of lessons.filter((id) => id !== 'overview')) {
+  // and explained in the panel (screenshots for a person to look at); the
+  // overview's explains the same spot in every tile.
+  for (const id of lessons) {
     test(`${backend}: ${id}'s inspect link pins and explains its pixel`, async () => {
       const text = fs.readFileSync(path.join(root, 'lessons', id, 'en.md'), 'utf8');
       const query = text.match(/\]\(\?([^)\s"]*inspect=[^)\s"]*)/)[1];
@@ -168,6 +169,11 @@ for (const backend of ['webgpu', 'webgl2']) {
       const inspection = await attr(page, 'data-inspection');
       assert.match(inspection, /^visibility=/m);
       assert.match(inspection, /^truth=(lit|shadow)$/m);
+      if (id === 'overview') {
+        for (const tile of ['vertex-shadows', 'projected-shadows', 'shadow-volumes', 'shadow-maps', 'light-maps']) {
+          assert.match(inspection, new RegExp(`^${tile}=(\\d\\.\\d{4}|none):(agree|false_shadow|missed_shadow|no_surface)$`, 'm'));
+        }
+      }
       await page.waitForTimeout(300);
       await page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-inspector-${id}.png`) });
       await page.close();

@@ -372,24 +372,25 @@ pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow:
                 extra.push_str(&format!(" gpu_ms={gpu_ms:.2}"));
             }
             // The pixel inspector's CPU time for one pinned pixel of this state
-            // (what a change costs on top of its frame while a pixel is pinned).
+            // (what a change costs on top of its frame while a pixel is pinned): the
+            // median over nine pins spread over the view, once each after one to
+            // warm what the inspector keeps between explanations.
             if desc.inspect.is_some() {
                 let scene = stage.scene(&gpu).clone();
-                let pick = crate::course::inspect::Pick { x: 0.5, y: 0.6 };
-                let mut times: Vec<f64> = (0..5)
-                    .map(|_| {
+                let pins = [0.2f32, 0.5, 0.8]
+                    .into_iter()
+                    .flat_map(|y| [0.2f32, 0.5, 0.8].map(|x| crate::course::inspect::Pick { x, y }));
+                let explain = |pick| crate::course::inspect::inspect(&stage.state, &scene, pick, (w, h));
+                std::hint::black_box(explain(crate::course::inspect::Pick { x: 0.5, y: 0.5 }));
+                let mut times: Vec<f64> = pins
+                    .map(|pick| {
                         let start = Instant::now();
-                        std::hint::black_box(crate::course::inspect::inspect(
-                            &stage.state,
-                            &scene,
-                            pick,
-                            (w, h),
-                        ));
+                        std::hint::black_box(explain(pick));
                         start.elapsed().as_secs_f64() * 1e3
                     })
                     .collect();
                 times.sort_by(f64::total_cmp);
-                extra.push_str(&format!(" inspect_ms={:.2}", times[2]));
+                extra.push_str(&format!(" inspect_ms={:.2}", times[times.len() / 2]));
             }
             println!("bench lesson={} res={res} size={w}x{h} median_ms={median_ms:.2} moving_light_ms={moving_ms:.2} frames={frames}{extra}", desc.id);
         }
