@@ -5,7 +5,7 @@
 //! that reads the pixel pinned in the inspector; "Show me" sets the state that
 //! meets the goal (or shows the answer; a pixel exercise's pins its pixel).
 
-use crate::course::inspect::Inspection;
+use crate::course::inspect::{Inspection, Pick};
 use crate::course::lesson::State;
 use crate::course::lesson::{Check, Exercise};
 use crate::course::probe::Probe;
@@ -32,6 +32,9 @@ const INTRO: Tr = tr(
     "Каждую цель проверяет трассировщик: «Проверить» сверяет с ним текущий вид. Вопросы: выберите ответ, попробуйте состояние, затем откройте ответ.",
 );
 
+/// The state and the pin a pixel exercise was checked at.
+type PinnedAt = (State, Option<Pick>);
+
 /// What the student did with one exercise.
 #[derive(Clone, Default)]
 struct Progress {
@@ -39,9 +42,10 @@ struct Progress {
     verdict: Option<(State, bool, Figures)>,
     answer: Option<usize>,
     revealed: bool,
-    /// A pixel exercise's last check: the state, and whether the pinned pixel met
-    /// it (`None`: no pixel was pinned).
-    pixel: Option<(State, Option<bool>)>,
+    /// A pixel exercise's last check: the state and the pin it was made at, and
+    /// whether the pinned pixel met it (`None`: no pixel was pinned). Stale once
+    /// either changes.
+    pixel: Option<(PinnedAt, Option<bool>)>,
 }
 
 #[derive(Default)]
@@ -51,6 +55,8 @@ pub struct ExercisesPanel {
     pending: Option<usize>,
     /// The pixel exercise being checked, until the pin's explanation is current.
     pending_pixel: Option<usize>,
+    /// The inspector's pin as of this frame ([`ExercisesPanel::set_pin`]).
+    pin: Option<Pick>,
     progress: Vec<Progress>,
 }
 
@@ -78,25 +84,30 @@ impl ExercisesPanel {
         }
     }
 
+    /// The inspector's pin (call every frame): a pixel exercise's verdict holds for
+    /// the pin it was checked at.
+    pub fn set_pin(&mut self, pin: Option<Pick>) {
+        self.pin = pin;
+    }
+
     /// Decide a pixel exercise being checked (call every frame, after the
-    /// inspector): `pinned` says whether a pixel is pinned, and `explained` is its
+    /// inspector and [`ExercisesPanel::set_pin`]): `explained` is the pin's
     /// explanation and the state it is for. A pin not yet explained, or explained
     /// for another state (the state rests before it is explained again), waits.
     /// True when a verdict arrived.
     pub fn update_pixel(
         &mut self,
         state: &State,
-        pinned: bool,
         explained: Option<(&State, &Inspection)>,
         exercises: &[Exercise],
     ) -> bool {
         let Some(i) = self.pending_pixel else { return false };
         let met = match explained {
-            _ if !pinned => None,
+            _ if self.pin.is_none() => None,
             Some((at, inspection)) if at == state => Some(exercises[i].met_at(state, inspection)),
             _ => return false,
         };
-        self.progress[i].pixel = Some((state.clone(), met));
+        self.progress[i].pixel = Some(((state.clone(), self.pin), met));
         self.pending_pixel = None;
         true
     }
@@ -144,9 +155,11 @@ impl ExercisesPanel {
             let word = match (&ex.check, &p.verdict) {
                 _ if self.pending == Some(i) || self.pending_pixel == Some(i) => "checking",
                 (Check::Pixel(_), _) => match &p.pixel {
-                    Some((at, Some(true))) if at == state => "met",
-                    Some((at, Some(false))) if at == state => "not-met",
-                    Some((at, None)) if at == state => "no-pin",
+                    Some(((at, pin), met)) if at == state && *pin == self.pin => match met {
+                        Some(true) => "met",
+                        Some(false) => "not-met",
+                        None => "no-pin",
+                    },
                     _ => "-",
                 },
                 (Check::Predict { answer, .. }, _) => match (p.revealed, p.answer) {
@@ -233,7 +246,9 @@ impl ExercisesPanel {
                                 apply = Some(ex.solution);
                             }
                         });
-                        match self.progress[i].pixel.as_ref().filter(|(at, _)| at == state) {
+                        let pin = self.pin;
+                        let current = |((at, p), _): &&(PinnedAt, Option<bool>)| at == state && *p == pin;
+                        match self.progress[i].pixel.as_ref().filter(current) {
                             Some((_, Some(true))) => {
                                 ui.colored_label(
                                     egui::Color32::LIGHT_GREEN,

@@ -263,14 +263,10 @@ impl App {
             }
         }
         // A pixel exercise being checked reads the pin's explanation once it is current.
+        self.exercises.set_pin(self.inspector.pin);
         if self.exercises.pixel_pending() {
             let exercises = self.stage.desc().exercises;
-            if self.exercises.update_pixel(
-                &self.stage.state,
-                self.inspector.pin.is_some(),
-                self.inspector.current(),
-                exercises,
-            ) {
+            if self.exercises.update_pixel(&self.stage.state, self.inspector.current(), exercises) {
                 ui.ctx().request_repaint();
             } else {
                 ui.ctx().request_repaint_after(inspector::REST);
