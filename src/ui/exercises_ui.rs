@@ -200,16 +200,19 @@ impl ExercisesPanel {
                     )
                     .wrap(),
                 );
+                // A goal the ray tracer or the pin decides: Check it, or be shown it.
+                if !ex.is_question() {
+                    ui.horizontal(|ui| {
+                        if ui.button(CHECK.get(lang)).clicked() {
+                            self.check(exercises, i);
+                        }
+                        if ui.button(SHOW.get(lang)).clicked() {
+                            apply = Some(ex.solution);
+                        }
+                    });
+                }
                 match ex.check {
                     Check::Truth(_) => {
-                        ui.horizontal(|ui| {
-                            if ui.button(CHECK.get(lang)).clicked() {
-                                self.check(exercises, i);
-                            }
-                            if ui.button(SHOW.get(lang)).clicked() {
-                                apply = Some(ex.solution);
-                            }
-                        });
                         let progress = &self.progress[i];
                         if self.pending == Some(i) {
                             ui.add(egui::Spinner::new());
@@ -238,14 +241,6 @@ impl ExercisesPanel {
                         }
                     }
                     Check::Pixel(_) => {
-                        ui.horizontal(|ui| {
-                            if ui.button(CHECK.get(lang)).clicked() {
-                                self.check(exercises, i);
-                            }
-                            if ui.button(SHOW.get(lang)).clicked() {
-                                apply = Some(ex.solution);
-                            }
-                        });
                         let pin = self.pin;
                         let current = |((at, p), _): &&(PinnedAt, Option<bool>)| at == state && *p == pin;
                         match self.progress[i].pixel.as_ref().filter(current) {
