@@ -159,6 +159,12 @@ fn light_maps_inspector_is_the_mask() {
             (&[("rebake", "0"), ("moved-light", "-2,5,1")], 1),
             (&[("light2-on", "1")], 1),
             (&[("samples", "8"), ("texels", "64")], 1),
+            // Close to the occluders, through the atlas: with padding, without (seams),
+            // nearest, and two lights.
+            (&[("camera", "1.5,3.5,3")], 1),
+            (&[("camera", "1.5,3.5,3"), ("padding", "0")], 1),
+            (&[("camera", "1.5,3.5,3"), ("padding", "0"), ("filter", "nearest"), ("texels", "32")], 1),
+            (&[("camera", "-1,3,4"), ("light2-on", "1"), ("padding", "1")], 1),
         ],
         110,
     );

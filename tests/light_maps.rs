@@ -30,7 +30,7 @@ fn bake_matches_the_truth_at_texel_centres() {
     let scene = Scene::demo(receiver);
     let input = bake_input(&s, receiver);
     let occlusion = Occlusion::new(&scene);
-    let mut bake = Bake::new(input.clone());
+    let mut bake = Bake::new(input.clone(), &scene);
     bake.step(&occlusion, None);
     let all: Vec<_> = TruthMesh::from_scene(&scene).into_iter().flat_map(|m| m.triangles).collect();
     let bvh = Bvh::new(all);
@@ -143,4 +143,118 @@ fn the_moving_bench_gives_a_median() {
     .expect("a 64×36 bench");
     let ms = bench.result().expect("natively the median is in when start returns");
     assert!(ms.is_finite() && ms > 0.0, "median {ms} ms");
+}
+
+/// At every covered atlas texel the bake's cast visibility, where the triangle
+/// faces the light, is what the reference ray caster says at the texel's point.
+/// Exact up to float error (a ray grazing a silhouette may flip; 0.1% allowed).
+#[test]
+fn atlas_matches_the_truth_at_its_texels() {
+    let gpu = gpu();
+    let s = state(&gpu, "light-maps", &[]);
+    let receiver = ReceiverDesc { plane: s.common.plane(), ..ReceiverDesc::default() };
+    let scene = Scene::demo(receiver);
+    let input = bake_input(&s, receiver);
+    let mut bake = Bake::new(input, &scene);
+    bake.step(&Occlusion::new(&scene), None);
+    let all: Vec<_> = TruthMesh::from_scene(&scene).into_iter().flat_map(|m| m.triangles).collect();
+    let bvh = Bvh::new(all);
+    let light = s.common.light;
+    let (mut differ, mut covered, mut shadowed) = (0, 0, 0);
+    for (t, source) in bake.atlas.sources.iter().enumerate() {
+        let Some(src) = source else { continue };
+        covered += 1;
+        let viewer = src.point + src.face_normal; // outside, as the camera sees it
+        let truth = light_visible(&bvh, src.point, src.face_normal, viewer, light);
+        let faces = src.face_normal.dot(light - src.point) > 0.0;
+        let baked = faces && bake.atlas_texels[t][1] >= 128;
+        shadowed += (faces && bake.atlas_texels[t][1] == 0) as usize;
+        differ += (truth != baked) as usize;
+    }
+    eprintln!("{differ} of {covered} atlas texels differ from the reference; {shadowed} in a cast shadow");
+    assert!(differ as f64 <= 0.001 * covered as f64);
+    assert!(shadowed > 100, "the occluders shadow each other: {shadowed} texels");
+}
+
+/// The occluders are light-mapped as well as the receiver: in the default state
+/// and over 30 random light, camera and receiver-tilt states, every state agrees
+/// with the truth on at least 99% of its pixels and 98% of the occluders' pixels.
+/// Before the atlas the occluders were lit directly: the worst of such states
+/// agreed 98.65% overall and 85% on the occluders.
+#[test]
+fn occluders_agree_with_the_truth_in_random_states() {
+    let gpu = gpu();
+    let mut seed = 0x5eed_0038u64;
+    // xorshift64: uniform in [lo, hi).
+    let mut range = |lo: f32, hi: f32| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        lo + (hi - lo) * ((seed >> 40) as f32 / (1u64 << 24) as f32)
+    };
+    let mut states = vec![vec![]];
+    for _ in 0..30 {
+        let light = glam::Vec3::new(range(-5.0, 5.0), range(2.5, 8.0), range(-5.0, 5.0));
+        let angle = range(0.0, std::f32::consts::TAU);
+        let camera = glam::Vec3::new(angle.cos() * range(6.0, 10.0), range(2.5, 7.0), angle.sin() * 8.0);
+        let normal = glam::Vec3::new(range(-0.25, 0.25), 1.0, range(-0.25, 0.25)).normalize();
+        let f = |v: glam::Vec3| format!("{},{},{}", v.x, v.y, v.z);
+        states.push(vec![("light", f(light)), ("camera", f(camera)), ("normal", f(normal))]);
+    }
+    let (mut worst_all, mut worst_occluders) = (1.0f64, 1.0f64);
+    for (k, pairs) in states.iter().enumerate() {
+        let pairs: Vec<(&str, &str)> = pairs.iter().map(|(a, b)| (*a, b.as_str())).collect();
+        let m = measure(&gpu, state(&gpu, "light-maps", &pairs), W, H, None).unwrap();
+        let occluders =
+            shadowlab::truth::reference::MaskStats::compare(&m.mask, &m.truth, Some(Role::Occluder)).0;
+        let (all, occ) = (m.stats.agreement(), occluders.agreement());
+        eprintln!("state {k}: {all:.4} overall, {occ:.4} on {} occluder pixels {pairs:?}", occluders.covered);
+        if k == 0 {
+            save("light-maps-atlas", &m);
+        }
+        assert!(occluders.covered > 2000, "state {k}: the occluders are in view");
+        worst_all = worst_all.min(all);
+        worst_occluders = worst_occluders.min(occ);
+    }
+    eprintln!("worst: {worst_all:.4} overall, {worst_occluders:.4} on the occluders");
+    assert!(worst_all >= 0.99 && worst_occluders >= 0.98);
+}
+
+/// Padding cures the seams: close to the occluders, with bilinear filtering,
+/// padding 0 lets the lookup at a chart's edge read empty texels and loses
+/// agreement on the occluders; one texel of padding (dilation) gives it back, and
+/// more changes nothing a pixel shows.
+#[test]
+fn padding_removes_the_seams() {
+    let gpu = gpu();
+    let mut figures = Vec::new();
+    for padding in ["0", "1", "2", "4"] {
+        for camera in ["1.5,3.5,3", "-1,3,4", "4,3,-1"] {
+            let s = state(&gpu, "light-maps", &[("camera", camera), ("padding", padding)]);
+            let m = measure(&gpu, s, W, H, None).unwrap();
+            let occ =
+                shadowlab::truth::reference::MaskStats::compare(&m.mask, &m.truth, Some(Role::Occluder)).0;
+            eprintln!("padding {padding} camera {camera}: occluders {:.4} ({:?})", occ.agreement(), occ);
+            if camera == "1.5,3.5,3" {
+                save(&format!("light-maps-padding-{padding}"), &m);
+            }
+            figures.push((padding, camera, occ.agreement()));
+        }
+    }
+    // Measured on the occluders (three views): padding 0 → 95.5%, 96.1%, 97.4%;
+    // padding 1 → 99.87%, 99.59%, 99.92%; 2 and 4 the same as 1 to the pixel.
+    for (k, camera) in ["1.5,3.5,3", "-1,3,4", "4,3,-1"].into_iter().enumerate() {
+        let at = |p: usize| figures[p * 3 + k].2;
+        assert!(at(0) < at(1) - 0.01, "{camera}: padding 0 shows seams: {:.4} vs {:.4}", at(0), at(1));
+        assert!(at(1) >= 0.99, "{camera}: padding 1 {:.4}", at(1));
+        for p in [2, 3] {
+            assert!(
+                (at(p) - at(1)).abs() < 0.0005,
+                "{camera}: padding {} {:.4} vs 1: {:.4}",
+                figures[p * 3].0,
+                at(p),
+                at(1)
+            );
+        }
+    }
 }

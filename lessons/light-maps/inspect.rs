@@ -1,14 +1,18 @@
 //! Light maps at one pixel. On the receiver: the map's texel under the point, its
 //! baked value (the bake's own `bake_texel`, for the lights *as baked*), how many
 //! of the light's samples it sees, and the texture lookup's filter between texels.
-//! On an occluder (not baked in this lesson): lit directly, each light counted
-//! where the surface faces it, with no shadow at all.
+//! On an occluder: its chart in the atlas, the atlas texels the lookup reads
+//! (the chart's own, padding, or not the chart's: a seam), their baked cast
+//! visibility, and the triangle's facing of each baked light.
 
-use super::bake::{bake_texel, texel_centre};
+use super::atlas::Atlas;
+use super::bake::{atlas_for, bake_surface_texel, bake_texel, texel_centre};
 use super::{bake_input, Filter, Settings};
 use crate::course::inspect::{Explanation, Mark, Probe, Step};
 use crate::truth::scene::Role;
 use crate::truth::visibility::Occlusion;
+use std::cell::RefCell;
+use std::sync::Arc;
 
 /// A map texel: its (i, j), its centre on the receiver, its baked visibility (0..255).
 type Texel = ((u32, u32), glam::Vec3, u8);
@@ -131,27 +135,189 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
     e
 }
 
-/// An occluder: not baked here, lit directly, each light on counted where the
-/// surface faces it (the shader's `faces`), so it casts no shadow on itself or on
-/// the others.
+thread_local! {
+    /// The atlas of the last explanation, kept while its layout's inputs hold (a
+    /// moved pin, a moved light reuse it).
+    static ATLAS: RefCell<Option<(AtlasKey, Arc<Atlas>)>> = const { RefCell::new(None) };
+}
+
+type AtlasKey = (crate::truth::scene::ReceiverDesc, u32, u32, u32);
+
+/// The atlas the lesson bakes for this state, from the cache when it holds.
+fn atlas(probe: &Probe<'_>, input: &super::bake::BakeInput) -> Arc<Atlas> {
+    let key = (input.receiver, input.size, input.padding, input.max_side);
+    ATLAS.with_borrow_mut(|cache| {
+        if let Some((k, a)) = cache.as_ref().filter(|(k, _)| *k == key) {
+            let _ = k;
+            return a.clone();
+        }
+        let a = Arc::new(atlas_for(probe.scene, input));
+        *cache = Some((key, a.clone()));
+        a
+    })
+}
+
+/// An atlas texel the lookup reads: its (i, j), what it is, its baked value.
+type AtlasTexel = ((u32, u32), Kind, [u8; 4]);
+
+/// What a texel of the atlas holds for the lookup.
+#[derive(Clone, Copy, PartialEq)]
+enum Kind {
+    /// Baked at a point of a chart's triangle.
+    Chart(u32),
+    /// Padding: a copy of a chart's texel (dilation).
+    Padding(u32),
+    /// Nothing: black.
+    Empty,
+}
+
+/// An occluder, light-mapped through the atlas: the texels of its chart the
+/// lookup reads (their kind: the chart's own, padding, empty), their baked cast
+/// visibility (the bake's own `bake_surface_texel`), and each baked light counted
+/// where the triangle faces it.
 fn occluder(probe: &Probe<'_>, s: &Settings) -> Explanation {
-    let face = probe.surface.normal;
-    let point = probe.surface.point;
-    let lights = [(s.light1_on, probe.state.common.light), (s.light2_on, s.light2)];
-    let on = lights.iter().filter(|(o, _)| *o).count().max(1) as f32;
-    let faces = lights.iter().filter(|(o, l)| *o && face.dot(*l - point) > 0.0).count() as f32;
-    let mut e = Explanation { visibility: faces / on, ..Default::default() };
+    let mut e = Explanation::default();
+    let input = bake_input(probe.state, probe.scene.receiver);
+    let atlas = atlas(probe, &input);
+    let surface = probe.surface;
+    let Some(at) = atlas.texel_position(surface.mesh, surface.triangle, surface.barycentric) else {
+        return e;
+    };
+    let own = atlas.corners[surface.mesh][surface.triangle].0;
+    let occlusion = Occlusion::new(probe.scene);
+    let (w, h) = (atlas.width as i32, atlas.height as i32);
+    let texel = |i: i32, j: i32| {
+        let (i, j) = (i.clamp(0, w - 1) as u32, j.clamp(0, h - 1) as u32);
+        let t = j * atlas.width + i;
+        let (kind, value) = match atlas.source_texel(t) {
+            Some(src) => {
+                let source = atlas.sources[src as usize].expect("a source texel is covered");
+                let value = bake_surface_texel(&occlusion, &source, &input.lights);
+                (if src == t { Kind::Chart(source.chart) } else { Kind::Padding(source.chart) }, value)
+            }
+            None => (Kind::Empty, [0, 0, 0, 255]),
+        };
+        ((i, j), kind, value)
+    };
+    let taps: Vec<(AtlasTexel, f32)> = match s.filter {
+        Filter::Nearest => vec![(texel(at.x.floor() as i32, at.y.floor() as i32), 1.0)],
+        Filter::Bilinear => {
+            let (x, y) = (at.x - 0.5, at.y - 0.5);
+            let (i, j) = (x.floor() as i32, y.floor() as i32);
+            let (fx, fy) = (x - x.floor(), y - y.floor());
+            vec![
+                (texel(i, j), (1.0 - fx) * (1.0 - fy)),
+                (texel(i + 1, j), fx * (1.0 - fy)),
+                (texel(i, j + 1), (1.0 - fx) * fy),
+                (texel(i + 1, j + 1), fx * fy),
+            ]
+        }
+    };
     e.steps.push(Step::new(
-        "occluder",
-        format!("{}", faces as u32),
-        format!("The {} is not light-mapped in this lesson: lit directly, it faces {} of the {} lights on, with no shadows", probe.mesh().name, faces, on),
-        format!("{} в этом уроке без карты освещения: освещён напрямую, обращён к {} из {} включённых источников, без теней", probe.mesh().name, faces, on),
+        "chart",
+        own,
+        format!(
+            "The {} is light-mapped through the atlas: chart {own} of {}, at texel ({:.1}, {:.1}) of {}×{} (padding {})",
+            probe.mesh().name,
+            atlas.charts.len(),
+            at.x,
+            at.y,
+            atlas.width,
+            atlas.height,
+            atlas.padding
+        ),
+        format!(
+            "{} освещён через атлас: карта {own} из {}, тексель ({:.1}, {:.1}) из {}×{} (отступ {})",
+            probe.mesh().name,
+            atlas.charts.len(),
+            at.x,
+            at.y,
+            atlas.width,
+            atlas.height,
+            atlas.padding
+        ),
+    ));
+    let mut foreign = 0.0;
+    let (mut g, mut b) = (0.0f32, 0.0f32);
+    for (((i, j), kind, value), weight) in &taps {
+        let (what_en, what_ru) = match kind {
+            Kind::Chart(c) if *c == own => ("its chart's".to_string(), "своей карты".to_string()),
+            Kind::Chart(c) => (format!("chart {c}'s"), format!("карты {c}")),
+            Kind::Padding(c) if *c == own => {
+                ("padding, a copy of its chart's".to_string(), "отступ, копия своей карты".to_string())
+            }
+            Kind::Padding(c) => (format!("padding of chart {c}"), format!("отступ карты {c}")),
+            Kind::Empty => ("empty (black)".to_string(), "пустой (чёрный)".to_string()),
+        };
+        let mine = matches!(kind, Kind::Chart(c) | Kind::Padding(c) if *c == own);
+        if !mine {
+            foreign += weight;
+        }
+        g += value[1] as f32 / 255.0 * weight;
+        b += value[2] as f32 / 255.0 * weight;
+        e.steps.push(Step {
+            number: Some(if mine { 0.0 } else { *weight }),
+            ..Step::new(
+                "atlas-texel",
+                format!("{i},{j}:{}:{}:{weight:.4}", if mine { "own" } else { "other" }, value[1]),
+                format!(
+                    "  atlas texel ({i}, {j}), {what_en}: cast visibility {:.3}, weight {weight:.3}",
+                    value[1] as f32 / 255.0
+                ),
+                format!(
+                    "  тексель атласа ({i}, {j}), {what_ru}: видимость {:.3}, вес {weight:.3}",
+                    value[1] as f32 / 255.0
+                ),
+            )
+        });
+    }
+    let point = surface.point;
+    let face = surface.normal;
+    let lights = [(s.light1_on, s.baked_light), (s.light2_on, s.baked_light2)];
+    let on = lights.iter().filter(|(o, _)| *o).count().max(1) as f32;
+    let faces = |k: usize| (lights[k].0 && face.dot(lights[k].1 - point) > 0.0) as u8 as f32;
+    e.visibility = ((faces(0) * g + faces(1) * b) / on).clamp(0.0, 1.0);
+    e.steps.push(Step {
+        number: Some(foreign),
+        ..Step::new(
+            "foreign",
+            format!("{foreign:.4}"),
+            format!("Weight of texels not of this chart: {foreign:.3}; the triangle faces {} of the {} baked lights on; filtered: {:.3}", faces(0) + faces(1), on, e.visibility),
+            format!("Вес текселей не этой карты: {foreign:.3}; треугольник обращён к {} из {} включённых источников расчёта; после фильтрации: {:.3}", faces(0) + faces(1), on, e.visibility),
+        )
+    });
+    let stale = s.baked_light != probe.state.common.light || (s.light2_on && s.baked_light2 != s.light2);
+    e.steps.push(Step::new(
+        "stale",
+        stale as u8,
+        if stale {
+            "The bake is stale: it was baked for another light position"
+        } else {
+            "The bake is for the current light"
+        },
+        if stale {
+            "Расчёт устарел: он сделан для другого положения источника"
+        } else {
+            "Расчёт сделан для текущего источника"
+        },
     ));
     if (e.visibility >= 0.5) != probe.truth.lit {
-        e.cause = Some((
-            "Only the receiver is baked: a shadow that falls on an occluder is not in any map.".into(),
-            "Рассчитан только приёмник: тень, падающая на объект, не попадает ни в одну карту.".into(),
-        ));
+        e.cause = Some(if stale {
+            (
+                "The atlas was baked for the light where it was, not where it is.".into(),
+                "Атлас рассчитан для прежнего положения источника, а не для текущего.".into(),
+            )
+        } else if foreign > 0.0 {
+            (
+                "A seam: the filter reads texels that are not this chart's (empty or another chart's) at the chart's edge; padding fills them with the chart's own light.".into(),
+                "Шов: фильтр читает на краю карты тексели не этой карты (пустые или чужие); отступ заполняет их светом самой карты.".into(),
+            )
+        } else {
+            (
+                "The texel is wider than the shadow's edge here: its point sees the light otherwise than this one (texel density).".into(),
+                "Тексель шире края тени: его точка видит источник иначе, чем эта (плотность текселей).".into(),
+            )
+        });
     }
     e
 }

@@ -13,6 +13,7 @@ mod render;
 
 pub use render::*;
 
+pub mod atlas;
 pub mod bake;
 
 use crate::course::inspect::Inspector;
@@ -38,6 +39,30 @@ crate::choice! {
     }
 }
 
+crate::choice! {
+    /// Empty texels between the atlas's charts, filled from the nearest chart.
+    pub enum Padding {
+        P0 = ("0", tr("0 texels (seams)", "0 текселей (швы)")),
+        P1 = ("1", tr("1 texel", "1 тексель")),
+        P2 = ("2", tr("2 texels", "2 текселя")),
+        P4 = ("4", tr("4 texels", "4 текселя")),
+    }
+}
+
+impl Padding {
+    pub fn texels(self) -> u32 {
+        atlas::PADDINGS[self as usize]
+    }
+}
+
+crate::choice! {
+    /// What the surfaces show: their baked light, or how many texels cover them.
+    pub enum View {
+        Lit = ("lit", tr("baked light", "запечённый свет")),
+        Density = ("density", tr("texel density (heatmap)", "плотность текселей (тепловая карта)")),
+    }
+}
+
 crate::settings! {
     pub struct Settings {
         texels: u32 = 128, "texels", tr("Light-map texels per side", "Текселей карты освещения по стороне"),
@@ -54,6 +79,10 @@ crate::settings! {
         samples: u32 = 1, "samples",
             tr("Area-light samples per texel", "Выборок протяжённого источника на тексель"), Int { min: 1, max: 16 };
         radius: f32 = 0.6, "radius", AREA_RADIUS, Float { min: 0.0, max: 2.0 };
+        padding: Padding = Padding::P2, "padding",
+            tr("Atlas padding between charts", "Отступ между картами атласа"), Choice;
+        view: View = View::Lit, "view", tr("Show", "Показать"), Choice;
+        atlas: bool = false, "atlas", tr("Show the atlas (inset)", "Показать атлас (врезка)"), Bool;
     }
 }
 
@@ -130,6 +159,22 @@ const EXERCISES: &[Exercise] = &[
         }),
         solution: "samples=16&radius=1&inspect=0.5,0.633",
         counter: "samples=16&radius=1&inspect=0.55,0.767",
+    },
+    Exercise {
+        goal: tr(
+            "Close to the torus, padding 0 cuts dark seams into the objects' baked light. Remove them with the least padding: at most 1 texel, and the view agrees at least 99%.",
+            "Вблизи тора отступ 0 прорезает тёмные швы в запечённом свете объектов. Уберите их наименьшим отступом: не больше 1 текселя, и вид совпадает не меньше чем на 99%.",
+        ),
+        hint: tr(
+            "Bilinear filtering at a chart's edge also reads the texels just outside it. Show the atlas (inset): padding copies each chart's edge outwards (red).",
+            "Билинейная фильтрация на краю карты читает и тексели сразу за ним. Покажите атлас (врезка): отступ копирует край каждой карты наружу (красным).",
+        ),
+        check: Check::Truth(|s, f| {
+            let s = s.settings::<Settings>();
+            s.padding.texels() <= 1 && s.filter == Filter::Bilinear && f.agreement >= 0.99
+        }),
+        solution: "camera=1.5,3.5,3&padding=1",
+        counter: "camera=1.5,3.5,3&padding=0",
     },
 ];
 
@@ -219,6 +264,8 @@ pub fn bake_input(state: &State, receiver: crate::truth::scene::ReceiverDesc) ->
     BakeInput {
         receiver,
         lights: vec![light(s.light1_on, s.baked_light), light(s.light2_on, s.baked_light2)],
-        size: state.settings::<Settings>().texels,
+        size: s.texels,
+        padding: s.padding.texels(),
+        max_side: state.max_texture,
     }
 }

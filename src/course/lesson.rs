@@ -76,6 +76,9 @@ pub struct Frame<'a> {
     /// Draw everything again, reusing nothing a lesson kept of its earlier frames'
     /// pictures (the benchmark: every frame costs what a changed one does).
     pub redraw: bool,
+    /// The surface under the pixel the inspector has pinned, if any: a lesson may
+    /// mark what the inspector talks about (the light map's texel).
+    pub pinned: Option<crate::course::inspect::Surface>,
 }
 
 /// A button of a lesson: a change to its state (e.g. "re-bake now").

@@ -12,6 +12,9 @@ pub struct FrameTimes {
     /// GPU milliseconds per pass label; `None` without timestamp queries (WebGL2).
     pub gpu: Option<Vec<(crate::i18n::Tr, f64)>>,
     pub cpu_ms: f64,
+    /// The lesson's own figures ([`crate::course::lesson::Lesson::timings`]: a
+    /// bake's time, a map's bytes).
+    pub figures: Vec<(&'static str, f64)>,
 }
 
 impl FrameTimes {
@@ -59,6 +62,8 @@ pub struct Stage {
     pub budget: Option<web_time::Duration>,
     /// See [`Frame::redraw`]; set by the benchmark.
     pub redraw: bool,
+    /// See [`Frame::pinned`]; set by the app while a pixel is pinned.
+    pub pinned: Option<crate::course::inspect::Surface>,
     lesson: Box<dyn Lesson>,
     receiver: ReceiverDesc,
     scene: Scene,
@@ -86,6 +91,7 @@ impl Stage {
         Self {
             budget: None,
             redraw: false,
+            pinned: None,
             lesson,
             scene_gpu: SceneGpu::new(gpu, &scene),
             receiver,
@@ -177,6 +183,7 @@ impl Stage {
             clip_from_world: self.state.clip_from_world(width, height),
             budget: self.budget,
             redraw: self.redraw,
+            pinned: self.pinned,
         };
         let out = draw(self.lesson.as_mut(), &frame);
         self.cpu_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -191,7 +198,7 @@ impl Stage {
             passes.extend(self.lesson.inner_gpu_times());
             passes
         });
-        FrameTimes { gpu, cpu_ms: self.cpu_ms }
+        FrameTimes { gpu, cpu_ms: self.cpu_ms, figures: self.lesson.timings() }
     }
 
     /// What the last [`Stage::render`] took on the CPU (its slow work included).

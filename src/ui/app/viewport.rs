@@ -262,6 +262,12 @@ impl App {
                 ui.ctx().request_repaint_after(inspector::REST);
             }
         }
+        // The lesson marks what the pinned pixel's explanation is about (next frame).
+        let pinned = self.inspector.pin.and(self.inspector.inspection()).and_then(|i| i.surface).map(|s| s.0);
+        if pinned != self.stage.pinned {
+            self.stage.pinned = pinned;
+            ui.ctx().request_repaint();
+        }
         // A pixel exercise being checked reads the pin's explanation once it is current.
         self.exercises.set_pin(self.inspector.pin);
         if self.exercises.pixel_pending() {
