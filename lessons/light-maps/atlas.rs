@@ -209,29 +209,44 @@ impl Atlas {
             c.min = lo;
             c.rect = [0, 0, size.x.max(1.0) as u32, size.y.max(1.0) as u32];
         }
-        // Shelves, tallest first, about as wide as the square the charts fill.
+        // Shelves, tallest first; of a few widths around the square the charts would
+        // fill, the one that packs into the least area.
         let mut order: Vec<usize> = (0..charts.len()).collect();
         order.sort_by_key(|&i| {
             (std::cmp::Reverse(charts[i].rect[3]), std::cmp::Reverse(charts[i].rect[2]), i)
         });
         let area: u64 = charts.iter().map(|c| (c.rect[2] + pad) as u64 * (c.rect[3] + pad) as u64).sum();
-        let widest = charts.iter().map(|c| c.rect[2]).max().unwrap_or(1);
-        let width = ((area as f64).sqrt() * 1.1).ceil().max((widest + 2 * pad) as f64) as u32 + pad;
-        let (mut x, mut y, mut shelf) = (pad, pad, 0);
-        for &i in &order {
-            let [_, _, w, h] = charts[i].rect;
-            if x + w + pad > width && x > pad {
-                x = pad;
-                y += shelf + pad;
-                shelf = 0;
+        let widest = charts.iter().map(|c| c.rect[2]).max().unwrap_or(1) + 2 * pad;
+        let shelves = |width: u32, place: &mut dyn FnMut(usize, u32, u32)| {
+            let (mut x, mut y, mut shelf) = (pad, pad, 0);
+            for &i in &order {
+                let [_, _, w, h] = charts[i].rect;
+                if x + w + pad > width && x > pad {
+                    x = pad;
+                    y += shelf + pad;
+                    shelf = 0;
+                }
+                place(i, x, y);
+                x += w + pad;
+                shelf = shelf.max(h);
             }
-            charts[i].rect[0] = x;
-            charts[i].rect[1] = y;
-            x += w + pad;
-            shelf = shelf.max(h);
+            y + shelf + pad
+        };
+        let side = (area as f64).sqrt();
+        let width = (0..16)
+            .map(|k| ((side * (0.8 + 0.08 * k as f64)).ceil() as u32).max(widest))
+            .min_by_key(|&w| {
+                let h = shelves(w, &mut |_, _, _| {});
+                (w as u64 * h as u64, w.max(h))
+            })
+            .unwrap_or(widest);
+        let mut placed = vec![(0, 0); charts.len()];
+        let height = shelves(width, &mut |i, x, y| placed[i] = (x, y)).max(1);
+        for (c, (x, y)) in charts.iter_mut().zip(placed) {
+            c.rect[0] = x;
+            c.rect[1] = y;
         }
-        let height = (y + shelf + pad).max(1);
-        let width = width.max(1);
+        let width = (charts.iter().map(|c| c.rect[0] + c.rect[2]).max().unwrap_or(0) + pad).max(1);
         // Corners in texels.
         let mut corners: Vec<Vec<(u32, [Vec2; 3])>> = scene
             .meshes
@@ -488,10 +503,14 @@ mod tests {
         }
     }
 
-    /// A texel covers about the receiver's world area: the atlas's texels number
-    /// between 1 and 3 (√3 for the projection, packing's gaps) times the occluders'
-    /// area at the receiver's density, and the atlas fits a small device by
-    /// lowering its density.
+    /// A texel covers about the receiver's world area: the projection shrinks a
+    /// chart's area by the cosine between each normal and the chart's axis (at
+    /// least 1/√3), so the covered texels number between 1/√3 of and the occluders'
+    /// area at the receiver's density. What the atlas adds to the receiver's map
+    /// (the lesson's text quotes it): measured 64% at 128 texels a side (163 × 64),
+    /// 50% at 256, 45% at 512, 43% at 1024 (1041 × 430), padding 2; a third to a
+    /// half of its texels lie in a chart, the rest are the gaps of rectangles packed
+    /// around curved charts, and padding, which costs most when charts are small.
     #[test]
     fn density_matches_the_receiver() {
         let (scene, a) = atlas(0);
@@ -502,7 +521,27 @@ mod tests {
             .sum();
         let covered = a.sources.iter().filter(|s| s.is_some()).count() as f32;
         let wanted = area * 12.8 * 12.8;
-        assert!(covered > wanted && covered < 3.0 * wanted, "{covered} texels for {wanted}");
+        assert!(covered > wanted / 3f32.sqrt() && covered < wanted, "{covered} texels for {wanted}");
+        for n in [128u32, 256, 512, 1024] {
+            let a = Atlas::new(&scene, n as f32 / 10.0, 2, 4096);
+            let share = a.bytes() as f64 / (n as f64 * n as f64 * 4.0);
+            let used = a.sources.iter().filter(|s| s.is_some()).count() as f64 / (a.width * a.height) as f64;
+            eprintln!(
+                "{n}: atlas {}×{}, {} charts, {share:.3} of the receiver's map, {used:.3} of it in charts",
+                a.width,
+                a.height,
+                a.charts.len()
+            );
+            let expected = if n == 128 {
+                0.60..0.68
+            } else if n == 1024 {
+                0.40..0.46
+            } else {
+                0.40..0.68
+            };
+            assert!(expected.contains(&share), "{n}: {share:.3}");
+            assert!((0.3..0.6).contains(&used), "{n}: {used:.3} in charts");
+        }
         let small = Atlas::new(&scene, 200.0, 2, 256);
         assert!(small.width <= 256 && small.height <= 256 && small.density < 200.0);
     }

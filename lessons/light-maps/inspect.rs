@@ -227,7 +227,7 @@ fn occluder(probe: &Probe<'_>, s: &Settings) -> Explanation {
             atlas.padding
         ),
         format!(
-            "{} освещён через атлас: карта {own} из {}, тексель ({:.1}, {:.1}) из {}×{} (отступ {})",
+            "{} освещён через атлас: остров {own} из {}, тексель ({:.1}, {:.1}) из {}×{} (поля {})",
             probe.mesh().name,
             atlas.charts.len(),
             at.x,
@@ -241,12 +241,12 @@ fn occluder(probe: &Probe<'_>, s: &Settings) -> Explanation {
     let (mut g, mut b) = (0.0f32, 0.0f32);
     for (((i, j), kind, value), weight) in &taps {
         let (what_en, what_ru) = match kind {
-            Kind::Chart(c) if *c == own => ("its chart's".to_string(), "своей карты".to_string()),
-            Kind::Chart(c) => (format!("chart {c}'s"), format!("карты {c}")),
+            Kind::Chart(c) if *c == own => ("its chart's".to_string(), "своего острова".to_string()),
+            Kind::Chart(c) => (format!("chart {c}'s"), format!("острова {c}")),
             Kind::Padding(c) if *c == own => {
-                ("padding, a copy of its chart's".to_string(), "отступ, копия своей карты".to_string())
+                ("padding, a copy of its chart's".to_string(), "поле, копия своего острова".to_string())
             }
-            Kind::Padding(c) => (format!("padding of chart {c}"), format!("отступ карты {c}")),
+            Kind::Padding(c) => (format!("padding of chart {c}"), format!("поле острова {c}")),
             Kind::Empty => ("empty (black)".to_string(), "пустой (чёрный)".to_string()),
         };
         let mine = matches!(kind, Kind::Chart(c) | Kind::Padding(c) if *c == own);
@@ -283,7 +283,7 @@ fn occluder(probe: &Probe<'_>, s: &Settings) -> Explanation {
             "foreign",
             format!("{foreign:.4}"),
             format!("Weight of texels not of this chart: {foreign:.3}; the triangle faces {} of the {} baked lights on; filtered: {:.3}", faces(0) + faces(1), on, e.visibility),
-            format!("Вес текселей не этой карты: {foreign:.3}; треугольник обращён к {} из {} включённых источников расчёта; после фильтрации: {:.3}", faces(0) + faces(1), on, e.visibility),
+            format!("Вес текселей не этого острова: {foreign:.3}; треугольник обращён к {} из {} включённых источников расчёта; после фильтрации: {:.3}", faces(0) + faces(1), on, e.visibility),
         )
     });
     let stale = s.baked_light != probe.state.common.light || (s.light2_on && s.baked_light2 != s.light2);
@@ -310,7 +310,7 @@ fn occluder(probe: &Probe<'_>, s: &Settings) -> Explanation {
         } else if foreign > 0.0 {
             (
                 "A seam: the filter reads texels that are not this chart's (empty or another chart's) at the chart's edge; padding fills them with the chart's own light.".into(),
-                "Шов: фильтр читает на краю карты тексели не этой карты (пустые или чужие); отступ заполняет их светом самой карты.".into(),
+                "Шов: фильтр читает на краю острова тексели не этого острова (пустые или чужие); поля заполняют их светом самого острова.".into(),
             )
         } else {
             (

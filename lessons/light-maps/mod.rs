@@ -80,7 +80,7 @@ crate::settings! {
             tr("Area-light samples per texel", "Выборок протяжённого источника на тексель"), Int { min: 1, max: 16 };
         radius: f32 = 0.6, "radius", AREA_RADIUS, Float { min: 0.0, max: 2.0 };
         padding: Padding = Padding::P2, "padding",
-            tr("Atlas padding between charts", "Отступ между картами атласа"), Choice;
+            tr("Atlas padding between charts", "Поля между островами атласа"), Choice;
         view: View = View::Lit, "view", tr("Show", "Показать"), Choice;
         atlas: bool = false, "atlas", tr("Show the atlas (inset)", "Показать атлас (врезка)"), Bool;
     }
@@ -163,11 +163,11 @@ const EXERCISES: &[Exercise] = &[
     Exercise {
         goal: tr(
             "Close to the torus, padding 0 cuts dark seams into the objects' baked light. Remove them with the least padding: at most 1 texel, and the view agrees at least 99%.",
-            "Вблизи тора отступ 0 прорезает тёмные швы в запечённом свете объектов. Уберите их наименьшим отступом: не больше 1 текселя, и вид совпадает не меньше чем на 99%.",
+            "Вблизи тора поля 0 прорезают тёмные швы в запечённом свете объектов. Уберите их наименьшими полями: не больше 1 текселя, и вид совпадает не меньше чем на 99%.",
         ),
         hint: tr(
             "Bilinear filtering at a chart's edge also reads the texels just outside it. Show the atlas (inset): padding copies each chart's edge outwards (red).",
-            "Билинейная фильтрация на краю карты читает и тексели сразу за ним. Покажите атлас (врезка): отступ копирует край каждой карты наружу (красным).",
+            "Билинейная фильтрация на краю острова читает и тексели сразу за ним. Покажите атлас (врезка): поля копируют край каждого острова наружу (красным).",
         ),
         check: Check::Truth(|s, f| {
             let s = s.settings::<Settings>();
