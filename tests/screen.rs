@@ -112,7 +112,7 @@ fn the_screens_picture_is_the_targets() {
     check("vertex-shadows", &[], Bgra8Unorm);
     check("vertex-shadows", &[("wireframe", "0"), ("light2-on", "0"), ("res", "64")], Rgba8Unorm);
     check("light-maps", &[], Bgra8Unorm);
-    check("light-maps", &[("filter", "nearest"), ("res", "32"), ("light2-on", "1")], Rgba8Unorm);
+    check("light-maps", &[("filter", "nearest"), ("res", "64"), ("light2-on", "1")], Rgba8Unorm);
 }
 
 #[test]

@@ -26,15 +26,23 @@
 //               shell_to_moving is the same with the blank page's time taken off the
 //               key press: (key − keyfloor) / moving, the page's own part of it;
 //               pinned_key_ms is the key-press frame with a pixel pinned in the
-//               inspector (`inspect=0.5,0.6`), pinned_to_key its ratio to the unpinned one.
-// Needs a built dist/ (`cargo site build`).
+//               inspector (`inspect=0.5,0.6`), pinned_to_key its ratio to the unpinned one;
+//   bake ...    the light-maps lesson's bake (the receiver's map and the occluders'
+//               atlas) at each density: its CPU time (bake_ms, the page's own count,
+//               spread over frames), the wall time from the first frame to the baked
+//               one (wall_ms), laying the atlas out (atlas_layout_ms, in the first
+//               frame), and the bytes of the two maps.
+// Needs a built dist/ (`cargo site build`; DIST=DIR times another build's).
 import fs from 'node:fs';
 import path from 'node:path';
 import { chromium } from 'playwright-core';
 import { serve, BASE_FLAGS, BACKEND_FLAGS, CHROMIUM } from './tests/server.mjs';
 
 const root = path.resolve(import.meta.dirname, '..');
-const dist = path.join(root, 'dist');
+const dist = process.env.DIST ? path.resolve(process.env.DIST) : path.join(root, 'dist');
+// The lesson pages whose first visit is timed, and the light-map sizes whose bake is.
+const firstVisits = (process.env.FIRST_VISITS || 'shadow-maps,light-maps').split(',');
+const bakes = (process.env.BAKES || '128,256,512,1024').split(',').filter(Boolean).map(Number);
 const loads = Number(process.env.LOADS || 5);
 const frames = Number(process.env.FRAMES || 30);
 const presses = Number(process.env.PRESSES || 15);
@@ -211,28 +219,30 @@ for (const backend of ['webgpu', 'webgl2']) {
   }
 
   // First visits: a new context each time, an empty cache.
-  const firstFrames = [];
-  let transferred = 0;
-  for (let i = 0; i < loads; i++) {
-    const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
-    const page = await context.newPage();
-    const cdp = await context.newCDPSession(page);
-    await cdp.send('Network.enable');
-    let bytes = 0;
-    cdp.on('Network.loadingFinished', (e) => { bytes += e.encodedDataLength; });
-    await page.addInitScript(() => {
-      new MutationObserver((_, obs) => {
-        const c = document.getElementById('lesson-canvas');
-        if (c && c.dataset.frame) { window.__firstFrame = performance.now(); obs.disconnect(); }
-      }).observe(document, { subtree: true, attributes: true, attributeFilter: ['data-frame'] });
-    });
-    await page.goto(`${ours.base}/en/shadow-maps.html`);
-    await page.waitForFunction(() => window.__firstFrame, null, { timeout: 120_000 });
-    firstFrames.push(await page.evaluate(() => window.__firstFrame));
-    if (i === 0) transferred = bytes;
-    await context.close();
+  for (const lesson of firstVisits) {
+    const firstFrames = [];
+    let transferred = 0;
+    for (let i = 0; i < loads; i++) {
+      const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+      const page = await context.newPage();
+      const cdp = await context.newCDPSession(page);
+      await cdp.send('Network.enable');
+      let bytes = 0;
+      cdp.on('Network.loadingFinished', (e) => { bytes += e.encodedDataLength; });
+      await page.addInitScript(() => {
+        new MutationObserver((_, obs) => {
+          const c = document.getElementById('lesson-canvas');
+          if (c && c.dataset.frame) { window.__firstFrame = performance.now(); obs.disconnect(); }
+        }).observe(document, { subtree: true, attributes: true, attributeFilter: ['data-frame'] });
+      });
+      await page.goto(`${ours.base}/en/${lesson}.html`);
+      await page.waitForFunction(() => window.__firstFrame, null, { timeout: 120_000 });
+      firstFrames.push(await page.evaluate(() => window.__firstFrame));
+      if (i === 0) transferred = bytes;
+      await context.close();
+    }
+    console.log(`site backend=${backend} lesson=${lesson} first_visit_bytes=${transferred} first_frame_median_ms=${median(firstFrames).toFixed(0)} loads=${loads}`);
   }
-  console.log(`site backend=${backend} lesson=shadow-maps first_visit_bytes=${transferred} first_frame_median_ms=${median(firstFrames).toFixed(0)} loads=${loads}`);
 
   const context = await browser.newContext({ viewport: VIEWPORT });
   if (peer) {
@@ -267,6 +277,23 @@ for (const backend of ['webgpu', 'webgl2']) {
     const pinned = await keyFrames(context, OURS.live(lesson, 'inspect=0.5,0.6'), OURS.counter);
     const shell = Math.max(keys - blank, 0) / moving;
     console.log(`lesson backend=${backend} lesson=${lesson} bench_ms=${fmt(bench)} moving_ms=${fmt(moving)} key_ms=${fmt(keys)} key_to_bench=${(keys / bench).toFixed(2)} key_to_moving=${(keys / moving).toFixed(2)} shell_to_moving=${shell.toFixed(2)} pinned_key_ms=${fmt(pinned)} pinned_to_key=${(pinned / keys).toFixed(2)} size=1280x720`);
+  }
+  // The light map's bake at each density: the page's own CPU time for it and its
+  // bytes (`data-figures`), and the wall time from the first frame to the baked one.
+  for (const texels of bakes) {
+    const page = await context.newPage();
+    await page.goto(OURS.live('light-maps', `texels=${texels}&controls=0`));
+    await page.waitForFunction((sel) => Number(document.querySelector(sel)?.dataset.frame) > 0, OURS.counter, { timeout: 120_000 });
+    const start = performance.now();
+    const figure = (text, key) => Number((text || '').split(';').find((kv) => kv.startsWith(`${key}=`))?.split('=')[1]);
+    await page.waitForFunction((sel) => {
+      const f = document.querySelector(sel)?.dataset.figures || '';
+      return Number(f.split(';').find((kv) => kv.startsWith('bake_ms='))?.split('=')[1]) > 0;
+    }, OURS.counter, { timeout: 600_000 });
+    const wall = performance.now() - start;
+    const text = await page.evaluate((sel) => document.querySelector(sel).dataset.figures, OURS.counter);
+    console.log(`bake backend=${backend} lesson=light-maps texels=${texels} bake_ms=${fmt(figure(text, 'bake_ms'))} wall_ms=${fmt(wall)} atlas_layout_ms=${fmt(figure(text, 'atlas_layout_ms'))} lightmap_bytes=${figure(text, 'lightmap_bytes')} atlas_bytes=${figure(text, 'atlas_bytes')}`);
+    await page.close();
   }
   await context.close();
   await browser.close();

@@ -532,12 +532,19 @@ mod tests {
                 a.height,
                 a.charts.len()
             );
+            // The text: "163 × 64 texels at 128, about two thirds …, 1041 × 430 at
+            // 1024, about two fifths".
+            match n {
+                128 => assert_eq!((a.width, a.height), (163, 64)),
+                1024 => assert_eq!((a.width, a.height), (1041, 430)),
+                _ => {}
+            }
             let expected = if n == 128 {
-                0.60..0.68
+                0.60..0.70
             } else if n == 1024 {
-                0.40..0.46
+                0.37..0.45
             } else {
-                0.40..0.68
+                0.37..0.70
             };
             assert!(expected.contains(&share), "{n}: {share:.3}");
             assert!((0.3..0.6).contains(&used), "{n}: {used:.3} in charts");

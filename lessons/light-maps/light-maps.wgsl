@@ -79,7 +79,7 @@ fn density_colour(world: vec3<f32>, texels: vec2<f32>) -> vec3<f32> {
     let area = length(cross(dpdx(world), dpdy(world)));
     let texel_area = abs(dpdx(texels).x * dpdy(texels).y - dpdx(texels).y * dpdy(texels).x);
     let ratio = texel_area / max(area * u.atlas.z * u.atlas.z, 1e-12);
-    let t = clamp(log2(max(ratio, 1e-6)) * 0.5 + 0.5, 0.0, 1.0); // ¼ → 0, 1 → ½, 4 → 1
+    let t = clamp(log2(max(ratio, 1e-6)) * 0.5 + 0.5, 0.0, 1.0); // ratio 1/4: 0, 1: 0.5, 4: 1
     return mix(mix(vec3<f32>(0.1, 0.25, 0.9), vec3<f32>(0.15, 0.8, 0.2), min(t * 2.0, 1.0)), vec3<f32>(0.9, 0.15, 0.1), max(t * 2.0 - 1.0, 0.0));
 }
 
@@ -88,7 +88,7 @@ fn fs_receiver(in: SceneVaryings) -> SceneOut {
     let p = in.world - u.plane_point.xyz;
     let size = u.tangent_u.w;
     let uv = vec2<f32>(dot(p, u.tangent_u.xyz) / size + 0.5, dot(p, u.tangent_v.xyz) / size + 0.5);
-    // R: baked direct light (Lambert × visibility); G: baked visibility.
+    // R: baked direct light (Lambert * visibility); G: baked visibility.
     let baked = textureSampleLevel(light_map, map_sampler, uv, 0.0);
     var color = in.albedo * base_texture(uv) * (AMBIENT + (1.0 - AMBIENT) * baked.r);
     if (u.atlas.w > 0.5) {

@@ -114,6 +114,8 @@ pub struct LightMaps {
     bake: Option<Bake>,
     occlusion: Option<(crate::truth::scene::ReceiverDesc, Occlusion)>,
     last_bake_ms: f64,
+    /// What laying the atlas out took (once per scene, density and padding).
+    layout_ms: f64,
 }
 
 impl LightMaps {
@@ -194,6 +196,7 @@ impl LightMaps {
             bake: None,
             occlusion: None,
             last_bake_ms: 0.0,
+            layout_ms: 0.0,
         }
     }
 
@@ -220,7 +223,9 @@ impl LightMaps {
             changed = true;
         }
         if self.atlas.as_ref().is_none_or(|a| a.key != key) {
+            let start = web_time::Instant::now();
             let atlas = Arc::new(atlas_for(frame.scene, input));
+            self.layout_ms = start.elapsed().as_secs_f64() * 1e3;
             let texture = new_texture("light-map atlas", (atlas.width, atlas.height));
             let view = texture.create_view(&Default::default());
             let vertices = atlas_vertices(frame.scene, &atlas);
@@ -559,7 +564,12 @@ impl Lesson for LightMaps {
     }
 
     fn timings(&self) -> Vec<(&'static str, f64)> {
-        let bytes = self.bake.as_ref().map_or(0, Bake::total_bytes);
-        vec![("bake_ms", self.last_bake_ms), ("lightmap_bytes", bytes as f64)]
+        let (all, atlas) = self.bake.as_ref().map_or((0, 0), |b| (b.total_bytes(), b.atlas.bytes()));
+        vec![
+            ("bake_ms", self.last_bake_ms),
+            ("atlas_layout_ms", self.layout_ms),
+            ("lightmap_bytes", all as f64),
+            ("atlas_bytes", atlas as f64),
+        ]
     }
 }
