@@ -420,6 +420,19 @@ mod tests {
         (scene, a)
     }
 
+    /// A scene without occluders (a loaded model may have none) gets an empty atlas
+    /// of at least one texel, not a panic.
+    #[test]
+    fn a_scene_without_occluders_has_an_empty_atlas() {
+        let mut scene = Scene::demo(ReceiverDesc::default());
+        scene.meshes.retain(|m| m.role == Role::Receiver);
+        for padding in PADDINGS {
+            let a = Atlas::new(&scene, 12.8, padding, 4096);
+            assert!(a.charts.is_empty() && a.width >= 1 && a.height >= 1);
+            assert!(a.sources.iter().all(Option::is_none) && a.fill.is_empty());
+        }
+    }
+
     /// Every chart rasterised on its own: no texel is touched by two charts.
     #[test]
     fn charts_do_not_overlap() {

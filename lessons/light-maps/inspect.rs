@@ -147,8 +147,7 @@ type AtlasKey = (crate::truth::scene::ReceiverDesc, u32, u32, u32);
 fn atlas(probe: &Probe<'_>, input: &super::bake::BakeInput) -> Arc<Atlas> {
     let key = (input.receiver, input.size, input.padding, input.max_side);
     ATLAS.with_borrow_mut(|cache| {
-        if let Some((k, a)) = cache.as_ref().filter(|(k, _)| *k == key) {
-            let _ = k;
+        if let Some((_, a)) = cache.as_ref().filter(|(k, _)| *k == key) {
             return a.clone();
         }
         let a = Arc::new(atlas_for(probe.scene, input));

@@ -466,9 +466,12 @@ fn draw_scene(
     for mesh in scene.meshes.iter().filter(|m| m.role == Role::Receiver) {
         pass.draw_indexed(mesh.indices.clone(), 0, 0..1);
     }
-    pass.set_pipeline(occluder);
-    pass.set_vertex_buffer(0, occluders.0.slice(..));
-    pass.draw(0..occluders.1, 0..1);
+    if occluders.1 > 0 {
+        // (A scene without occluders has an empty buffer, which cannot be sliced.)
+        pass.set_pipeline(occluder);
+        pass.set_vertex_buffer(0, occluders.0.slice(..));
+        pass.draw(0..occluders.1, 0..1);
+    }
 }
 
 impl Lesson for LightMaps {
