@@ -41,8 +41,8 @@ import { serve, BASE_FLAGS, BACKEND_FLAGS, CHROMIUM } from './tests/server.mjs';
 const root = path.resolve(import.meta.dirname, '..');
 const dist = process.env.DIST ? path.resolve(process.env.DIST) : path.join(root, 'dist');
 // The lesson pages whose first visit is timed, and the light-map sizes whose bake is.
-const firstVisits = (process.env.FIRST_VISITS || 'shadow-maps,light-maps').split(',');
-const bakes = (process.env.BAKES || '128,256,512,1024').split(',').filter(Boolean).map(Number);
+const firstVisits = (process.env.FIRST_VISITS ?? 'shadow-maps,light-maps').split(',').filter(Boolean);
+const bakes = (process.env.BAKES ?? '128,256,512,1024').split(',').filter(Boolean).map(Number);
 const loads = Number(process.env.LOADS || 5);
 const frames = Number(process.env.FRAMES || 30);
 const presses = Number(process.env.PRESSES || 15);

@@ -13,8 +13,7 @@ struct Uniforms {
     plane_point: vec4<f32>,
     tangent_u: vec4<f32>,
     tangent_v: vec4<f32>,
-    // xy: the atlas's size in texels; z: the receiver's texels per world unit;
-    // w: 1 to show texel density instead of light.
+    // xy: the atlas's size in texels; z: the receiver's texels per world unit.
     atlas: vec4<f32>,
     // The pinned pixel's texel: xy; z = 1 in the receiver's map, 2 in the atlas.
     pin: vec4<f32>,
@@ -25,6 +24,11 @@ fn mark_pinned(color: vec3<f32>, texel: vec2<f32>, which: f32) -> vec3<f32> {
     let on = u.pin.z == which && all(floor(texel) == u.pin.xy);
     return select(color, mix(color, vec3<f32>(1.0, 0.85, 0.1), 0.65), on);
 }
+
+// The texel-density view is built into its own pipelines, not read from a uniform:
+// a software rasteriser (SwiftShader) pays for a branch on a uniform even where it
+// is not taken (see shadow-maps.wgsl's PCF).
+override DENSITY: bool = false;
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
 @group(0) @binding(1) var light_map: texture_2d<f32>;
@@ -91,7 +95,7 @@ fn fs_receiver(in: SceneVaryings) -> SceneOut {
     // R: baked direct light (Lambert * visibility); G: baked visibility.
     let baked = textureSampleLevel(light_map, map_sampler, uv, 0.0);
     var color = in.albedo * base_texture(uv) * (AMBIENT + (1.0 - AMBIENT) * baked.r);
-    if (u.atlas.w > 0.5) {
+    if (DENSITY) {
         color = density_colour(in.world, uv * u.tangent_v.w);
     }
     return scene_out(mark_pinned(color, uv * u.tangent_v.w, 1.0), baked.g);
@@ -111,7 +115,7 @@ fn fs_occluder(in: AtlasVaryings) -> SceneOut {
     let on = max(u.light1.w + u.light2.w, 1.0);
     let visibility = (faces(u.light1, face, in.world) * baked.g + faces(u.light2, face, in.world) * baked.b) / on;
     var color = in.albedo * (AMBIENT + (1.0 - AMBIENT) * baked.r);
-    if (u.atlas.w > 0.5) {
+    if (DENSITY) {
         color = density_colour(in.world, in.uv * u.atlas.xy);
     }
     return scene_out(mark_pinned(color, in.uv * u.atlas.xy, 2.0), visibility);

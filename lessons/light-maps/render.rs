@@ -12,6 +12,10 @@ use crate::gpu::{
 use std::sync::Arc;
 use wgpu::util::DeviceExt;
 
+/// The shader's overridable constant that builds the texel-density view into a
+/// pipeline of its own.
+const DENSITY_OVERRIDE: &str = "DENSITY";
+
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct Uniforms {
@@ -26,7 +30,7 @@ struct Uniforms {
     /// w: the receiver's map side, texels.
     tangent_v: [f32; 4],
     /// x, y: the atlas's size in texels; z: the density the receiver's map has
-    /// (texels per world unit); w: 1 for the texel-density view.
+    /// (texels per world unit).
     atlas: [f32; 4],
     /// The pinned pixel's texel: x, y; z = 1 in the receiver's map, 2 in the
     /// atlas, 0 for none.
@@ -102,8 +106,12 @@ pub struct LightMaps {
     uniforms: wgpu::Buffer,
     layout: wgpu::BindGroupLayout,
     samplers: [wgpu::Sampler; 2],
-    receiver_pipeline: ScenePipeline,
-    occluder_pipeline: ScenePipeline,
+    /// The receiver's and the occluders' pipelines, lit; the texel-density view's
+    /// pair (see the shader's `DENSITY`) is built when first shown.
+    pipelines: [ScenePipeline; 2],
+    density_pipelines: Option<[ScenePipeline; 2]>,
+    /// What builds a pair of them: `DENSITY` off or on.
+    build: Box<dyn Fn(&Gpu, bool) -> [ScenePipeline; 2]>,
     map: Option<MapTexture>,
     atlas: Option<AtlasGpu>,
     /// Bilinear and nearest, over the current map and atlas.
@@ -163,17 +171,24 @@ impl LightMaps {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = |vertex: &str, layout_of: wgpu::VertexBufferLayout<'static>, entry: &str| {
-            gpu.scene_pipeline(PipelineSpec {
-                label: entry,
-                layout: &pipeline_layout,
-                module: &module,
-                vertex,
-                buffers: &[Some(layout_of)],
-                fragment: Some((entry, &scene_targets())),
-                depth: scene_depth(true, wgpu::CompareFunction::Less),
-                primitive: Default::default(),
-            })
+        let build = move |gpu: &Gpu, density: bool| {
+            let pipeline = |vertex: &str, layout_of: wgpu::VertexBufferLayout<'static>, entry: &str| {
+                let spec = PipelineSpec {
+                    label: entry,
+                    layout: &pipeline_layout,
+                    module: &module,
+                    vertex,
+                    buffers: &[Some(layout_of)],
+                    fragment: Some((entry, &scene_targets())),
+                    depth: scene_depth(true, wgpu::CompareFunction::Less),
+                    primitive: Default::default(),
+                };
+                gpu.specialised_scene_pipeline(spec, &[(DENSITY_OVERRIDE, if density { 1.0 } else { 0.0 })])
+            };
+            [
+                pipeline("vs_main", SceneVertex::LAYOUT, "fs_receiver"),
+                pipeline("vs_atlas", AtlasVertex::LAYOUT, "fs_occluder"),
+            ]
         };
         // The inset is drawn in the overlay pass, which has the target's depth.
         let inset = ImagePipeline::new(
@@ -183,8 +198,9 @@ impl LightMaps {
             false,
         );
         Self {
-            receiver_pipeline: pipeline("vs_main", SceneVertex::LAYOUT, "fs_receiver"),
-            occluder_pipeline: pipeline("vs_atlas", AtlasVertex::LAYOUT, "fs_occluder"),
+            pipelines: build(gpu, false),
+            density_pipelines: None,
+            build: Box::new(build),
             uniforms,
             layout,
             samplers,
@@ -297,12 +313,7 @@ impl LightMaps {
             plane_point: plane.point.extend(1.0).to_array(),
             tangent_u: tu.extend(frame.scene.receiver.size).to_array(),
             tangent_v: tv.extend(s.texels as f32).to_array(),
-            atlas: [
-                aw as f32,
-                ah as f32,
-                s.texels as f32 / frame.scene.receiver.size,
-                (s.view == View::Density) as u32 as f32,
-            ],
+            atlas: [aw as f32, ah as f32, s.texels as f32 / frame.scene.receiver.size, 0.0],
             pin: match pin {
                 Some((which, [x, y])) => [x as f32, y as f32, which as f32, 0.0],
                 None => [0.0; 4],
@@ -479,8 +490,14 @@ impl Lesson for LightMaps {
         let s = self.prepare(gpu, frame);
         let (Some(groups), Some(atlas)) = (&self.bind_groups, &self.atlas) else { return Recorded::Drawn };
         let bind_group = groups[s.filter as usize].clone();
-        let [receiver, occluder] =
-            [&self.receiver_pipeline, &self.occluder_pipeline].map(|p| p.for_out(gpu, out));
+        if s.view == View::Density && self.density_pipelines.is_none() {
+            self.density_pipelines = Some((self.build)(gpu, true));
+        }
+        let pipelines = match (&self.density_pipelines, s.view) {
+            (Some(density), View::Density) => density,
+            _ => &self.pipelines,
+        };
+        let [receiver, occluder] = [&pipelines[0], &pipelines[1]].map(|p| p.for_out(gpu, out));
         let scene = frame.scene_gpu.clone();
         let (vertices, count) = (atlas.vertices.clone(), atlas.count);
         let camera = draws(move |pass, _view| {
@@ -574,5 +591,16 @@ impl Lesson for LightMaps {
             ("lightmap_bytes", all as f64),
             ("atlas_bytes", atlas as f64),
         ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shader_declares_the_density_override_the_pipelines_set() {
+        let line = format!("override {DENSITY_OVERRIDE}: bool = false;");
+        assert!(SHADER.source.contains(&line), "light-maps.wgsl lacks `{line}`");
     }
 }
