@@ -16,6 +16,9 @@ use wgpu::util::DeviceExt;
 /// pipeline of its own.
 const DENSITY_OVERRIDE: &str = "DENSITY";
 
+/// Builds the receiver's and the occluders' pipelines, `DENSITY` off or on.
+type BuildPipelines = dyn Fn(&Gpu, bool) -> [ScenePipeline; 2];
+
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct Uniforms {
@@ -111,7 +114,7 @@ pub struct LightMaps {
     pipelines: [ScenePipeline; 2],
     density_pipelines: Option<[ScenePipeline; 2]>,
     /// What builds a pair of them: `DENSITY` off or on.
-    build: Box<dyn Fn(&Gpu, bool) -> [ScenePipeline; 2]>,
+    build: Box<BuildPipelines>,
     map: Option<MapTexture>,
     atlas: Option<AtlasGpu>,
     /// Bilinear and nearest, over the current map and atlas.
