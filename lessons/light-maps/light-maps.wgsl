@@ -25,11 +25,6 @@ fn mark_pinned(color: vec3<f32>, texel: vec2<f32>, which: f32) -> vec3<f32> {
     return select(color, mix(color, vec3<f32>(1.0, 0.85, 0.1), 0.65), on);
 }
 
-// The texel-density view is built into its own pipelines, not read from a uniform:
-// a software rasteriser (SwiftShader) pays for a branch on a uniform even where it
-// is not taken (see shadow-maps.wgsl's PCF).
-override DENSITY: bool = false;
-
 @group(0) @binding(0) var<uniform> u: Uniforms;
 @group(0) @binding(1) var light_map: texture_2d<f32>;
 @group(0) @binding(2) var map_sampler: sampler;
@@ -87,17 +82,19 @@ fn density_colour(world: vec3<f32>, texels: vec2<f32>) -> vec3<f32> {
     return mix(mix(vec3<f32>(0.1, 0.25, 0.9), vec3<f32>(0.15, 0.8, 0.2), min(t * 2.0, 1.0)), vec3<f32>(0.9, 0.15, 0.1), max(t * 2.0 - 1.0, 0.0));
 }
 
+// The receiver's map coordinates of a point, 0..1 over its side.
+fn receiver_uv(world: vec3<f32>) -> vec2<f32> {
+    let p = world - u.plane_point.xyz;
+    let size = u.tangent_u.w;
+    return vec2<f32>(dot(p, u.tangent_u.xyz) / size + 0.5, dot(p, u.tangent_v.xyz) / size + 0.5);
+}
+
 @fragment
 fn fs_receiver(in: SceneVaryings) -> SceneOut {
-    let p = in.world - u.plane_point.xyz;
-    let size = u.tangent_u.w;
-    let uv = vec2<f32>(dot(p, u.tangent_u.xyz) / size + 0.5, dot(p, u.tangent_v.xyz) / size + 0.5);
+    let uv = receiver_uv(in.world);
     // R: baked direct light (Lambert * visibility); G: baked visibility.
     let baked = textureSampleLevel(light_map, map_sampler, uv, 0.0);
-    var color = in.albedo * base_texture(uv) * (AMBIENT + (1.0 - AMBIENT) * baked.r);
-    if (DENSITY) {
-        color = density_colour(in.world, uv * u.tangent_v.w);
-    }
+    let color = in.albedo * base_texture(uv) * (AMBIENT + (1.0 - AMBIENT) * baked.r);
     return scene_out(mark_pinned(color, uv * u.tangent_v.w, 1.0), baked.g);
 }
 
@@ -106,17 +103,36 @@ fn faces(light: vec4<f32>, face: vec3<f32>, position: vec3<f32>) -> f32 {
     return light.w * select(0.0, 1.0, dot(face, light.xyz - position) > 0.0);
 }
 
-// The occluders, light-mapped through the atlas: the baked light, and for the
-// mask each baked light's cast visibility where the triangle faces that light.
+// An occluder's visibility from its atlas texel: each baked light's cast
+// visibility (G, B) where the triangle faces that light.
+fn occluder_visibility(world: vec3<f32>, baked: vec4<f32>) -> f32 {
+    let face = face_normal(world, u.eye_position.xyz);
+    let on = max(u.light1.w + u.light2.w, 1.0);
+    return (faces(u.light1, face, world) * baked.g + faces(u.light2, face, world) * baked.b) / on;
+}
+
+// The occluders, light-mapped through the atlas: the baked light, and the mask.
 @fragment
 fn fs_occluder(in: AtlasVaryings) -> SceneOut {
     let baked = textureSampleLevel(atlas_map, map_sampler, in.uv, 0.0);
-    let face = face_normal(in.world, u.eye_position.xyz);
-    let on = max(u.light1.w + u.light2.w, 1.0);
-    let visibility = (faces(u.light1, face, in.world) * baked.g + faces(u.light2, face, in.world) * baked.b) / on;
-    var color = in.albedo * (AMBIENT + (1.0 - AMBIENT) * baked.r);
-    if (DENSITY) {
-        color = density_colour(in.world, in.uv * u.atlas.xy);
-    }
-    return scene_out(mark_pinned(color, in.uv * u.atlas.xy, 2.0), visibility);
+    let color = in.albedo * (AMBIENT + (1.0 - AMBIENT) * baked.r);
+    return scene_out(mark_pinned(color, in.uv * u.atlas.xy, 2.0), occluder_visibility(in.world, baked));
+}
+
+// The texel-density view: entry points of their own rather than a branch, which a
+// software rasteriser (SwiftShader) would pay for in the lit view's every pixel
+// even where it is not taken. The same masks as the lit ones.
+@fragment
+fn fs_receiver_density(in: SceneVaryings) -> SceneOut {
+    let uv = receiver_uv(in.world);
+    let texels = uv * u.tangent_v.w;
+    let visibility = textureSampleLevel(light_map, map_sampler, uv, 0.0).g;
+    return scene_out(mark_pinned(density_colour(in.world, texels), texels, 1.0), visibility);
+}
+
+@fragment
+fn fs_occluder_density(in: AtlasVaryings) -> SceneOut {
+    let texels = in.uv * u.atlas.xy;
+    let visibility = occluder_visibility(in.world, textureSampleLevel(atlas_map, map_sampler, in.uv, 0.0));
+    return scene_out(mark_pinned(density_colour(in.world, texels), texels, 2.0), visibility);
 }

@@ -12,11 +12,8 @@ use crate::gpu::{
 use std::sync::Arc;
 use wgpu::util::DeviceExt;
 
-/// The shader's overridable constant that builds the texel-density view into a
-/// pipeline of its own.
-const DENSITY_OVERRIDE: &str = "DENSITY";
-
-/// Builds the receiver's and the occluders' pipelines, `DENSITY` off or on.
+/// Builds the receiver's and the occluders' pipelines, lit or the texel-density
+/// view (entry points of their own: see the shader).
 type BuildPipelines = dyn Fn(&Gpu, bool) -> [ScenePipeline; 2];
 
 #[repr(C)]
@@ -110,10 +107,10 @@ pub struct LightMaps {
     layout: wgpu::BindGroupLayout,
     samplers: [wgpu::Sampler; 2],
     /// The receiver's and the occluders' pipelines, lit; the texel-density view's
-    /// pair (see the shader's `DENSITY`) is built when first shown.
+    /// pair is built when first shown.
     pipelines: [ScenePipeline; 2],
     density_pipelines: Option<[ScenePipeline; 2]>,
-    /// What builds a pair of them: `DENSITY` off or on.
+    /// What builds a pair of them: lit or the texel-density view.
     build: Box<BuildPipelines>,
     map: Option<MapTexture>,
     atlas: Option<AtlasGpu>,
@@ -186,11 +183,12 @@ impl LightMaps {
                     depth: scene_depth(true, wgpu::CompareFunction::Less),
                     primitive: Default::default(),
                 };
-                gpu.specialised_scene_pipeline(spec, &[(DENSITY_OVERRIDE, if density { 1.0 } else { 0.0 })])
+                gpu.scene_pipeline(spec)
             };
+            let suffix = if density { "_density" } else { "" };
             [
-                pipeline("vs_main", SceneVertex::LAYOUT, "fs_receiver"),
-                pipeline("vs_atlas", AtlasVertex::LAYOUT, "fs_occluder"),
+                pipeline("vs_main", SceneVertex::LAYOUT, &format!("fs_receiver{suffix}")),
+                pipeline("vs_atlas", AtlasVertex::LAYOUT, &format!("fs_occluder{suffix}")),
             ]
         };
         // The inset is drawn in the overlay pass, which has the target's depth.
@@ -475,16 +473,18 @@ fn draw_scene(
     [receiver, occluder]: [&wgpu::RenderPipeline; 2],
 ) {
     pass.set_bind_group(0, bind_group, &[]);
+    // The occluders first: the receiver's pixels behind them then fail the depth
+    // test before they are shaded. (A scene without occluders has an empty buffer,
+    // which cannot be sliced.)
+    if occluders.1 > 0 {
+        pass.set_pipeline(occluder);
+        pass.set_vertex_buffer(0, occluders.0.slice(..));
+        pass.draw(0..occluders.1, 0..1);
+    }
     scene.bind(pass);
     pass.set_pipeline(receiver);
     for mesh in scene.meshes.iter().filter(|m| m.role == Role::Receiver) {
         pass.draw_indexed(mesh.indices.clone(), 0, 0..1);
-    }
-    if occluders.1 > 0 {
-        // (A scene without occluders has an empty buffer, which cannot be sliced.)
-        pass.set_pipeline(occluder);
-        pass.set_vertex_buffer(0, occluders.0.slice(..));
-        pass.draw(0..occluders.1, 0..1);
     }
 }
 
@@ -594,16 +594,5 @@ impl Lesson for LightMaps {
             ("lightmap_bytes", all as f64),
             ("atlas_bytes", atlas as f64),
         ]
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_shader_declares_the_density_override_the_pipelines_set() {
-        let line = format!("override {DENSITY_OVERRIDE}: bool = false;");
-        assert!(SHADER.source.contains(&line), "light-maps.wgsl lacks `{line}`");
     }
 }
