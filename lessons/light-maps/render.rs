@@ -473,18 +473,16 @@ fn draw_scene(
     [receiver, occluder]: [&wgpu::RenderPipeline; 2],
 ) {
     pass.set_bind_group(0, bind_group, &[]);
-    // The occluders first: the receiver's pixels behind them then fail the depth
-    // test before they are shaded. (A scene without occluders has an empty buffer,
-    // which cannot be sliced.)
-    if occluders.1 > 0 {
-        pass.set_pipeline(occluder);
-        pass.set_vertex_buffer(0, occluders.0.slice(..));
-        pass.draw(0..occluders.1, 0..1);
-    }
     scene.bind(pass);
     pass.set_pipeline(receiver);
     for mesh in scene.meshes.iter().filter(|m| m.role == Role::Receiver) {
         pass.draw_indexed(mesh.indices.clone(), 0, 0..1);
+    }
+    // (A scene without occluders has an empty buffer, which cannot be sliced.)
+    if occluders.1 > 0 {
+        pass.set_pipeline(occluder);
+        pass.set_vertex_buffer(0, occluders.0.slice(..));
+        pass.draw(0..occluders.1, 0..1);
     }
 }
 
