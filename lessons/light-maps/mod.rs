@@ -162,8 +162,8 @@ const EXERCISES: &[Exercise] = &[
     },
     Exercise {
         goal: tr(
-            "Close to the torus, padding 0 cuts dark seams into the objects' baked light. Remove them with the least padding: at most 1 texel, and the view agrees at least 99%.",
-            "Вблизи тора поля 0 прорезают тёмные швы в запечённом свете объектов. Уберите их наименьшими полями: не больше 1 текселя, и вид совпадает не меньше чем на 99%.",
+            "Close to the torus, padding 0 cuts dark seams into the objects' baked light. Find the least padding that removes them: the view then agrees at least 99%.",
+            "Вблизи тора поля 0 прорезают тёмные швы в запечённом свете объектов. Найдите наименьшие поля, которые их убирают: вид тогда совпадает не меньше чем на 99%.",
         ),
         hint: tr(
             "Bilinear filtering at a chart's edge also reads the texels just outside it. Show the atlas (inset): padding copies each chart's edge outwards (red).",
@@ -171,7 +171,10 @@ const EXERCISES: &[Exercise] = &[
         ),
         check: Check::Truth(|s, f| {
             let s = s.settings::<Settings>();
-            s.padding.texels() <= 1 && s.filter == Filter::Bilinear && f.agreement >= 0.99
+            // The least padding that cures bilinear seams with one mip level is one
+            // texel; the truth confirms the view is free of them. (Padding 0 can pass
+            // the bar in a far view, where the seams are a few pixels: not the answer.)
+            s.padding.texels() == 1 && s.filter == Filter::Bilinear && f.agreement >= 0.99
         }),
         solution: "camera=1.5,3.5,3&padding=1",
         counter: "camera=1.5,3.5,3&padding=0",
