@@ -37,7 +37,17 @@ impl BakeInput {
     pub fn density(&self) -> f32 {
         self.size as f32 / self.receiver.size
     }
+
+    /// What the atlas's layout depends on (not the lights: a moved light re-bakes
+    /// into the same layout).
+    pub fn atlas_key(&self) -> AtlasKey {
+        (self.receiver, self.size, self.padding, self.max_side)
+    }
 }
+
+/// See [`BakeInput::atlas_key`]: the scene (its receiver builds it), the density,
+/// the padding, the device's limit.
+pub type AtlasKey = (ReceiverDesc, u32, u32, u32);
 
 /// One texel: the direct-light factor (Lambert × visibility, averaged over the lights
 /// on) and the visibility alone (the lesson's mask), both in 0..=255.

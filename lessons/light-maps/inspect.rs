@@ -37,22 +37,7 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
         let centre = texel_centre(&receiver, n, i, j);
         ((i, j), centre, bake_texel(&occlusion, &receiver.plane, centre, &input.lights)[1])
     };
-    let taps: Vec<(Texel, f32)> = match s.filter {
-        Filter::Nearest => {
-            vec![(texel((u * n as f32).floor() as i32, (v * n as f32).floor() as i32), 1.0)]
-        }
-        Filter::Bilinear => {
-            let (x, y) = (u * n as f32 - 0.5, v * n as f32 - 0.5);
-            let (i, j) = (x.floor() as i32, y.floor() as i32);
-            let (fx, fy) = (x - x.floor(), y - y.floor());
-            vec![
-                (texel(i, j), (1.0 - fx) * (1.0 - fy)),
-                (texel(i + 1, j), fx * (1.0 - fy)),
-                (texel(i, j + 1), (1.0 - fx) * fy),
-                (texel(i + 1, j + 1), fx * fy),
-            ]
-        }
-    };
+    let taps: Vec<(Texel, f32)> = lookup(s.filter, glam::Vec2::new(u, v) * n as f32, texel);
     let samples: usize = input.lights.iter().map(Vec::len).sum();
     for (((i, j), centre, g), w) in &taps {
         // How many of the light's samples the texel's centre sees, k of m.
@@ -135,17 +120,36 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
     e
 }
 
+/// The texels a texture lookup at `at` (in texel units: texel (i, j)'s centre is
+/// i + ½, j + ½) reads with `filter`, each with its weight; `texel` gives texel
+/// (i, j), clamping to the edge as the sampler does. Shared by the receiver's map
+/// and the atlas.
+fn lookup<T>(filter: Filter, at: glam::Vec2, texel: impl Fn(i32, i32) -> T) -> Vec<(T, f32)> {
+    match filter {
+        Filter::Nearest => vec![(texel(at.x.floor() as i32, at.y.floor() as i32), 1.0)],
+        Filter::Bilinear => {
+            let (x, y) = (at.x - 0.5, at.y - 0.5);
+            let (i, j) = (x.floor() as i32, y.floor() as i32);
+            let (fx, fy) = (x - x.floor(), y - y.floor());
+            vec![
+                (texel(i, j), (1.0 - fx) * (1.0 - fy)),
+                (texel(i + 1, j), fx * (1.0 - fy)),
+                (texel(i, j + 1), (1.0 - fx) * fy),
+                (texel(i + 1, j + 1), fx * fy),
+            ]
+        }
+    }
+}
+
 thread_local! {
     /// The atlas of the last explanation, kept while its layout's inputs hold (a
     /// moved pin, a moved light reuse it).
-    static ATLAS: RefCell<Option<(AtlasKey, Arc<Atlas>)>> = const { RefCell::new(None) };
+    static ATLAS: RefCell<Option<(super::bake::AtlasKey, Arc<Atlas>)>> = const { RefCell::new(None) };
 }
-
-type AtlasKey = (crate::truth::scene::ReceiverDesc, u32, u32, u32);
 
 /// The atlas the lesson bakes for this state, from the cache when it holds.
 fn atlas(probe: &Probe<'_>, input: &super::bake::BakeInput) -> Arc<Atlas> {
-    let key = (input.receiver, input.size, input.padding, input.max_side);
+    let key = input.atlas_key();
     ATLAS.with_borrow_mut(|cache| {
         if let Some((_, a)) = cache.as_ref().filter(|(k, _)| *k == key) {
             return a.clone();
@@ -198,20 +202,7 @@ fn occluder(probe: &Probe<'_>, s: &Settings) -> Explanation {
         };
         ((i, j), kind, value)
     };
-    let taps: Vec<(AtlasTexel, f32)> = match s.filter {
-        Filter::Nearest => vec![(texel(at.x.floor() as i32, at.y.floor() as i32), 1.0)],
-        Filter::Bilinear => {
-            let (x, y) = (at.x - 0.5, at.y - 0.5);
-            let (i, j) = (x.floor() as i32, y.floor() as i32);
-            let (fx, fy) = (x - x.floor(), y - y.floor());
-            vec![
-                (texel(i, j), (1.0 - fx) * (1.0 - fy)),
-                (texel(i + 1, j), fx * (1.0 - fy)),
-                (texel(i, j + 1), (1.0 - fx) * fy),
-                (texel(i + 1, j + 1), fx * fy),
-            ]
-        }
-    };
+    let taps: Vec<(AtlasTexel, f32)> = lookup(s.filter, at, texel);
     e.steps.push(Step::new(
         "chart",
         own,

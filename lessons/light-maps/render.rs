@@ -3,7 +3,7 @@
 //! `mod.rs` beside it.
 
 use super::atlas::Atlas;
-use super::bake::{atlas_for, Baked};
+use super::bake::{atlas_for, AtlasKey, Baked};
 use super::*;
 use crate::gpu::{
     draws, scene_depth, scene_targets, uniform_entry, Gpu, ImagePipeline, LineRenderer, LineVertex, Out,
@@ -76,10 +76,6 @@ fn atlas_vertices(scene: &crate::truth::scene::Scene, atlas: &Atlas) -> Vec<Atla
     }
     out
 }
-
-/// What the atlas's layout keys on: the scene (its receiver builds it), the
-/// density, the padding and the device's limit.
-type AtlasKey = (crate::truth::scene::ReceiverDesc, u32, u32, u32);
 
 struct AtlasGpu {
     key: AtlasKey,
@@ -334,7 +330,7 @@ impl LightMaps {
     /// rows it finished.
     fn advance_bake(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
         let input = bake_input(frame.state, frame.scene.receiver);
-        let key = (input.receiver, input.size, input.padding, input.max_side);
+        let key = input.atlas_key();
         self.update_textures(gpu, frame, input.size, key, &input);
         let Some(atlas) = &self.atlas else { return };
         if self.bake.as_ref().is_none_or(|b| b.input != input) {
@@ -352,39 +348,38 @@ impl LightMaps {
             return;
         }
         let Baked { receiver, atlas: rows } = bake.step(occlusion, frame.budget);
-        upload_rows(gpu, &map.texture, bake.input.size, receiver, &bake.texels);
-        let preview: Vec<Texel> = bake.atlas_texels
-            [(rows.start * atlas.atlas.width) as usize..(rows.end * atlas.atlas.width) as usize]
-            .iter()
-            .enumerate()
-            .map(|(k, t)| {
-                let i = (rows.start * atlas.atlas.width) as usize + k;
-                match (atlas.atlas.sources[i].is_some(), atlas.dilated[i]) {
+        // The texels of `rows` of an image `width` wide.
+        let rows_of = |width: u32, rows: &std::ops::Range<u32>| {
+            (rows.start * width) as usize..(rows.end * width) as usize
+        };
+        let n = bake.input.size;
+        upload_rows(gpu, &map.texture, n, receiver.clone(), &bake.texels[rows_of(n, &receiver)]);
+        let (a, w) = (&atlas.atlas, atlas.atlas.width);
+        let range = rows_of(w, &rows);
+        let preview: Vec<Texel> = range
+            .clone()
+            .map(|i| {
+                let t = bake.atlas_texels[i];
+                match (a.sources[i].is_some(), atlas.dilated[i]) {
                     (true, _) => [t[0], t[0], t[0], 255],
                     (false, true) => [t[0].max(60), t[0] / 2, t[0] / 2, 255],
                     (false, false) => [24, 28, 56, 255],
                 }
             })
             .collect();
-        upload_rows(gpu, &atlas.texture, atlas.atlas.width, rows.clone(), &bake.atlas_texels);
-        if !rows.is_empty() {
-            let offset = (rows.start * atlas.atlas.width) as usize;
-            let mut full = vec![[0u8; 4]; offset];
-            full.extend(preview);
-            upload_rows(gpu, &atlas.preview, atlas.atlas.width, rows, &full);
-        }
+        upload_rows(gpu, &atlas.texture, w, rows.clone(), &bake.atlas_texels[range]);
+        upload_rows(gpu, &atlas.preview, w, rows, &preview);
         if bake.done() {
             self.last_bake_ms = bake.elapsed().as_secs_f64() * 1e3;
         }
     }
 }
 
-/// Upload `rows` of an image `width` texels wide.
+/// Upload `rows` of an image `width` texels wide: `texels` are those rows' own.
 fn upload_rows(gpu: &Gpu, texture: &wgpu::Texture, width: u32, rows: std::ops::Range<u32>, texels: &[Texel]) {
     if rows.is_empty() {
         return;
     }
-    let (start, end) = ((rows.start * width) as usize, (rows.end * width) as usize);
     gpu.queue.write_texture(
         wgpu::TexelCopyTextureInfo {
             texture,
@@ -392,7 +387,7 @@ fn upload_rows(gpu: &Gpu, texture: &wgpu::Texture, width: u32, rows: std::ops::R
             origin: wgpu::Origin3d { x: 0, y: rows.start, z: 0 },
             aspect: wgpu::TextureAspect::All,
         },
-        bytemuck::cast_slice(&texels[start..end]),
+        bytemuck::cast_slice(texels),
         wgpu::TexelCopyBufferLayout {
             offset: 0,
             bytes_per_row: Some(width * 4),
