@@ -155,3 +155,117 @@ fn kept_tiles_show_what_a_fresh_frame_draws() {
     let (fresh, _) = overview(&[("light", "1,5,-2")]);
     assert!(kept == fresh, "the kept picture differs from a fresh one");
 }
+
+/// `shadowlab tradeoff --out FILE.csv` at `size`: each row as header → value.
+fn tradeoff_csv(size: &str, file: &str) -> Vec<HashMap<String, String>> {
+    let path = common::out_dir().join(file);
+    let out = Command::new(env!("CARGO_BIN_EXE_shadowlab"))
+        .args(["tradeoff", "--size", size, "--out"])
+        .arg(&path)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header.join(","), shadowlab::course::lessons::overview::tradeoff::CSV_HEADER);
+    lines
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            assert_eq!(cells.len(), header.len(), "{l}");
+            header.iter().zip(cells).map(|(h, c)| (h.to_string(), c.to_string())).collect()
+        })
+        .collect()
+}
+
+/// The trade-off sweep on lavapipe: every curve is there with its knob's whole
+/// range; the error falls as the shadow map and the receiver's cells grow; and the
+/// CSV's figures are `shadowlab compare`'s for the same states (one code path).
+///
+/// The fall is non-strict with a margin of 0.1 percentage points for vertex
+/// shadows: at 1 to 4 cells the sphere's shadow falls between the receiver's
+/// vertices, so the first vertex that lands in it darkens a whole cell (false
+/// shadow up, missed shadow down) and the total moves by a few hundredths (measured
+/// +0.02 pp from 2 to 4 cells at 480×270, +0.07 pp at 320×180); from 4 cells on it
+/// falls at every step.
+/// Shadow maps (each filter) fall at every doubling; measured from 5–6% at 16²
+/// to 0.03% at 4096².
+#[test]
+fn tradeoff_errors_fall_with_the_knob_and_are_compares_figures() {
+    let rows = tradeoff_csv("320x180", "tradeoff.csv");
+    let curve = |technique: &str, variant: &str| -> Vec<(u32, f64)> {
+        let mut c: Vec<(u32, f64)> = rows
+            .iter()
+            .filter(|r| r["technique"] == technique && r["variant"] == variant)
+            .map(|r| (r["value"].parse().unwrap(), num(r, "error_pct")))
+            .collect();
+        c.sort_by_key(|(v, _)| *v);
+        c
+    };
+    for (technique, variant, margin) in [
+        ("shadow-maps", "none", 0.0),
+        ("shadow-maps", "2x2", 0.0),
+        ("shadow-maps", "pcf", 0.0),
+        ("vertex-shadows", "", 0.1),
+    ] {
+        let c = curve(technique, variant);
+        assert!(c.len() >= 9, "{technique} {variant}: {c:?}");
+        for pair in c.windows(2) {
+            assert!(pair[1].1 <= pair[0].1 + margin, "{technique} {variant}: error rose: {c:?}");
+        }
+        assert!(c[0].1 > 4.0 * c[c.len() - 1].1, "{technique} {variant}: hardly falls: {c:?}");
+    }
+    for (technique, n) in [("projected-shadows", 7), ("shadow-volumes", 14), ("light-maps", 8)] {
+        assert_eq!(rows.iter().filter(|r| r["technique"] == technique).count(), n, "{technique}");
+    }
+    // Every point has its cost and memory.
+    for r in &rows {
+        assert!(num(r, "cpu_ms") > 0.0 && num(r, "memory_bytes") > 0.0, "{r:?}");
+    }
+    // `compare` on states of the sweep: the overview's `sm-map-size` and `vs-cells`
+    // set the tiles that the 2×2 shadow-map curve and the vertex-shadow curve hold.
+    for (map, cells) in [("64", "32"), ("1024", "16")] {
+        let printed = compare(&[
+            "--size",
+            "320x180",
+            "--set",
+            &format!("sm-map-size={map}"),
+            "--set",
+            &format!("vs-cells={cells}"),
+        ]);
+        let find = |technique: &str, variant: &str, value: &str| {
+            rows.iter()
+                .find(|r| r["technique"] == technique && r["variant"] == variant && r["value"] == value)
+                .unwrap_or_else(|| panic!("{technique} {variant} {value} not swept"))
+        };
+        for (technique, variant, value) in [("shadow-maps", "2x2", map), ("vertex-shadows", "", cells)] {
+            let row = find(technique, variant, value);
+            let c = &printed[technique];
+            for (csv_key, compare_key) in [
+                ("error_pct", "error_pct"),
+                ("false_pct", "false_shadow_pct"),
+                ("missed_pct", "missed_shadow_pct"),
+            ] {
+                assert_eq!(row[csv_key], c[compare_key], "{technique} {value}: {csv_key}");
+            }
+        }
+    }
+}
+
+/// `--out` that cannot be written, or is neither .csv nor .svg: exit 2, one line,
+/// before any GPU work.
+#[test]
+fn tradeoff_refuses_a_bad_out_in_one_line() {
+    for out in ["/nonexistent-dir/plot.csv", "plot.png", "plot"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_shadowlab"))
+            .args(["tradeoff", "--out", out])
+            .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{out}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{out}: {err}");
+        assert!(err.contains("--out"), "{out}: {err}");
+    }
+}

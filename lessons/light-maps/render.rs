@@ -482,6 +482,11 @@ fn draw_scene(
 }
 
 impl Lesson for LightMaps {
+    /// The receiver's light map and the occluders' atlas, 4 bytes a texel.
+    fn memory_bytes(&self, _view: (u32, u32)) -> u64 {
+        self.bake.as_ref().map_or(0, |b| b.total_bytes() as u64)
+    }
+
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {
         let s = self.prepare(gpu, frame);
         let (Some(groups), Some(atlas)) = (&self.bind_groups, &self.atlas) else { return Recorded::Drawn };

@@ -11,6 +11,8 @@
 
 mod inspect;
 mod render;
+pub mod sweep;
+pub mod tradeoff;
 
 pub use render::*;
 
@@ -25,10 +27,34 @@ use crate::truth::scene::Scene;
 use glam::Vec3;
 use std::sync::LazyLock;
 
+crate::choice! {
+    /// What the trade-off plot puts on x.
+    pub enum PlotX {
+        Time = ("time", tr("time per frame", "время кадра")),
+        Memory = ("memory", tr("memory", "память")),
+    }
+}
+
 crate::settings! {
     /// The overview's own controls, after those its techniques bring.
     pub struct Settings {
         heatmap: bool = false, "heatmap", tr("Error heatmap", "Карта ошибок"), Bool;
+        plot: bool = false, "plot", tr("Trade-off plot: cost against error", "График: цена против ошибки"), Bool;
+        plot_x: PlotX = PlotX::Time, "plot-x", tr("Plot's x axis", "Ось x графика"), Choice;
+    }
+}
+
+impl Settings {
+    /// The state's trade-off plot, if it is shown: what it puts on x.
+    pub fn plot_of(state: &State) -> Option<tradeoff::Axis> {
+        if state.id() != DESC.id {
+            return None;
+        }
+        let own = own_settings(state);
+        own.plot.then_some(match own.plot_x {
+            PlotX::Time => tradeoff::Axis::Time,
+            PlotX::Memory => tradeoff::Axis::Memory,
+        })
     }
 }
 

@@ -520,7 +520,9 @@ mod tests {
                 "lm-texels",
                 "lm-rebake",
                 "lm-baked-light",
-                "heatmap"
+                "heatmap",
+                "plot",
+                "plot-x"
             ]
         );
     }

@@ -250,6 +250,12 @@ impl ProjectedShadows {
 }
 
 impl Lesson for ProjectedShadows {
+    /// The flattened triangles (every light sample's) and the stencil byte per
+    /// pixel its fixes count in.
+    fn memory_bytes(&self, (w, h): (u32, u32)) -> u64 {
+        self.buffer.as_ref().map_or(0, wgpu::Buffer::size) + u64::from(w) * u64::from(h)
+    }
+
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {
         // Several passes over its own picture: into a target only (`on_screen` off).
         let Some(target) = out.target() else { return Recorded::Drawn };

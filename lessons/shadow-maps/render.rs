@@ -343,6 +343,11 @@ fn pcf_constant(pcf: bool) -> [(&'static str, f64); 1] {
 }
 
 impl Lesson for ShadowMaps {
+    /// The depth map: size² texels of 4 bytes (`Depth32Float`).
+    fn memory_bytes(&self, _view: (u32, u32)) -> u64 {
+        self.map.as_ref().map_or(0, |m| u64::from(m.size) * u64::from(m.size) * 4)
+    }
+
     /// Step 1 into the map (and the inset's picture of it) submitted; step 2, the
     /// camera pass that compares against the map, and the overlays as draws.
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {

@@ -260,6 +260,12 @@ impl ShadowVolumes {
 }
 
 impl Lesson for ShadowVolumes {
+    /// The extruded volumes' vertices and the stencil byte per pixel they count in.
+    fn memory_bytes(&self, (w, h): (u32, u32)) -> u64 {
+        let volumes = self.volumes.as_ref().and_then(|v| v.buffer.as_ref()).map_or(0, wgpu::Buffer::size);
+        volumes + u64::from(w) * u64::from(h)
+    }
+
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {
         // Several passes over its own picture: into a target only (`on_screen` off).
         let Some(target) = out.target() else { return Recorded::Drawn };

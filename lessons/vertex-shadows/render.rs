@@ -175,6 +175,11 @@ fn draw_scene(
 }
 
 impl Lesson for VertexShadows {
+    /// One visibility per receiver vertex and light (f32 each).
+    fn memory_bytes(&self, _view: (u32, u32)) -> u64 {
+        self.visibility.as_ref().map_or(0, wgpu::Buffer::size)
+    }
+
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {
         let wireframe = self.prepare(gpu, frame);
         let pipeline = self.pipeline.for_out(gpu, out);

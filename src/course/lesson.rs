@@ -36,6 +36,13 @@ pub trait Lesson {
         Vec::new()
     }
 
+    /// The bytes the technique keeps for its shadows in a `view`-sized frame (its
+    /// map's texels, its light map and atlas, its per-vertex visibility, the
+    /// stencil it counts in), the trade-off plot's memory axis; 0: nothing of its own.
+    fn memory_bytes(&self, _view: (u32, u32)) -> u64 {
+        0
+    }
+
     /// Whether GPU timings of inner targets (the overview's tiles) are on their way,
     /// so the app keeps repainting until they arrive.
     fn gpu_times_pending(&self) -> bool {

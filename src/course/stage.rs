@@ -56,6 +56,18 @@ impl FrameTimes {
     }
 }
 
+/// The median of `values` (the mean of the middle two for an even count; NaN for
+/// none): how the benchmark and the trade-off plot sum up timed frames.
+pub fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    match n {
+        0 => f64::NAN,
+        _ if n % 2 == 1 => values[n / 2],
+        _ => (values[n / 2 - 1] + values[n / 2]) / 2.0,
+    }
+}
+
 pub struct Stage {
     pub state: State,
     /// CPU time per frame for slow work (see [`Frame::budget`]); `None` in the CLI and tests.
@@ -228,5 +240,10 @@ impl Stage {
 
     pub fn timings(&self) -> Vec<(&'static str, f64)> {
         self.lesson.timings()
+    }
+
+    /// See [`Lesson::memory_bytes`].
+    pub fn memory_bytes(&self, view: (u32, u32)) -> u64 {
+        self.lesson.memory_bytes(view)
     }
 }

@@ -42,6 +42,9 @@ usage:
                     [--size WxH] [--set key=value]... [--frames N]
                                                  each technique's time and error against the
                                                  ray tracer, one line each (keys: shadowlab lessons, overview)
+  shadowlab tradeoff [--size WxH] [--light X,Y,Z] [--camera X,Y,Z] [--set key=value]... --out FILE
+                                                 every technique's knob swept: cost against error
+                                                 (FILE.csv: one line per state; FILE.svg: the plot)
   shadowlab inspect --lesson ID --pixel X,Y [--size WxH] [--json] [STATE as for render]
                                                  why this pixel is lit or in shadow: the technique's
                                                  arithmetic there and the ray tracer's answer, as
@@ -105,6 +108,11 @@ pub enum Command {
         lesson: Option<String>,
         frames: usize,
         size: (u32, u32),
+    },
+    Tradeoff {
+        settings: Vec<(String, String)>,
+        size: (u32, u32),
+        out: PathBuf,
     },
     Compare {
         settings: Vec<(String, String)>,
@@ -235,6 +243,20 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
             };
             done(&flags)?;
             Command::App { lesson, lang }
+        }
+        "tradeoff" => {
+            let out = PathBuf::from(
+                take_flag(&mut flags, "--out")
+                    .ok_or_else(|| usage("tradeoff needs --out FILE.csv or FILE.svg"))?,
+            );
+            commands::tradeoff_format(&out)?;
+            let size = take_flag(&mut flags, "--size")
+                .map(|s| parse_size(&s))
+                .transpose()?
+                .unwrap_or(crate::course::lessons::overview::tradeoff::SIZE);
+            let settings = take_settings(&mut flags)?;
+            done(&flags)?;
+            Command::Tradeoff { settings, size, out }
         }
         "compare" => {
             let frames = take_frames(&mut flags)?;
@@ -373,6 +395,7 @@ pub fn run(command: &Command) -> anyhow::Result<()> {
         Command::Render(args) => render(args)?,
         Command::Bench { lesson, frames, size } => bench(lesson.as_deref(), *frames, *size)?,
         Command::Compare { settings, frames, size } => compare(settings, *frames, *size)?,
+        Command::Tradeoff { settings, size, out } => tradeoff(settings, *size, out)?,
         Command::Inspect { lesson, pixel, size, settings, json } => {
             inspect(lesson, *pixel, *size, settings, *json)?
         }

@@ -157,6 +157,15 @@ impl Host for PageHost {
         }
     }
 
+    /// `data-plot="shadow-maps 2x2 map-size=64@412,230;…"` and
+    /// `data-plot-progress="12/65"`, `"done"` or `"cancelled"`.
+    fn plot(&mut self, positions: &[String], progress: &str) {
+        if let Some(canvas) = self.canvas() {
+            set_attribute(&canvas, "data-plot", &positions.join(";"));
+            set_attribute(&canvas, "data-plot-progress", progress);
+        }
+    }
+
     fn share_label(&self) -> Tr {
         tr("Copy link to this view", "Копировать ссылку на этот вид")
     }

@@ -257,15 +257,7 @@ impl Future for Signal {
     }
 }
 
-pub fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    match n {
-        0 => f64::NAN,
-        _ if n % 2 == 1 => values[n / 2],
-        _ => (values[n / 2 - 1] + values[n / 2]) / 2.0,
-    }
-}
+pub use crate::course::stage::median;
 
 #[cfg(test)]
 mod tests {

@@ -15,3 +15,4 @@ pub mod schedule;
 pub mod shader_editor;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod tex;
+pub mod tradeoff_ui;

@@ -33,6 +33,72 @@ pub fn compare(settings: &[(String, String)], frames: usize, (w, h): (u32, u32))
     Ok(())
 }
 
+/// What `shadowlab tradeoff --out FILE` writes, by the file's extension: a usage
+/// error (exit 2, one line) for any other.
+pub fn tradeoff_format(out: &std::path::Path) -> anyhow::Result<bool> {
+    match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("csv") => Ok(false),
+        Some("svg") => Ok(true),
+        _ => Err(usage(format!("--out: expected a .csv or .svg file, got `{}`", out.display()))),
+    }
+}
+
+/// `shadowlab tradeoff`: every technique's knob swept on the overview's state
+/// (the plot's [`Sweep`](crate::course::lessons::overview::sweep::Sweep), run to
+/// the end), written as CSV or as the plot in SVG. The file is opened first, so
+/// an unwritable path fails before the sweep.
+pub fn tradeoff(
+    settings: &[(String, String)],
+    (w, h): (u32, u32),
+    out: &std::path::Path,
+) -> anyhow::Result<()> {
+    use crate::course::lessons::overview::{sweep::Sweep, tradeoff};
+    let svg = tradeoff_format(out)?;
+    let mut file = std::fs::File::create(out)
+        .map_err(|e| usage(format!("--out: cannot write `{}`: {e}", out.display())))?;
+    let gpu = headless_gpu()?;
+    let overview = state_from(&gpu, "overview", settings)?;
+    let mut sweep = Sweep::new((w, h));
+    let start = Instant::now();
+    while sweep.stopped().is_none() && sweep.problem.is_none() {
+        sweep.update(&gpu, &overview, None);
+        if let Err(e) = gpu.device.poll(wgpu::PollType::wait_indefinitely()) {
+            anyhow::bail!("waiting for the GPU: {e}");
+        }
+    }
+    if let Some(problem) = &sweep.problem {
+        anyhow::bail!("{problem}");
+    }
+    let points: Vec<tradeoff::Point> = sweep.points().map(|(_, p)| p.clone()).collect();
+    let text = if svg {
+        let caption = format!(
+            "Measured by `shadowlab tradeoff` at {w}x{h} on {} ({:?}{}), in the overview's {}.",
+            gpu.adapter_info.name,
+            gpu.adapter_info.backend,
+            if gpu.adapter_info.device_type == wgpu::DeviceType::Cpu { ", a software GPU" } else { "" },
+            if settings.is_empty() {
+                "default state".to_string()
+            } else {
+                let set: Vec<String> = settings.iter().map(|(k, v)| format!("{k}={v}")).collect();
+                format!("state {}", set.join(" "))
+            }
+        );
+        tradeoff::svg(&points, tradeoff::Axis::Time, &caption, sweep.timed_on_gpu())
+    } else {
+        tradeoff::csv(&points)
+    };
+    use std::io::Write as _;
+    file.write_all(text.as_bytes()).with_context(|| format!("writing {}", out.display()))?;
+    eprintln!(
+        "tradeoff: {} states in {:.1} s on {} -> {}",
+        points.len(),
+        start.elapsed().as_secs_f64(),
+        gpu.adapter_info.name,
+        out.display()
+    );
+    Ok(())
+}
+
 /// Set when the GPU reported an error the command did not catch (wgpu would
 /// otherwise panic); [`run`] then fails with exit code 1 instead of a crash.
 pub(super) static GPU_FAILED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);

@@ -50,6 +50,10 @@ pub trait Host {
     /// The pinned pixel's explanation, when it is computed (`key=value` pairs, see
     /// [`crate::course::inspect::Inspection::pairs`]).
     fn inspected(&mut self, _pairs: &[(&'static str, String)]) {}
+    /// The trade-off plot's points on the canvas, when they move
+    /// (`technique variant knob=value@x,y`, CSS px from the canvas's top left), and
+    /// how far its sweep is (`measured/planned`, `done`, `cancelled`).
+    fn plot(&mut self, _positions: &[String], _progress: &str) {}
 }
 
 /// Where the app put things, in CSS px (egui points) from the canvas's top left.

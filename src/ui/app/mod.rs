@@ -122,6 +122,10 @@ pub struct App {
     editor_rect: Option<egui::Rect>,
     /// The agreement figure the Shader tab shows.
     probe: crate::course::probe::Probe,
+    /// The overview's trade-off plot: its measurements, while it is shown.
+    sweep: Option<crate::course::lessons::overview::sweep::Sweep>,
+    /// What the host was last told of the plot (its points' places, its progress).
+    reported_plot: (Vec<String>, String),
     /// The pixel inspector: pick mode and the pinned pixel.
     inspector: inspector::Inspector,
     /// Where the toggle button and the light's dot were drawn this frame.
@@ -189,6 +193,8 @@ impl App {
             editor: None,
             editor_rect: None,
             probe: Default::default(),
+            sweep: None,
+            reported_plot: Default::default(),
             inspector: Default::default(),
             exercises: Default::default(),
             toggle: None,

@@ -6,6 +6,10 @@ use super::panels::PanelSlot;
 use super::*;
 use crate::ui::schedule::{Next, TIMINGS_REFRESH};
 
+/// CPU time a frame gives the trade-off plot's measurements: the time the overview
+/// gives its truth and tiles after a change.
+const SWEEP_BUDGET: web_time::Duration = FRAME_BUDGET;
+
 pub(super) struct Viewport {
     pub(super) target: Target,
     /// The target's colour, bound for [`ViewportPaint`].
@@ -137,6 +141,12 @@ impl App {
     }
 
     pub(super) fn viewport_ui(&mut self, ui: &mut egui::Ui) {
+        // The overview's trade-off plot takes the view's place (its tiles are not drawn).
+        if let Some(axis) = crate::course::lessons::overview::Settings::plot_of(&self.stage.state) {
+            self.plot_ui(ui, axis);
+            return;
+        }
+        self.sweep = None;
         let size = ui.available_size();
         let ppp = ui.ctx().pixels_per_point().min(RENDER_MAX_PPP);
         let max = self.gpu.max_texture_size() as f32;
@@ -280,6 +290,51 @@ impl App {
         }
         if self.schedule.is_shown() {
             self.bench_ui((w, h), smooth);
+        }
+    }
+
+    /// The trade-off plot: a few of its measurements this frame, then the plot; a
+    /// click on a point sets the overview (or opens the lesson) in its state.
+    fn plot_ui(&mut self, ui: &mut egui::Ui, axis: crate::course::lessons::overview::tradeoff::Axis) {
+        use crate::ui::tradeoff_ui::Click;
+        let sweep = self.sweep.get_or_insert_with(Default::default);
+        sweep.update(&self.gpu, &self.stage.state, Some(SWEEP_BUDGET));
+        if sweep.busy() {
+            ui.ctx().request_repaint();
+        }
+        let shown = crate::ui::tradeoff_ui::show(ui, sweep, &self.stage.state, axis, self.lang);
+        if shown.cancel {
+            sweep.cancel();
+        }
+        if shown.again {
+            sweep.restart(&self.gpu, &self.stage.state);
+        }
+        let progress = match sweep.stopped() {
+            Some(crate::course::lessons::overview::sweep::Stopped::Done) => "done".to_string(),
+            Some(crate::course::lessons::overview::sweep::Stopped::Cancelled) => "cancelled".to_string(),
+            None => {
+                let (done, total) = sweep.progress();
+                format!("{done}/{total}")
+            }
+        };
+        if self.reported_plot != (shown.positions.clone(), progress.clone()) {
+            self.host.plot(&shown.positions, &progress);
+            self.reported_plot = (shown.positions, progress);
+        }
+        match shown.click {
+            Some(Click::Overview(key, value)) => {
+                if let Err(e) = self.stage.state.apply(key, &value.to_string()) {
+                    self.message = Message::Error(e.to_string());
+                }
+                ui.ctx().request_repaint();
+            }
+            Some(Click::Lesson(state)) => {
+                self.switch_lesson(state.id());
+                self.stage.state = state;
+                self.schedule.invalidate();
+                ui.ctx().request_repaint();
+            }
+            None => {}
         }
     }
 
