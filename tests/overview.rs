@@ -219,6 +219,18 @@ fn tradeoff_errors_fall_with_the_knob_and_are_compares_figures() {
     for (technique, n) in [("projected-shadows", 7), ("shadow-volumes", 14), ("light-maps", 8)] {
         assert_eq!(rows.iter().filter(|r| r["technique"] == technique).count(), n, "{technique}");
     }
+    // What the overview's text says of the plot: shadow volumes are exact at every
+    // tessellation (a few pixels along the sphere's outline: under 0.25%, measured
+    // at most 0.10%, 20 of the view's 20 000 covered pixels, z-fail at 8 segments),
+    // and vertex shadows at their finest (256 cells) are still wronger than a 128²
+    // shadow map (measured 0.89% against 0.73%).
+    for r in rows.iter().filter(|r| r["technique"] == "shadow-volumes") {
+        assert!(num(r, "error_pct") < 0.25, "{r:?}");
+    }
+    let vertex = curve("vertex-shadows", "");
+    let map = curve("shadow-maps", "2x2");
+    let at = |c: &[(u32, f64)], v: u32| c.iter().find(|(k, _)| *k == v).unwrap().1;
+    assert!(at(&vertex, 256) > at(&map, 128), "{vertex:?} {map:?}");
     // Every point has its cost and memory.
     for r in &rows {
         assert!(num(r, "cpu_ms") > 0.0 && num(r, "memory_bytes") > 0.0, "{r:?}");
@@ -268,4 +280,60 @@ fn tradeoff_refuses_a_bad_out_in_one_line() {
         assert_eq!(err.trim().lines().count(), 1, "{out}: {err}");
         assert!(err.contains("--out"), "{out}: {err}");
     }
+}
+
+/// The landing pages' figure is the CLI's output on a software GPU (regenerate it
+/// with `shadowlab tradeoff --out lessons/overview/tradeoff.svg` on lavapipe): a
+/// dot per planned state, and the caption that says where it was measured.
+#[test]
+fn the_committed_plot_is_the_clis_on_a_software_gpu() {
+    let svg = include_str!("../lessons/overview/tradeoff.svg");
+    let overview = shadowlab::State::new(shadowlab::course::lessons::find("overview").unwrap(), 8192);
+    let planned = shadowlab::course::lessons::overview::tradeoff::plan(&overview, 8192).len();
+    assert_eq!(svg.matches("</title></circle>").count(), planned);
+    assert!(svg.contains("a software GPU") && svg.contains("Measured by `shadowlab tradeoff`"), "{svg}");
+    assert!(svg.contains("Pareto front"));
+}
+
+/// The sweep as the app runs it, a little each frame: cancelled mid-way it keeps
+/// the points measured so far and says it was cancelled; a moved light starts it
+/// again, the earlier points shown as stale until measured anew.
+#[test]
+fn a_cancelled_sweep_keeps_its_points_and_a_moved_light_restarts_it() {
+    use shadowlab::course::lessons::overview::sweep::{Stopped, Sweep};
+    let gpu = gpu();
+    let mut overview = state(&gpu, "overview", &[("plot", "1")]);
+    let mut sweep = Sweep::new((160, 90));
+    let budget = Some(std::time::Duration::from_millis(5));
+    while sweep.progress().0 < 10 {
+        sweep.update(&gpu, &overview, budget);
+        gpu.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+    }
+    sweep.cancel();
+    let (done, total) = sweep.progress();
+    assert_eq!(sweep.stopped(), Some(Stopped::Cancelled));
+    assert!(done >= 10 && done < total, "{done} of {total}");
+    // Cancelled: nothing more is measured, what was measured stays.
+    for _ in 0..20 {
+        sweep.update(&gpu, &overview, budget);
+    }
+    assert_eq!(sweep.progress().0, done);
+    assert!(sweep.points().all(|(_, p)| p.error_pct.is_finite() && p.cpu_ms > 0.0));
+    // A moved light: a new sweep, the old points stale until replaced.
+    overview.apply("light", "-3,6,2").unwrap();
+    sweep.update(&gpu, &overview, budget);
+    assert_eq!(sweep.stopped(), None);
+    assert!(sweep.stale().count() >= done - sweep.progress().0);
+    assert!(sweep.stale().count() > 0);
+    // The plot's own controls (its x axis) and the overview's copy of a knob (what a
+    // click on a point sets) do not restart it.
+    while sweep.progress().0 < 3 {
+        sweep.update(&gpu, &overview, budget);
+        gpu.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+    }
+    let measured = sweep.progress().0;
+    overview.apply("plot-x", "memory").unwrap();
+    overview.apply("sm-map-size", "64").unwrap();
+    sweep.update(&gpu, &overview, budget);
+    assert!(sweep.progress().0 >= measured);
 }

@@ -31,7 +31,11 @@
 //               atlas) at each density: its CPU time (bake_ms, the page's own count,
 //               spread over frames), the wall time from the first frame to the baked
 //               one (wall_ms), laying the atlas out (atlas_layout_ms, in the first
-//               frame), and the bytes of the two maps.
+//               frame), and the bytes of the two maps;
+//   tradeoff ...  the overview's trade-off plot (`plot=1`) at 1280×720: the wall time of
+//               its sweep (every state drawn at 480×270 and scored), and the gaps between
+//               the page's animation frames meanwhile, beside the gaps while the
+//               overview's tiles are scored after a load (TRADEOFF=0 skips it).
 // Needs a built dist/ (`cargo site build`; DIST=DIR times another build's).
 import fs from 'node:fs';
 import path from 'node:path';
@@ -44,6 +48,7 @@ const dist = process.env.DIST ? path.resolve(process.env.DIST) : path.join(root,
 const firstVisits = (process.env.FIRST_VISITS ?? 'shadow-maps,light-maps').split(',').filter(Boolean);
 const bakes = (process.env.BAKES ?? '128,256,512,1024').split(',').filter(Boolean).map(Number);
 const loads = Number(process.env.LOADS || 5);
+const tradeoff = process.env.TRADEOFF !== '0';
 const frames = Number(process.env.FRAMES || 30);
 const presses = Number(process.env.PRESSES || 15);
 const rounds = Number(process.env.ROUNDS || 3);
@@ -294,6 +299,36 @@ for (const backend of ['webgpu', 'webgl2']) {
     const text = await page.evaluate((sel) => document.querySelector(sel).dataset.figures, OURS.counter);
     console.log(`bake backend=${backend} lesson=light-maps texels=${texels} bake_ms=${fmt(figure(text, 'bake_ms'))} wall_ms=${fmt(wall)} atlas_layout_ms=${fmt(figure(text, 'atlas_layout_ms'))} lightmap_bytes=${figure(text, 'lightmap_bytes')} atlas_bytes=${figure(text, 'atlas_bytes')}`);
     await page.close();
+  }
+  // The overview's trade-off plot at 1280×720: the sweep's wall time from the
+  // first frame to its last point, and what it costs the page's frames meanwhile
+  // (the gaps between animation frames, median and 90th percentile), beside the
+  // same gaps while the overview's tiles are scored against the ray tracer after
+  // a load (its first 5 s).
+  if (tradeoff) {
+    const gaps = async (url, until) => {
+      const page = await context.newPage();
+      await page.addInitScript(() => {
+        window.__gaps = [];
+        let last = 0;
+        const tick = (t) => { if (last) window.__gaps.push(t - last); last = t; requestAnimationFrame(tick); };
+        requestAnimationFrame(tick);
+      });
+      await page.goto(url);
+      await page.waitForFunction((sel) => Number(document.querySelector(sel)?.dataset.frame) > 0, OURS.counter, { timeout: 120_000 });
+      await page.evaluate(() => { window.__gaps = []; });
+      const start = performance.now();
+      await until(page);
+      const wall = performance.now() - start;
+      const g = await page.evaluate(() => window.__gaps);
+      await page.close();
+      const sorted = [...g].sort((a, b) => a - b);
+      return { wall, median: median(g), p90: sorted[Math.floor(sorted.length * 0.9)] ?? NaN };
+    };
+    const sweep = await gaps(OURS.live('overview', 'plot=1&controls=0'), (page) =>
+      page.waitForFunction((sel) => document.querySelector(sel)?.dataset.plotProgress === 'done', OURS.counter, { timeout: 600_000 }));
+    const scoring = await gaps(OURS.live('overview', 'controls=0'), (page) => page.waitForTimeout(5000));
+    console.log(`tradeoff backend=${backend} sweep_s=${(sweep.wall / 1000).toFixed(1)} states=65 size=480x270 gap_median_ms=${fmt(sweep.median)} gap_p90_ms=${fmt(sweep.p90)} overview_scoring_gap_median_ms=${fmt(scoring.median)} overview_scoring_gap_p90_ms=${fmt(scoring.p90)} view=1280x720`);
   }
   await context.close();
   await browser.close();

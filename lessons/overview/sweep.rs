@@ -43,9 +43,8 @@ pub enum Stopped {
 
 pub struct Sweep {
     plan: Vec<PointSpec>,
-    /// The overview's state the plan was made from (a changed light, camera or
-    /// tile setting makes a new plan).
-    made_from: Option<State>,
+    /// Whether a plan has been made (a sweep started).
+    planned: bool,
     size: (u32, u32),
     target: Option<Target>,
     stages: Vec<Stage>,
@@ -76,7 +75,7 @@ impl Sweep {
     pub fn new(size: (u32, u32)) -> Self {
         Self {
             plan: Vec::new(),
-            made_from: None,
+            planned: false,
             size,
             target: None,
             stages: Vec::new(),
@@ -98,8 +97,14 @@ impl Sweep {
     /// stay until replaced), then measure for up to `budget` (`None`: until the
     /// GPU must be waited for). True when a point arrived.
     pub fn update(&mut self, gpu: &Gpu, overview: &State, budget: Option<Duration>) -> bool {
-        if self.made_from.as_ref().is_none_or(|s| !same_view(s, overview)) {
-            self.restart(gpu, overview);
+        // A new plan when a point's state moved (the light, the camera, a tile's
+        // setting), not when the overview's copy of a knob did (a click on a point).
+        let fresh = plan(overview, gpu.max_texture_size());
+        let same = self.planned
+            && fresh.len() == self.plan.len()
+            && fresh.iter().zip(&self.plan).all(|(a, b)| a.state == b.state);
+        if !same {
+            self.restart_with(fresh, overview);
         }
         if self.stopped.is_some() || self.problem.is_some() {
             return false;
@@ -119,13 +124,23 @@ impl Sweep {
         arrived
     }
 
-    /// Start again from the first point (the "Measure again" button; a changed view).
+    /// Start again from the first point (the "Measure again" button).
     pub fn restart(&mut self, gpu: &Gpu, overview: &State) {
-        let old: Vec<Point> = self.points.drain(..).flatten().chain(self.stale.drain(..)).collect();
+        self.restart_with(plan(overview, gpu.max_texture_size()), overview);
+    }
+
+    fn restart_with(&mut self, plan: Vec<PointSpec>, overview: &State) {
+        // The newest figure of each state stays, until measured anew.
+        let mut old: Vec<Point> = self.points.drain(..).flatten().collect();
+        for p in std::mem::take(&mut self.stale) {
+            if !old.iter().any(|q| (q.technique, q.variant, q.value) == (p.technique, p.variant, p.value)) {
+                old.push(p);
+            }
+        }
         self.stale = old;
-        self.plan = plan(overview, gpu.max_texture_size());
+        self.plan = plan;
         self.points = vec![None; self.plan.len()];
-        self.made_from = Some(overview.clone());
+        self.planned = true;
         self.next = 0;
         self.phase = Phase::Start;
         self.stopped = None;
@@ -161,7 +176,7 @@ impl Sweep {
 
     /// Whether the sweep still has work (the app keeps repainting for it).
     pub fn busy(&self) -> bool {
-        self.stopped.is_none() && self.problem.is_none() && self.made_from.is_some()
+        self.stopped.is_none() && self.problem.is_none() && self.planned
     }
 
     /// The points of this sweep, each with its plan index.
@@ -386,17 +401,4 @@ type ViewKey = (glam::Vec3, glam::Vec3, crate::truth::camera::OrbitCamera, (u32,
 
 fn view_key(s: &State, size: (u32, u32)) -> ViewKey {
     (s.common.light, s.common.plane_normal, s.common.camera, size)
-}
-
-/// The plan depends on the overview's light, plane and camera and its tiles'
-/// settings, not on the plot's own controls.
-fn same_view(a: &State, b: &State) -> bool {
-    use crate::state::settings::Settings as _;
-    let own = super::Settings::SPECS.len();
-    let (va, vb) = (&a.values, &b.values);
-    a.common.light == b.common.light
-        && a.common.plane_normal == b.common.plane_normal
-        && a.common.camera == b.common.camera
-        && va.len() == vb.len()
-        && va[..va.len().saturating_sub(own)] == vb[..vb.len().saturating_sub(own)]
 }

@@ -225,7 +225,7 @@ pub fn show(ui: &mut egui::Ui, sweep: &Sweep, state: &State, axis: Axis, lang: L
 
 /// Whether the point is the overview's own state of its technique (its ring).
 fn is_current(spec: &crate::course::lessons::overview::tradeoff::PointSpec, overview: &State) -> bool {
-    spec.desc.tile_state(overview, u32::MAX).is_some_and(|tile| tile == spec.state)
+    spec.desc.tile_state(overview, spec.state.max_texture).is_some_and(|tile| tile == spec.state)
 }
 
 /// A click on the point: set the overview's copy of the knob where the overview in
@@ -240,7 +240,7 @@ fn click_for(spec: &crate::course::lessons::overview::tradeoff::PointSpec, overv
     if let Some(key) = key {
         let mut moved = overview.clone();
         moved.set_value(key, crate::state::params::Value::Int(spec.value as i32));
-        if spec.desc.tile_state(&moved, u32::MAX).is_some_and(|tile| tile == spec.state) {
+        if spec.desc.tile_state(&moved, spec.state.max_texture).is_some_and(|tile| tile == spec.state) {
             return Click::Overview(key, spec.value);
         }
     }
@@ -315,5 +315,65 @@ mod tests {
             .collect();
         assert!(ringed.contains(&("shadow-maps", "2x2", 1024)), "{ringed:?}");
         assert!(!ringed.iter().any(|r| r.1 == "pcf" || r.1 == "none"));
+    }
+}
+
+/// The plot in egui run headless over a real sweep (lavapipe, small): every point
+/// is placed, and hovering then clicking the 2×2 shadow map's 64² point asks the
+/// overview for `sm-map-size=64`, as a student's click does.
+#[cfg(test)]
+mod widget_tests {
+    use super::*;
+    use crate::course::lessons::overview::sweep::Sweep;
+    use egui_kittest::Harness;
+
+    #[test]
+    fn a_click_on_a_point_asks_for_its_state() {
+        let Ok(gpu) = pollster::block_on(crate::gpu::Gpu::headless()) else {
+            panic!("no GPU adapter: the tests need lavapipe (mesa-vulkan-drivers)");
+        };
+        let overview = State::new(crate::course::lessons::find("overview").unwrap(), gpu.max_texture_size());
+        let mut sweep = Sweep::new((96, 54));
+        while sweep.stopped().is_none() {
+            sweep.update(&gpu, &overview, None);
+            gpu.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+        }
+        let total = sweep.progress().1;
+        let mut harness = Harness::builder()
+            .with_size(egui::vec2(900.0, 600.0))
+            .with_context_setup(|ctx| ctx.set_fonts(crate::ui::fonts::embedded()))
+            .build_ui_state(
+                move |ui, got: &mut (Option<Click>, Vec<String>)| {
+                    let shown = show(ui, &sweep, &overview, Axis::Time, Lang::En);
+                    if shown.click.is_some() {
+                        got.0 = shown.click;
+                    }
+                    got.1 = shown.positions;
+                },
+                (None, Vec::new()),
+            );
+        harness.run();
+        let positions = harness.state().1.clone();
+        assert_eq!(positions.len(), total);
+        let at = positions.iter().find(|p| p.starts_with("shadow-maps 2x2 map-size=64@")).expect("the point");
+        let (x, y) = at.split_once('@').unwrap().1.split_once(',').unwrap();
+        let pos = egui::pos2(x.parse().unwrap(), y.parse().unwrap());
+        harness.hover_at(pos);
+        harness.run();
+        harness.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed: true,
+            modifiers: Default::default(),
+        });
+        harness.run();
+        harness.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed: false,
+            modifiers: Default::default(),
+        });
+        harness.run();
+        assert_eq!(harness.state().0, Some(Click::Overview("sm-map-size", 64)));
     }
 }

@@ -194,6 +194,37 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.equal(s.filter, 'pcf');
   });
 
+  test(`${backend}: the trade-off plot measures every technique, and a click on a point sets its state`, async () => {
+    const { page, problems } = await open(backend, '/en/overview.html?plot=1');
+    await firstFrame(page);
+    const started = Date.now();
+    // The sweep: every planned state measured (SwiftShader: see .ci/bench's `tradeoff` line).
+    await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.plotProgress === 'done', null, { timeout: 400_000 });
+    console.log(`${backend}: the trade-off sweep took ${((Date.now() - started) / 1000).toFixed(1)} s`);
+    const points = (await attr(page, 'data-plot')).split(';');
+    assert.equal(points.length, 65, points.join('\n'));
+    for (const curve of ['vertex-shadows cells', 'projected-shadows samples', 'shadow-volumes z-pass', 'shadow-volumes z-fail', 'shadow-maps none', 'shadow-maps 2x2', 'shadow-maps pcf', 'light-maps texels']) {
+      assert.ok(points.some((p) => p.startsWith(curve)), `${curve} is plotted`);
+    }
+    const canvas = await page.$('#lesson-canvas');
+    await canvas.scrollIntoViewIfNeeded();
+    await canvas.screenshot({ path: path.join(out, `tradeoff-${backend}.png`) });
+    const point = points.find((p) => p.startsWith('shadow-maps 2x2 map-size=64@'));
+    const [x, y] = point.split('@')[1].split(',').map(Number);
+    const [left, top] = await page.$eval('#lesson-canvas', (c) => { const r = c.getBoundingClientRect(); return [r.left, r.top]; });
+    await page.mouse.move(left + x, top + y);
+    // egui shows a tooltip once the pointer has rested (its tooltip delay).
+    await page.waitForTimeout(1200);
+    await canvas.screenshot({ path: path.join(out, `tradeoff-${backend}-hover.png`) });
+    await page.mouse.click(left + x, top + y);
+    await page.waitForFunction(() => /(^|&)sm-map-size=64(&|$)/.test(document.getElementById('lesson-canvas').dataset.state || ''), null, { timeout: 30_000 }).catch(() => {});
+    const s = stateOf(await attr(page, 'data-state'));
+    await page.close();
+    assert.deepEqual(problems, []);
+    assert.equal(s['sm-map-size'], '64', 'the click set the overview\'s res (its shadow-map size) to 64');
+    assert.equal(s.plot, '1', 'the plot stays open');
+  });
+
   test(`${backend}: garbage in the URL is ignored with warnings, and it still renders`, async () => {
     const { page, problems, warnings } = await open(backend, '/en/shadow-maps.html?light=abc&res=-99999&normal=0,0,0&filter=zzz&pcf=1e9&bench=x&scale=NaN&camera=0,0.7,0&%zz=1');
     await firstFrame(page);

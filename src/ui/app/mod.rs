@@ -124,8 +124,9 @@ pub struct App {
     probe: crate::course::probe::Probe,
     /// The overview's trade-off plot: its measurements, while it is shown.
     sweep: Option<crate::course::lessons::overview::sweep::Sweep>,
-    /// What the host was last told of the plot (its points' places, its progress).
-    reported_plot: (Vec<String>, String),
+    /// What the host was last told of the plot: its points' places, its progress,
+    /// the state it shows.
+    reported_plot: (Vec<String>, String, Option<State>),
     /// The pixel inspector: pick mode and the pinned pixel.
     inspector: inspector::Inspector,
     /// Where the toggle button and the light's dot were drawn this frame.

@@ -317,9 +317,10 @@ impl App {
                 format!("{done}/{total}")
             }
         };
-        if self.reported_plot != (shown.positions.clone(), progress.clone()) {
+        if (&self.reported_plot.0, &self.reported_plot.1) != (&shown.positions, &progress) {
             self.host.plot(&shown.positions, &progress);
-            self.reported_plot = (shown.positions, progress);
+            self.reported_plot.0 = shown.positions;
+            self.reported_plot.1 = progress;
         }
         match shown.click {
             Some(Click::Overview(key, value)) => {
@@ -335,6 +336,13 @@ impl App {
                 ui.ctx().request_repaint();
             }
             None => {}
+        }
+        // The plot is this lesson's picture: the page hears of each state it shows
+        // (`data-frame`, `data-state`) as it does of a drawn frame's.
+        if self.reported_plot.2.as_ref() != Some(&self.stage.state) {
+            self.frames += 1;
+            self.host.rendered(self.frames, &self.stage.state);
+            self.reported_plot.2 = Some(self.stage.state.clone());
         }
     }
 

@@ -20,6 +20,17 @@ const TABLE_INTRO: Tr = tr(
     "Лекция подытоживает методы одной таблицей плюсов и минусов. Каждый пункт открывает свой урок в состоянии, которое его показывает.",
 );
 const TECHNIQUE: Tr = tr("technique", "метод");
+const PLOT_HEADING: Tr =
+    tr("The table as one picture: cost against error", "Таблица одной картинкой: цена против ошибки");
+const PLOT_TEXT: Tr = tr(
+    "Every technique's knob swept over its range: the share of wrong pixels against the ray tracer, up, and the GPU time of its passes, right, both logarithmic; the dashed line is the Pareto front. Measured by `shadowlab tradeoff` on lavapipe, a software GPU, so read the shapes, not the milliseconds. The overview draws it live in your browser, and a click on a point opens that state.",
+    "Ручка каждого метода пройдена по всему диапазону: вверх — доля неверных пикселей относительно трассировки лучей, вправо — время GPU его проходов, обе оси логарифмические; пунктир — фронт Парето. Измерено `shadowlab tradeoff` на lavapipe, программном GPU, поэтому читайте формы кривых, а не миллисекунды. Обзор рисует этот график вживую в вашем браузере, и щелчок по точке открывает её состояние.",
+);
+const PLOT_ALT: Tr = tr(
+    "The trade-off plot: error against GPU time, a curve per technique and variant, the Pareto front dashed.",
+    "График компромиссов: ошибка против времени GPU, кривая на каждый метод и вариант, пунктиром фронт Парето.",
+);
+const PLOT_LINK: Tr = tr("Open the live plot in the overview", "Открыть живой график в обзоре");
 const PROS: Tr = tr("+", "+");
 const CONS: Tr = tr("−", "−");
 const SLIDES_HEADING: Tr = tr("The lecture as slides", "Лекция слайдами");
@@ -110,6 +121,10 @@ pub fn landing_page(lang: Lang, base_url: Option<&str>) -> String {
 <h2>{table}</h2>
 <p>{table_intro}</p>
 <table class="lecture"><thead><tr><th scope="col">{technique}</th><th scope="col">{pros}</th><th scope="col">{cons}</th></tr></thead><tbody>{rows}</tbody></table>
+<h2>{plot_heading}</h2>
+<p>{plot_text}</p>
+<figure class="tradeoff"><img src="../figures/tradeoff.svg" width="760" height="460" alt="{plot_alt}" style="max-width:100%;height:auto;background:#fff"></figure>
+<p><a href="overview.html?plot=1" data-state="plot=1">{plot_link}</a></p>
 <h2>{slides_heading}</h2>
 <p>{slides}</p>
 <ul class="decks"><li><a href="../slides/ru.html" hreflang="ru">{deck_ru}</a></li><li><a href="../slides/en.html" hreflang="en">{deck_en}</a></li></ul>
@@ -129,6 +144,10 @@ pub fn landing_page(lang: Lang, base_url: Option<&str>) -> String {
         table = TABLE_HEADING.get(lang),
         table_intro = escape(TABLE_INTRO.get(lang)),
         technique = TECHNIQUE.get(lang),
+        plot_heading = escape(PLOT_HEADING.get(lang)),
+        plot_text = escape(PLOT_TEXT.get(lang)),
+        plot_alt = escape(PLOT_ALT.get(lang)),
+        plot_link = escape(PLOT_LINK.get(lang)),
         pros = PROS.get(lang),
         cons = CONS.get(lang),
         slides_heading = SLIDES_HEADING.get(lang),
