@@ -95,7 +95,6 @@ pub fn show(ui: &mut egui::Ui, sweep: &Sweep, state: &State, axis: Axis, lang: L
         .filter(|(i, _)| sweep.spec(*i).is_some_and(|spec| is_current(spec, state)))
         .map(|(i, _)| *i)
         .collect();
-    let hovered = std::cell::Cell::new(None::<usize>);
     let response = Plot::new("tradeoff")
         .legend(egui_plot::Legend::default().position(egui_plot::Corner::RightTop))
         .x_axis_label(x_label)
@@ -152,26 +151,25 @@ pub fn show(ui: &mut egui::Ui, sweep: &Sweep, state: &State, axis: Axis, lang: L
                         .color(ui_text_colour()),
                 );
             }
-            // The point nearest the pointer, within a few pixels.
-            let positions: Vec<(usize, egui::Pos2)> = points
-                .iter()
-                .map(|(i, p)| (*i, plot.screen_from_plot(egui_plot::PlotPoint::new(x_of(p), y_of(p)))))
-                .collect();
-            if let Some(pointer) = plot.response().hover_pos() {
-                hovered.set(
-                    positions
-                        .iter()
-                        .map(|(i, at)| (*i, at.distance(pointer)))
-                        .filter(|(_, d)| *d <= 10.0)
-                        .min_by(|a, b| a.1.total_cmp(&b.1))
-                        .map(|(i, _)| i),
-                );
-            }
-            positions
         });
+    // Where each point is, by this frame's transform (after the plot settled its
+    // bounds), and the one nearest the pointer within a few pixels.
+    let placed: Vec<(usize, egui::Pos2)> = points
+        .iter()
+        .map(|(i, p)| {
+            (*i, response.transform.position_from_point(&egui_plot::PlotPoint::new(x_of(p), y_of(p))))
+        })
+        .collect();
+    let hovered = response.response.hover_pos().and_then(|pointer| {
+        placed
+            .iter()
+            .map(|(i, at)| (*i, at.distance(pointer)))
+            .filter(|(_, d)| *d <= 10.0)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    });
     let origin = ui.ctx().content_rect().min;
-    shown.positions = response
-        .inner
+    shown.positions = placed
         .iter()
         .filter_map(|(i, at)| {
             let p = sweep.points().find(|(k, _)| k == i)?.1;
@@ -185,7 +183,7 @@ pub fn show(ui: &mut egui::Ui, sweep: &Sweep, state: &State, axis: Axis, lang: L
             ))
         })
         .collect();
-    if let Some(i) = hovered.get() {
+    if let Some(i) = hovered {
         let (Some(spec), Some(p)) = (sweep.spec(i), sweep.points().find(|(k, _)| *k == i).map(|(_, p)| p))
         else {
             return shown;
