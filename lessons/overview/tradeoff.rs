@@ -285,7 +285,7 @@ pub fn svg(points: &[Point], axis: Axis, caption: &str, timed_on_gpu: bool) -> S
     s.push_str(&format!(
         "<rect x=\"{left}\" y=\"{top}\" width=\"{pw}\" height=\"{ph}\" fill=\"none\" stroke=\"#333\"/>\n\
          <text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>\n\
-         <text transform=\"translate(16 {:.1}) rotate(-90)\" text-anchor=\"middle\">wrong pixels (%, log)</text>\n",
+         <text transform=\"translate(16 {:.1}) rotate(-90)\" text-anchor=\"middle\">wrong pixels (%, log; under 0.01% drawn at 0.01%)</text>\n",
         left + pw / 2.0,
         top + ph + 36.0,
         match (axis, timed_on_gpu) {

@@ -15,6 +15,7 @@ pub const FIGURES: &[(&str, &[u8])] = &[
     ("shadow-maps.svg", include_bytes!("../../lessons/shadow-maps/shadow-maps.svg")),
     ("shadow-maps-acne.svg", include_bytes!("../../lessons/shadow-maps/shadow-maps-acne.svg")),
     ("light-maps-texels.svg", include_bytes!("../../lessons/light-maps/light-maps-texels.svg")),
+    ("tradeoff.svg", include_bytes!("../../lessons/overview/tradeoff.svg")),
 ];
 
 /// The figure's file name in a text's image link (`../figures/NAME.svg`).

@@ -98,7 +98,11 @@ pub fn show(ui: &mut egui::Ui, sweep: &Sweep, state: &State, axis: Axis, lang: L
     let response = Plot::new("tradeoff")
         .legend(egui_plot::Legend::default().position(egui_plot::Corner::RightTop))
         .x_axis_label(x_label)
-        .y_axis_label(if en { "wrong pixels (%)" } else { "неверных пикселей (%)" })
+        .y_axis_label(if en {
+            "wrong pixels (%; under 0.01% drawn at 0.01%)"
+        } else {
+            "неверных пикселей (%; меньше 0,01% — на 0,01%)"
+        })
         .x_axis_formatter(move |mark, _| decade(mark.value, axis == Axis::Memory))
         .y_axis_formatter(|mark, _| format!("{}%", decade(mark.value, false)))
         .x_grid_spacer(decades)
