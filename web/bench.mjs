@@ -35,7 +35,9 @@
 //   tradeoff ...  the overview's trade-off plot (`plot=1`) at 1280×720: the wall time of
 //               its sweep (every state drawn at 480×270 and scored), and the gaps between
 //               the page's animation frames meanwhile, beside the gaps while the
-//               overview's tiles are scored after a load (TRADEOFF=0 skips it).
+//               overview's tiles are scored after a load; and hover_ms, a student's frame
+//               during the sweep (the pointer moved, until the next frame is on screen),
+//               beside the same on the overview while it scores (TRADEOFF=0 skips it).
 // Needs a built dist/ (`cargo site build`; DIST=DIR times another build's).
 import fs from 'node:fs';
 import path from 'node:path';
@@ -328,7 +330,26 @@ for (const backend of ['webgpu', 'webgl2']) {
     const sweep = await gaps(OURS.live('overview', 'plot=1&controls=0'), (page) =>
       page.waitForFunction((sel) => document.querySelector(sel)?.dataset.plotProgress === 'done', OURS.counter, { timeout: 600_000 }));
     const scoring = await gaps(OURS.live('overview', 'controls=0'), (page) => page.waitForTimeout(5000));
-    console.log(`tradeoff backend=${backend} sweep_s=${(sweep.wall / 1000).toFixed(1)} states=65 size=480x270 gap_median_ms=${fmt(sweep.median)} gap_p90_ms=${fmt(sweep.p90)} overview_scoring_gap_median_ms=${fmt(scoring.median)} overview_scoring_gap_p90_ms=${fmt(scoring.p90)} view=1280x720`);
+    // A student's frame meanwhile: the pointer moved over the view, until the frame
+    // after it is on screen (two animation frames), median of 15, from the first
+    // frame on: during the sweep (which waits while the pointer moves), and on the
+    // overview's tiles while they are scored after the load.
+    const hover = async (url) => {
+      const page = await context.newPage();
+      await page.goto(url);
+      await page.waitForFunction((sel) => Number(document.querySelector(sel)?.dataset.frame) > 0, OURS.counter, { timeout: 120_000 });
+      const times = [];
+      for (let i = 0; i < 15; i++) {
+        const t0 = await page.evaluate(() => performance.now());
+        await page.mouse.move(500 + (i % 2) * 200, 300 + (i % 3) * 60);
+        times.push(await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => r(performance.now()))))) - t0);
+      }
+      await page.close();
+      return median(times);
+    };
+    const hoverSweep = await hover(OURS.live('overview', 'plot=1&controls=0'));
+    const hoverScoring = await hover(OURS.live('overview', 'controls=0'));
+    console.log(`tradeoff backend=${backend} sweep_s=${(sweep.wall / 1000).toFixed(1)} states=65 size=480x270 gap_median_ms=${fmt(sweep.median)} gap_p90_ms=${fmt(sweep.p90)} overview_scoring_gap_median_ms=${fmt(scoring.median)} overview_scoring_gap_p90_ms=${fmt(scoring.p90)} hover_ms=${fmt(hoverSweep)} overview_scoring_hover_ms=${fmt(hoverScoring)} hover_ratio=${(hoverSweep / hoverScoring).toFixed(2)} view=1280x720`);
   }
   await context.close();
   await browser.close();

@@ -34,12 +34,14 @@ pub struct Shown {
 const CANCEL: Tr = tr("Cancel", "Отменить");
 const AGAIN: Tr = tr("Measure again", "Измерить заново");
 
-/// The plot of `sweep` (measured from the overview's `state`), filling `ui`.
-pub fn show(ui: &mut egui::Ui, sweep: &Sweep, state: &State, axis: Axis, lang: Lang) -> Shown {
+/// The plot of `sweep` (measured from the overview's `state`), filling `ui`; its
+/// status line starts `indent` points in (past a button over the view's corner).
+pub fn show(ui: &mut egui::Ui, sweep: &Sweep, state: &State, axis: Axis, lang: Lang, indent: f32) -> Shown {
     let mut shown = Shown::default();
     let en = lang == Lang::En;
     let (done, total) = sweep.progress();
     ui.horizontal_wrapped(|ui| {
+        ui.add_space(indent);
         match (sweep.stopped(), &sweep.problem) {
             (_, Some(problem)) => {
                 ui.colored_label(ui.visuals().error_fg_color, problem);
@@ -108,6 +110,9 @@ pub fn show(ui: &mut egui::Ui, sweep: &Sweep, state: &State, axis: Axis, lang: L
         .x_grid_spacer(decades)
         .y_grid_spacer(decades)
         .allow_double_click_reset(true)
+        // The view's own dark clear shows through: a filled rect over the whole
+        // plot costs egui's shader on every pixel of it (SwiftShader: tens of ms).
+        .show_background(false)
         .label_formatter(|_| None::<String>)
         .show(ui, |plot| {
             // The last sweep's points, until replaced: grey.
@@ -346,7 +351,7 @@ mod widget_tests {
             .with_context_setup(|ctx| ctx.set_fonts(crate::ui::fonts::embedded()))
             .build_ui_state(
                 move |ui, got: &mut (Option<Click>, Vec<String>)| {
-                    let shown = show(ui, &sweep, &overview, Axis::Time, Lang::En);
+                    let shown = show(ui, &sweep, &overview, Axis::Time, Lang::En, 0.0);
                     if shown.click.is_some() {
                         got.0 = shown.click;
                     }

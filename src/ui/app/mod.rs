@@ -124,6 +124,9 @@ pub struct App {
     probe: crate::course::probe::Probe,
     /// The overview's trade-off plot: its measurements, while it is shown.
     sweep: Option<crate::course::lessons::overview::sweep::Sweep>,
+    /// When the pointer last moved over the app (or a button or wheel was used)
+    /// while the plot was shown: its sweep waits while the student interacts.
+    plot_input: Option<web_time::Instant>,
     /// What the host was last told of the plot: its points' places, its progress,
     /// the state it shows.
     reported_plot: (Vec<String>, String, Option<State>),
@@ -196,6 +199,7 @@ impl App {
             probe: Default::default(),
             sweep: None,
             reported_plot: Default::default(),
+            plot_input: None,
             inspector: Default::default(),
             exercises: Default::default(),
             toggle: None,

@@ -298,11 +298,27 @@ impl App {
     fn plot_ui(&mut self, ui: &mut egui::Ui, axis: crate::course::lessons::overview::tradeoff::Axis) {
         use crate::ui::tradeoff_ui::Click;
         let sweep = self.sweep.get_or_insert_with(Default::default);
-        sweep.update(&self.gpu, &self.stage.state, Some(SWEEP_BUDGET));
-        if sweep.busy() {
-            ui.ctx().request_repaint();
+        // While the student moves the pointer, drags or scrolls, the sweep waits
+        // (`INTERACTING` after the last of it), so those frames cost the plot alone.
+        let now = web_time::Instant::now();
+        if ui.input(|i| {
+            i.pointer.is_moving() || i.pointer.any_down() || i.smooth_scroll_delta() != egui::Vec2::ZERO
+        }) {
+            self.plot_input = Some(now);
         }
-        let shown = crate::ui::tradeoff_ui::show(ui, sweep, &self.stage.state, axis, self.lang);
+        let resting =
+            self.plot_input.is_none_or(|t| now.duration_since(t) >= crate::ui::schedule::INTERACTING);
+        if resting {
+            sweep.update(&self.gpu, &self.stage.state, Some(SWEEP_BUDGET));
+            if sweep.busy() {
+                ui.ctx().request_repaint();
+            }
+        } else if sweep.busy() {
+            ui.ctx().request_repaint_after(crate::ui::schedule::INTERACTING);
+        }
+        // The "Show controls" button sits over the view's top left while they are hidden.
+        let indent = if self.show_controls { 0.0 } else { 150.0 };
+        let shown = crate::ui::tradeoff_ui::show(ui, sweep, &self.stage.state, axis, self.lang, indent);
         if shown.cancel {
             sweep.cancel();
         }
