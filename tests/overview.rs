@@ -291,7 +291,17 @@ fn the_committed_plot_is_the_clis_on_a_software_gpu() {
     let overview = shadowlab::State::new(shadowlab::course::lessons::find("overview").unwrap(), 8192);
     let planned = shadowlab::course::lessons::overview::tradeoff::plan(&overview, 8192).len();
     assert_eq!(svg.matches("</title></circle>").count(), planned);
-    assert!(svg.contains("a software GPU") && svg.contains("Measured by `shadowlab tradeoff`"), "{svg}");
+    // The caption, its lines joined (the SVG wraps it at the figure's width).
+    let caption: Vec<&str> = svg
+        .lines()
+        .filter(|l| l.contains("fill=\"#555\""))
+        .filter_map(|l| l.split('>').nth(1)?.split('<').next())
+        .collect();
+    let caption = caption.join(" ");
+    assert!(
+        caption.contains("a software GPU") && caption.starts_with("Measured by `shadowlab tradeoff`"),
+        "{caption}"
+    );
     assert!(svg.contains("Pareto front"));
 }
 

@@ -238,9 +238,24 @@ pub fn curve_index(p: &Point) -> usize {
 /// curve in knob order, the Pareto front dashed, and `caption` under it (where
 /// and how it was measured).
 pub fn svg(points: &[Point], axis: Axis, caption: &str, timed_on_gpu: bool) -> String {
-    let (w, h) = (760.0, 460.0);
-    let (left, right, top, bottom) = (70.0, 200.0, 20.0, 70.0);
-    let (pw, ph) = (w - left - right, h - top - bottom);
+    let (w, left, right, top) = (760.0, 70.0, 200.0, 20.0);
+    // The caption, wrapped at the figure's width (about 6.6 px a character at 12 px).
+    let per_line = ((w - left - 10.0) / 6.6) as usize;
+    let mut lines: Vec<String> = vec![String::new()];
+    for word in caption.split_whitespace() {
+        let last = lines.last_mut().expect("one line at least");
+        if !last.is_empty() && last.len() + 1 + word.len() > per_line {
+            lines.push(word.to_string());
+        } else {
+            if !last.is_empty() {
+                last.push(' ');
+            }
+            last.push_str(word);
+        }
+    }
+    let (ph, bottom) = (370.0, 64.0 + 15.0 * lines.len() as f64);
+    let h = top + ph + bottom;
+    let pw = w - left - right;
     let xs: Vec<f64> = points.iter().map(|p| axis.of(p).max(1e-6).log10()).collect();
     let ys: Vec<f64> = points.iter().map(|p| p.error_pct.max(ERROR_FLOOR_PCT).log10()).collect();
     let range = |v: &[f64]| {
@@ -357,11 +372,14 @@ pub fn svg(points: &[Point], axis: Axis, caption: &str, timed_on_gpu: bool) -> S
         left + pw + 26.0,
         ly
     ));
-    s.push_str(&format!(
-        "<text x=\"{left}\" y=\"{:.1}\" fill=\"#555\">{}</text>\n</svg>\n",
-        h - 10.0,
-        xml_escape(caption)
-    ));
+    for (k, line) in lines.iter().enumerate() {
+        s.push_str(&format!(
+            "<text x=\"{left}\" y=\"{:.1}\" fill=\"#555\">{}</text>\n",
+            top + ph + 58.0 + k as f64 * 15.0,
+            xml_escape(line)
+        ));
+    }
+    s.push_str("</svg>\n");
     s
 }
 

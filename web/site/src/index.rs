@@ -23,8 +23,8 @@ const TECHNIQUE: Tr = tr("technique", "метод");
 const PLOT_HEADING: Tr =
     tr("The table as one picture: cost against error", "Таблица одной картинкой: цена против ошибки");
 const PLOT_TEXT: Tr = tr(
-    "Every technique's knob swept over its range: the share of wrong pixels against the ray tracer, up, and the GPU time of its passes, right, both logarithmic; the dashed line is the Pareto front. Measured by `shadowlab tradeoff` on lavapipe, a software GPU, so read the shapes, not the milliseconds. The overview draws it live in your browser, and a click on a point opens that state.",
-    "Ручка каждого метода пройдена по всему диапазону: вверх — доля неверных пикселей относительно трассировки лучей, вправо — время GPU его проходов, обе оси логарифмические; пунктир — фронт Парето. Измерено `shadowlab tradeoff` на lavapipe, программном GPU, поэтому читайте формы кривых, а не миллисекунды. Обзор рисует этот график вживую в вашем браузере, и щелчок по точке открывает её состояние.",
+    "Every technique's knob swept over its range: the share of wrong pixels against the ray tracer, up, and the GPU time of its passes, right, both logarithmic; the dashed line is the Pareto front. Measured by shadowlab tradeoff on lavapipe, a software GPU, so read the shapes, not the milliseconds. The overview draws it live in your browser, and a click on a point opens that state.",
+    "Ручка каждого метода пройдена по всему диапазону: вверх — доля неверных пикселей относительно трассировки лучей, вправо — время GPU его проходов, обе оси логарифмические; пунктир — фронт Парето. Измерено командой shadowlab tradeoff на lavapipe, программном GPU, поэтому читайте формы кривых, а не миллисекунды. Обзор рисует этот график вживую в вашем браузере, и щелчок по точке открывает её состояние.",
 );
 const PLOT_ALT: Tr = tr(
     "The trade-off plot: error against GPU time, a curve per technique and variant, the Pareto front dashed.",
@@ -123,7 +123,7 @@ pub fn landing_page(lang: Lang, base_url: Option<&str>) -> String {
 <table class="lecture"><thead><tr><th scope="col">{technique}</th><th scope="col">{pros}</th><th scope="col">{cons}</th></tr></thead><tbody>{rows}</tbody></table>
 <h2>{plot_heading}</h2>
 <p>{plot_text}</p>
-<figure class="tradeoff"><img src="../figures/tradeoff.svg" width="760" height="460" alt="{plot_alt}" style="max-width:100%;height:auto;background:#fff"></figure>
+<figure class="tradeoff"><img src="../figures/tradeoff.svg" width="760" height="484" alt="{plot_alt}" style="max-width:100%;height:auto;background:#fff"></figure>
 <p><a href="overview.html?plot=1" data-state="plot=1">{plot_link}</a></p>
 <h2>{slides_heading}</h2>
 <p>{slides}</p>
