@@ -166,6 +166,21 @@ impl Host for PageHost {
         }
     }
 
+    /// On `/<lang>/<id>.html`, go to `/<lang>/<state's id>.html?<state>`.
+    fn open_lesson(&mut self, state: &State) -> bool {
+        let Some(location) = web_sys::window().map(|w| w.location()) else { return false };
+        let Ok(path) = location.pathname() else { return false };
+        let Some((dir, page)) = path.rsplit_once('/') else { return false };
+        if page == "embed.html"
+            || !page.ends_with(".html")
+            || crate::course::lessons::find(page.trim_end_matches(".html")).is_none()
+        {
+            return false;
+        }
+        let url = format!("{dir}/{}.html?{}", state.id(), state_query(state));
+        location.set_href(&url).is_ok()
+    }
+
     fn share_label(&self) -> Tr {
         tr("Copy link to this view", "Копировать ссылку на этот вид")
     }

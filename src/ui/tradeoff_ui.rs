@@ -59,10 +59,16 @@ pub fn show(ui: &mut egui::Ui, sweep: &Sweep, state: &State, axis: Axis, lang: L
             (Some(stopped), None) => {
                 let text = match (stopped, en) {
                     (Stopped::Done, true) => {
-                        format!("{total} states measured in {:.1} s", sweep.took_ms.unwrap_or(0.0) / 1e3)
+                        format!(
+                            "{done} of {total} states measured in {:.1} s",
+                            sweep.took_ms.unwrap_or(0.0) / 1e3
+                        )
                     }
                     (Stopped::Done, false) => {
-                        format!("измерено состояний: {total}, за {:.1} с", sweep.took_ms.unwrap_or(0.0) / 1e3)
+                        format!(
+                            "измерено состояний: {done} из {total}, за {:.1} с",
+                            sweep.took_ms.unwrap_or(0.0) / 1e3
+                        )
                     }
                     (Stopped::Cancelled, true) => format!("cancelled: {done} of {total} states measured"),
                     (Stopped::Cancelled, false) => format!("отменено: измерено {done} из {total} состояний"),

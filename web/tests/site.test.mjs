@@ -219,10 +219,21 @@ for (const backend of ['webgpu', 'webgl2']) {
     await page.mouse.click(left + x, top + y);
     await page.waitForFunction(() => /(^|&)sm-map-size=64(&|$)/.test(document.getElementById('lesson-canvas').dataset.state || ''), null, { timeout: 30_000 }).catch(() => {});
     const s = stateOf(await attr(page, 'data-state'));
-    await page.close();
-    assert.deepEqual(problems, []);
     assert.equal(s['sm-map-size'], '64', 'the click set the overview\'s res (its shadow-map size) to 64');
     assert.equal(s.plot, '1', 'the plot stays open');
+    // A variant the overview has no control for (PCF) opens its lesson's page in that state.
+    const pcf = (await attr(page, 'data-plot')).split(';').find((p) => p.startsWith('shadow-maps pcf map-size=256@'));
+    const [px, py] = pcf.split('@')[1].split(',').map(Number);
+    await page.mouse.move(left + px, top + py);
+    await page.waitForTimeout(300);
+    await page.mouse.click(left + px, top + py);
+    await page.waitForURL('**/en/shadow-maps.html?**', { timeout: 30_000 });
+    await firstFrame(page);
+    const lesson = stateOf(await attr(page, 'data-state'));
+    await page.close();
+    assert.deepEqual(problems, []);
+    assert.equal(lesson.filter, 'pcf');
+    assert.equal(lesson['map-size'], '256');
   });
 
   test(`${backend}: garbage in the URL is ignored with warnings, and it still renders`, async () => {

@@ -50,6 +50,12 @@ pub trait Host {
     /// The pinned pixel's explanation, when it is computed (`key=value` pairs, see
     /// [`crate::course::inspect::Inspection::pairs`]).
     fn inspected(&mut self, _pairs: &[(&'static str, String)]) {}
+    /// Open `state`'s lesson in that state on a page of its own, where the host has
+    /// one per lesson (a lesson page goes to its sibling page); false where it does
+    /// not (the desktop, the embed page), and the app switches lessons in place.
+    fn open_lesson(&mut self, _state: &State) -> bool {
+        false
+    }
     /// The trade-off plot's points on the canvas, when they move
     /// (`technique variant knob=value@x,y`, CSS px from the canvas's top left), and
     /// how far its sweep is (`measured/planned`, `done`, `cancelled`).

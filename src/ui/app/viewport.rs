@@ -346,6 +346,9 @@ impl App {
                 ui.ctx().request_repaint();
             }
             Some(Click::Lesson(state)) => {
+                if self.host.open_lesson(&state) {
+                    return;
+                }
                 self.switch_lesson(state.id());
                 self.stage.state = state;
                 self.schedule.invalidate();
