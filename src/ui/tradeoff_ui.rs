@@ -276,19 +276,30 @@ fn decade(v: f64, bytes_axis: bool) -> String {
     if (v - v.round()).abs() > 1e-6 {
         return String::new();
     }
-    let value = 10f64.powf(v.round());
+    let d = v.round() as i32;
+    let trim = |x: f64| {
+        let s = format!("{x:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    };
     if bytes_axis {
-        return bytes(value as u64);
+        let (unit, power) = match d {
+            d if d >= 9 => ("GB", 9),
+            d if d >= 6 => ("MB", 6),
+            d if d >= 3 => ("kB", 3),
+            _ => ("B", 0),
+        };
+        return format!("{} {unit}", trim(10f64.powi(d - power)));
     }
-    let s = format!("{value:.4}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
+    trim(10f64.powi(d))
 }
 
+/// Bytes in decimal units (kB = 1000 B), as the axis's decades are.
 fn bytes(n: u64) -> String {
+    let v = n as f64;
     match n {
-        n if n >= 1 << 30 => format!("{:.1} GB", n as f64 / f64::from(1u32 << 30)),
-        n if n >= 1 << 20 => format!("{:.1} MB", n as f64 / f64::from(1u32 << 20)),
-        n if n >= 1 << 10 => format!("{:.1} kB", n as f64 / 1024.0),
+        n if n >= 1_000_000_000 => format!("{:.1} GB", v / 1e9),
+        n if n >= 1_000_000 => format!("{:.1} MB", v / 1e6),
+        n if n >= 1_000 => format!("{:.1} kB", v / 1e3),
         n => format!("{n} B"),
     }
 }
@@ -303,7 +314,9 @@ mod tests {
         assert_eq!(decade(-2.0, false), "0.01");
         assert_eq!(decade(2.0, false), "100");
         assert_eq!(decade(0.5, false), "");
-        assert_eq!(decade(6.0, true), "976.6 kB");
+        assert_eq!(decade(6.0, true), "1 MB");
+        assert_eq!(decade(5.0, true), "100 kB");
+        assert_eq!(bytes(16_384), "16.4 kB");
     }
 
     #[test]
