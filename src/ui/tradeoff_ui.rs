@@ -169,40 +169,29 @@ pub fn show(ui: &mut egui::Ui, sweep: &Sweep, state: &State, axis: Axis, lang: L
         });
     // Where each point is, by this frame's transform (after the plot settled its
     // bounds), and the one nearest the pointer within a few pixels.
-    let placed: Vec<(usize, egui::Pos2)> = points
+    let placed: Vec<(usize, &Point, egui::Pos2)> = points
         .iter()
-        .map(|(i, p)| {
-            (*i, response.transform.position_from_point(&egui_plot::PlotPoint::new(x_of(p), y_of(p))))
+        .map(|&(i, p)| {
+            (i, p, response.transform.position_from_point(&egui_plot::PlotPoint::new(x_of(p), y_of(p))))
         })
         .collect();
     let hovered = response.response.hover_pos().and_then(|pointer| {
         placed
             .iter()
-            .map(|(i, at)| (*i, at.distance(pointer)))
-            .filter(|(_, d)| *d <= 10.0)
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(i, _)| i)
+            .map(|&(i, p, at)| (i, p, at.distance(pointer)))
+            .filter(|(_, _, d)| *d <= 10.0)
+            .min_by(|a, b| a.2.total_cmp(&b.2))
+            .map(|(i, p, _)| (i, p))
     });
     let origin = ui.ctx().content_rect().min;
     shown.positions = placed
         .iter()
-        .filter_map(|(i, at)| {
-            let p = sweep.points().find(|(k, _)| k == i)?.1;
-            Some(format!(
-                "{} {}={}@{:.0},{:.0}",
-                p.curve_name(),
-                p.knob,
-                p.value,
-                at.x - origin.x,
-                at.y - origin.y
-            ))
+        .map(|(_, p, at)| {
+            format!("{} {}={}@{:.0},{:.0}", p.curve_name(), p.knob, p.value, at.x - origin.x, at.y - origin.y)
         })
         .collect();
-    if let Some(i) = hovered {
-        let (Some(spec), Some(p)) = (sweep.spec(i), sweep.points().find(|(k, _)| *k == i).map(|(_, p)| p))
-        else {
-            return shown;
-        };
+    if let Some((i, p)) = hovered {
+        let Some(spec) = sweep.spec(i) else { return shown };
         let action = click_for(spec, state);
         let response = response.response.on_hover_ui_at_pointer(|ui| {
             ui.strong(format!("{} {}={}", p.curve_name(), p.knob, p.value));
