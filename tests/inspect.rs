@@ -90,6 +90,22 @@ fn check(lesson: &str, states: &[(&[(&str, &str)], i32)], per_state: usize) {
 }
 
 #[test]
+fn soft_shadows_inspector_is_the_mask() {
+    check(
+        "soft-shadows",
+        &[
+            (&[("method", "hard")], 1),
+            (&[("method", "pcf"), ("pcf-radius", "2")], 1),
+            (&[("method", "pcss")], 1),
+            (&[("method", "pcss"), ("search-samples", "1"), ("filter-samples", "4")], 1),
+            (&[("method", "vsm"), ("stacked", "1"), ("blur", "3"), ("map-size", "256")], 1),
+            (&[("method", "esm"), ("blur", "2"), ("map-size", "256")], 1),
+        ],
+        110,
+    );
+}
+
+#[test]
 fn shadow_maps_inspector_is_the_mask() {
     check(
         "shadow-maps",

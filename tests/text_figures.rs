@@ -9,11 +9,13 @@ mod common;
 use common::{gpu, save, state};
 use shadowlab::course::lesson::State;
 use shadowlab::course::lessons::find;
-use shadowlab::course::measure::{measure, measure_stage};
+use shadowlab::course::lessons::soft_shadows::area_light;
+use shadowlab::course::measure::{measure, measure_soft, measure_stage};
 use shadowlab::course::shader_edit::{compile, lesson_shader, suggested_edits};
 use shadowlab::course::stage::Stage;
 use shadowlab::course::text_figures::{figures, Figure, Metric, TABLE};
 use shadowlab::gpu::{Gpu, Target};
+use shadowlab::truth::area::REFERENCE_SAMPLES;
 
 const W: u32 = 640;
 const H: u32 = 360;
@@ -61,6 +63,21 @@ fn measured(gpu: &Gpu, f: &Figure) -> f64 {
         let timings = stage.timings();
         return timings.iter().find(|(k, _)| *k == "overdraw").map(|(_, v)| *v).expect("an overdraw figure");
     }
+    if f.metric.is_soft() {
+        assert!(
+            edited.is_none() && f.lesson == "soft-shadows",
+            "{}: soft metrics are the soft-shadows lesson's",
+            f.key
+        );
+        let m = measure_soft(gpu, s, (W, H), area_light, REFERENCE_SAMPLES, f.on).unwrap();
+        assert!(m.stats.covered > 20_000, "{}: the scene must be in view, not a black canvas", f.key);
+        return 100.0
+            * match f.metric {
+                Metric::SoftPenumbra => m.stats.penumbra_error,
+                Metric::SoftBias => m.stats.penumbra_bias,
+                _ => m.stats.umbra_bright,
+            };
+    }
     let m = match edited {
         Some(_) => measure_stage(gpu, stage, W, H, f.on).unwrap(),
         None => measure(gpu, s, W, H, f.on).unwrap(),
@@ -73,7 +90,9 @@ fn measured(gpu: &Gpu, f: &Figure) -> f64 {
         Metric::Error => share(m.stats.covered - m.stats.agree),
         Metric::FalseShadow => share(m.stats.false_shadow),
         Metric::MissedShadow => share(m.stats.missed_shadow),
-        Metric::Overdraw => unreachable!(),
+        Metric::Overdraw | Metric::SoftPenumbra | Metric::SoftBias | Metric::SoftUmbraBright => {
+            unreachable!()
+        }
     }
 }
 

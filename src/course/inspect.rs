@@ -485,7 +485,15 @@ pub fn inspect_with(state: &State, scene: &Scene, rays: &Rays, pick: Pick, size:
         distance: (point - eye).length(),
     };
     let light = state.common.light;
-    let lit = light_visible(rays.bvh(), point, normal, near, light);
+    // The lesson's truth: the point light, or the share of its area light (lit at
+    // half or more), as the reference tracer decides.
+    let lit = match state.desc().area_light.map(|area| area(state, scene)) {
+        Some(area) if area.size > 0.0 => {
+            let samples = area.samples(crate::truth::area::REFERENCE_SAMPLES);
+            area.visibility(rays.bvh(), point, normal, near, &samples) >= 0.5
+        }
+        _ => light_visible(rays.bvh(), point, normal, near, light),
+    };
     let faces_light = normal.dot(light - point) > 0.0;
     let blocker = (!lit && faces_light)
         .then(|| {

@@ -148,6 +148,9 @@ pub struct LessonDesc {
     /// The technique's arithmetic at one pixel, on the CPU (`lessons/<id>/inspect.rs`,
     /// see [`crate::course::inspect`]); `None`: the lesson has no pixel inspector.
     pub inspect: Option<crate::course::inspect::Inspector>,
+    /// The lesson's light as an area (the soft-shadows lesson): its truth is then the
+    /// share of that light each pixel sees, and a pixel counts as lit at half or more.
+    pub area_light: Option<fn(&State, &Scene) -> crate::truth::area::AreaLight>,
 }
 
 /// A lesson on the landing page: its thumbnail, what it teaches, and its row of the
@@ -219,6 +222,7 @@ impl LessonDesc {
             card: Card { thumbnail: "", outcome: Tr::new("", ""), pros: &[], cons: &[] },
             exercises: &[],
             inspect: None,
+            area_light: None,
         }
     }
 
@@ -286,6 +290,20 @@ impl LessonDesc {
 }
 
 /// No derived values to keep in step.
+impl State {
+    /// The ray tracer of this state's view at `width × height`: the point light, or
+    /// the lesson's area light (`LessonDesc::area_light`).
+    pub fn tracer(&self, scene: &Scene, width: u32, height: u32) -> crate::truth::reference::Tracer {
+        use crate::truth::reference::{Tracer, TruthMesh};
+        let meshes = TruthMesh::from_scene(scene);
+        let clip = self.clip_from_world(width, height);
+        match self.desc().area_light {
+            Some(area) => Tracer::with_area(&meshes, clip, area(self, scene), width, height),
+            None => Tracer::new(&meshes, clip, self.common.light, width, height),
+        }
+    }
+}
+
 pub fn no_normalize(_: &State, _: &mut State) {}
 
 /// The standard receiver: the plane of the controls, 10 units across, two triangles.

@@ -18,6 +18,9 @@ pub mod shadow_maps;
 #[path = "../../lessons/light-maps/mod.rs"]
 pub mod light_maps;
 
+#[path = "../../lessons/soft-shadows/mod.rs"]
+pub mod soft_shadows;
+
 #[path = "../../lessons/overview/mod.rs"]
 pub mod overview;
 
@@ -31,6 +34,7 @@ pub static LESSONS: &[&LessonDesc] = &[
     &shadow_maps::DESC,
     &light_maps::DESC,
     &overview::DESC,
+    &soft_shadows::DESC,
 ];
 
 pub fn find(id: &str) -> Option<&'static LessonDesc> {

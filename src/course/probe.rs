@@ -7,7 +7,7 @@
 use crate::course::lesson::State;
 use crate::course::stage::Stage;
 use crate::gpu::{Gpu, Readback, Target};
-use crate::truth::reference::{MaskStats, Tracer, TruthMesh};
+use crate::truth::reference::{MaskStats, Tracer};
 use crate::truth::scene::Scene;
 use web_time::{Duration, Instant};
 
@@ -124,13 +124,7 @@ impl Probe {
         readback.request();
         let state = &key.0;
         let scene = Scene::demo((state.desc().receiver)(state));
-        let tracer = Tracer::new(
-            &TruthMesh::from_scene(&scene),
-            state.clip_from_world(w, h),
-            state.common.light,
-            w,
-            h,
-        );
+        let tracer = state.tracer(&scene, w, h);
         self.running = Some(Running { key, readback: Some(readback), mask: None, tracer });
     }
 }

@@ -446,6 +446,7 @@ mod tests {
             "shadow-maps",
             "light-maps",
             "overview",
+            "soft-shadows",
         ];
         for desc in LESSONS {
             assert!(course.contains(&desc.id), "{} is not a course id", desc.id);

@@ -26,15 +26,25 @@ pub enum Metric {
     MissedShadow,
     /// Shadow volumes: how many times over the volumes cover the screen.
     Overdraw,
+    /// Against an area light (the soft-shadows lesson's truth, `truth::area`): the
+    /// mean |drawn − true| visibility inside the true penumbra, % of full light.
+    SoftPenumbra,
+    /// The same signed (drawn − true): above 0 too light, % of full light.
+    SoftBias,
+    /// The share of the true umbra drawn brighter than 0.2, %.
+    SoftUmbraBright,
 }
 
 impl Metric {
-    pub const ALL: [(&'static str, Metric); 5] = [
+    pub const ALL: [(&'static str, Metric); 8] = [
         ("agreement", Metric::Agreement),
         ("error", Metric::Error),
         ("false", Metric::FalseShadow),
         ("missed", Metric::MissedShadow),
         ("overdraw", Metric::Overdraw),
+        ("soft-penumbra", Metric::SoftPenumbra),
+        ("soft-bias", Metric::SoftBias),
+        ("soft-umbra-bright", Metric::SoftUmbraBright),
     ];
 
     pub fn name(self) -> &'static str {
@@ -44,6 +54,11 @@ impl Metric {
     /// Shares are printed as percentages; overdraw as a plain number.
     pub fn is_percent(self) -> bool {
         self != Metric::Overdraw
+    }
+
+    /// Measured against the area light's truth rather than the point light's.
+    pub fn is_soft(self) -> bool {
+        matches!(self, Metric::SoftPenumbra | Metric::SoftBias | Metric::SoftUmbraBright)
     }
 }
 

@@ -34,6 +34,9 @@ const DECK_RU: &str = include_str!("../../lessons/deck/ru.md");
 const DECK_EN: &str = include_str!("../../lessons/deck/en.md");
 
 /// The print view's picture of a live slide (`lessons/deck/stills/slide-NN.png`).
+/// How an appendix slide's title starts (the slides after the lecture's own).
+pub const APPENDIX: crate::i18n::Tr = crate::i18n::tr("Beyond the lecture:", "За пределами лекции:");
+
 pub const STILL_SIZE: (u32, u32) = (640, 360);
 
 pub struct Deck {
@@ -256,10 +259,16 @@ mod tests {
         assert_eq!(lecture.len(), 12, "the lecture has 12 slides");
         let ru = deck(Lang::Ru).unwrap();
         let en = deck(Lang::En).unwrap();
-        assert_eq!(ru.slides.len(), lecture.len());
-        assert_eq!(en.slides.len(), lecture.len());
+        // The lecture's slides, then the appendix: a slide per lesson past it.
+        assert_eq!(ru.slides.len(), en.slides.len());
+        assert!(ru.slides.len() > lecture.len(), "an appendix after the lecture");
         for (i, (slide, (title, _))) in ru.slides.iter().zip(&lecture).enumerate() {
             assert_eq!(&slide.title, title, "Russian slide {} is the lecture's", i + 1);
+        }
+        for (ru, en) in ru.slides.iter().zip(&en.slides).skip(lecture.len()) {
+            assert!(ru.title.starts_with(APPENDIX.ru), "`{}` is an appendix slide", ru.title);
+            assert!(en.title.starts_with(APPENDIX.en), "`{}` is an appendix slide", en.title);
+            assert!(ru.live.is_some(), "`{}` is live", ru.title);
         }
         // The two decks show the same lessons in the same states, step for step.
         for (i, (a, b)) in ru.slides.iter().zip(&en.slides).enumerate() {

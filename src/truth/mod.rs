@@ -2,6 +2,7 @@
 //! projection, silhouettes and clipping, and the CPU ray caster that says which
 //! points are really in shadow. No GPU, no state, no UI.
 
+pub mod area;
 pub mod camera;
 pub mod clip;
 pub mod lights;

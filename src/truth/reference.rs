@@ -2,6 +2,7 @@
 //! triangles a lesson draws (the same data `scene.json` holds), with the pixel
 //! centres the GPU uses. Every technique's test compares its mask with this.
 
+use crate::truth::area::{AreaLight, REFERENCE_SAMPLES};
 use crate::truth::raycast::Bvh;
 use crate::truth::scene::{Role, Scene};
 use glam::{Mat4, Vec3, Vec4};
@@ -45,6 +46,12 @@ pub fn light_visible(bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3, light: 
 }
 
 impl Truth {
+    /// [`Truth::compute`] through a tracer made already (an area light's).
+    pub fn trace(mut tracer: Tracer) -> Truth {
+        tracer.rows(u32::MAX);
+        tracer.finish()
+    }
+
     /// Ray-trace a `width × height` image. Pixel (i, j) has its centre at NDC
     /// x = (i + 0.5)/W·2 − 1, y = 1 − (j + 0.5)/H·2, exactly as the rasteriser samples.
     pub fn compute(
@@ -64,30 +71,67 @@ impl Truth {
 /// the web, without threads). `Truth::compute` is this run to the end, so the
 /// two give identical pixels.
 pub struct Tracer {
-    bvh: Bvh,
-    owner: Vec<u16>,
-    roles: Vec<Role>,
+    meshes: MeshBvh,
     world_from_clip: Mat4,
     light: Vec3,
+    /// An area light and its samples, where the lesson's light has an area: a pixel
+    /// then counts as lit when it sees at least half of the light.
+    area: Option<(AreaLight, Vec<Vec3>)>,
     width: u32,
     height: u32,
     pixels: Vec<PixelTruth>,
 }
 
-impl Tracer {
-    pub fn new(meshes: &[TruthMesh], clip_from_world: Mat4, light: Vec3, width: u32, height: u32) -> Self {
+/// The meshes' triangles in one BVH, each knowing its mesh: what both references
+/// trace (this one, and the area light's in `truth::area`).
+pub struct MeshBvh {
+    pub bvh: Bvh,
+    owner: Vec<u16>,
+    roles: Vec<Role>,
+}
+
+impl MeshBvh {
+    pub fn new(meshes: &[TruthMesh]) -> Self {
         let mut triangles = Vec::new();
         let mut owner = Vec::new();
         for (k, mesh) in meshes.iter().enumerate() {
             triangles.extend_from_slice(&mesh.triangles);
             owner.extend(std::iter::repeat_n(k as u16, mesh.triangles.len()));
         }
+        Self { bvh: Bvh::new(triangles), owner, roles: meshes.iter().map(|m| m.role).collect() }
+    }
+
+    /// The mesh a triangle of the BVH belongs to, and its role.
+    pub fn mesh_of(&self, triangle: usize) -> (u16, Role) {
+        let mesh = self.owner[triangle];
+        (mesh, self.roles[mesh as usize])
+    }
+}
+
+impl Tracer {
+    /// The tracer of a light with an area (`truth::area`): a pixel is lit when it
+    /// sees at least half of the light's surface ([`REFERENCE_SAMPLES`] samples).
+    /// A size-0 light is the point light.
+    pub fn with_area(
+        meshes: &[TruthMesh],
+        clip_from_world: Mat4,
+        area: AreaLight,
+        width: u32,
+        height: u32,
+    ) -> Self {
+        let mut tracer = Self::new(meshes, clip_from_world, area.position, width, height);
+        if area.size > 0.0 {
+            tracer.area = Some((area, area.samples(REFERENCE_SAMPLES)));
+        }
+        tracer
+    }
+
+    pub fn new(meshes: &[TruthMesh], clip_from_world: Mat4, light: Vec3, width: u32, height: u32) -> Self {
         Self {
-            bvh: Bvh::new(triangles),
-            owner,
-            roles: meshes.iter().map(|m| m.role).collect(),
+            meshes: MeshBvh::new(meshes),
             world_from_clip: clip_from_world.inverse(),
             light,
+            area: None,
             width,
             height,
             pixels: Vec::with_capacity((width * height) as usize),
@@ -104,30 +148,21 @@ impl Tracer {
 
     /// Trace up to `count` more rows.
     pub fn rows(&mut self, count: u32) {
-        let (width, height, light) = (self.width, self.height, self.light);
-        let unproject = |x: f32, y: f32, z: f32| {
-            let p = self.world_from_clip * Vec4::new(x, y, z, 1.0);
-            p.truncate() / p.w
-        };
-        let first = self.pixels.len() as u32 / width.max(1);
-        for j in first..(first + count).min(height) {
-            for i in 0..width {
-                let x = (i as f32 + 0.5) / width as f32 * 2.0 - 1.0;
-                let y = 1.0 - (j as f32 + 0.5) / height as f32 * 2.0;
-                let (near, far) = (unproject(x, y, 0.0), unproject(x, y, 1.0));
-                let dir = far - near;
-                let pixel = match self.bvh.closest_hit(near, dir, 0.0, 1.0) {
+        let first = self.pixels.len() as u32 / self.width.max(1);
+        for j in first..(first + count).min(self.height) {
+            for i in 0..self.width {
+                let bvh = &self.meshes.bvh;
+                let pixel = match first_hit(bvh, self.world_from_clip, i, j, self.width, self.height) {
                     None => PixelTruth { mesh: None, role: None, lit: false },
                     Some(hit) => {
-                        let tri = self.bvh.triangles()[hit.triangle];
-                        let point = near + dir * hit.t;
-                        let normal = (tri[1] - tri[0]).cross(tri[2] - tri[0]).normalize();
-                        let mesh = self.owner[hit.triangle];
-                        PixelTruth {
-                            mesh: Some(mesh),
-                            role: Some(self.roles[mesh as usize]),
-                            lit: light_visible(&self.bvh, point, normal, near, light),
-                        }
+                        let (mesh, role) = self.meshes.mesh_of(hit.triangle);
+                        let lit = match &self.area {
+                            None => light_visible(bvh, hit.point, hit.normal, hit.viewer, self.light),
+                            Some((area, samples)) => {
+                                area.visibility(bvh, hit.point, hit.normal, hit.viewer, samples) >= 0.5
+                            }
+                        };
+                        PixelTruth { mesh: Some(mesh), role: Some(role), lit }
                     }
                 };
                 self.pixels.push(pixel);
@@ -138,6 +173,41 @@ impl Tracer {
     pub fn finish(self) -> Truth {
         Truth { width: self.width, height: self.height, pixels: self.pixels }
     }
+}
+
+/// Where the camera ray through pixel (i, j)'s centre first meets a triangle.
+pub struct CameraHit {
+    pub triangle: usize,
+    pub point: Vec3,
+    /// The triangle's geometric normal (unit, either side).
+    pub normal: Vec3,
+    /// The ray's start on the near plane (the side the viewer sees from).
+    pub viewer: Vec3,
+}
+
+/// The camera ray of pixel (i, j) of a `width × height` image (its centre at NDC
+/// x = (i + 0.5)/W·2 − 1, y = 1 − (j + 0.5)/H·2) against `bvh`: the one primary ray
+/// of the point-light and the area-light references.
+pub fn first_hit(
+    bvh: &Bvh,
+    world_from_clip: Mat4,
+    i: u32,
+    j: u32,
+    width: u32,
+    height: u32,
+) -> Option<CameraHit> {
+    let unproject = |x: f32, y: f32, z: f32| {
+        let p = world_from_clip * Vec4::new(x, y, z, 1.0);
+        p.truncate() / p.w
+    };
+    let x = (i as f32 + 0.5) / width as f32 * 2.0 - 1.0;
+    let y = 1.0 - (j as f32 + 0.5) / height as f32 * 2.0;
+    let (near, far) = (unproject(x, y, 0.0), unproject(x, y, 1.0));
+    let dir = far - near;
+    let hit = bvh.closest_hit(near, dir, 0.0, 1.0)?;
+    let tri = bvh.triangles()[hit.triangle];
+    let normal = (tri[1] - tri[0]).cross(tri[2] - tri[0]).normalize();
+    Some(CameraHit { triangle: hit.triangle, point: near + dir * hit.t, normal, viewer: near })
 }
 
 /// How a technique's mask agrees with the truth.

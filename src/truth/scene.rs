@@ -94,6 +94,10 @@ pub struct ReceiverDesc {
     /// The sphere's segments around (half as many rings): the shadow-volumes
     /// lesson's cost knob. Not the receiver's, but part of what the scene is built from.
     pub sphere_segments: u32,
+    /// A thin plate low over the floor (the soft-shadows lesson's stacked occluder:
+    /// two occluders at different depths over one receiver point, where variance
+    /// shadow maps bleed light). Not the receiver's either.
+    pub stacked: bool,
 }
 
 impl Default for ReceiverDesc {
@@ -103,6 +107,7 @@ impl Default for ReceiverDesc {
             size: 10.0,
             cells: 1,
             sphere_segments: 32,
+            stacked: false,
         }
     }
 }
@@ -110,6 +115,12 @@ impl Default for ReceiverDesc {
 /// Where the demo's sphere floats, and its radius (lessons aim presets at it).
 pub const SPHERE_CENTRE: Vec3 = Vec3::new(1.3, 2.1, -0.6);
 pub const SPHERE_RADIUS: f32 = 0.8;
+
+/// The stacked plate (`ReceiverDesc::stacked`): low over the floor, where the edge
+/// of the sphere's shadow (from the default light) crosses it: two occluders far
+/// apart in depth over the floor beside the plate.
+pub const PLATE_CENTRE: Vec3 = Vec3::new(1.6, 0.35, -1.4);
+pub const PLATE_HALF: Vec3 = Vec3::new(0.7, 0.03, 0.45);
 
 /// The scene: meshes in world space plus the receiver's plane.
 #[derive(Clone, Debug)]
@@ -137,6 +148,14 @@ impl Scene {
                 Vec3::new(0.2, 1.6, 1.6),
             )),
         ];
+        let mut meshes = meshes;
+        if receiver.stacked {
+            meshes.push(Mesh {
+                name: "plate",
+                albedo: Vec3::new(0.35, 0.45, 0.8),
+                ..box_mesh(PLATE_HALF).transformed(Mat4::from_translation(PLATE_CENTRE))
+            });
+        }
         Self { receiver, meshes }
     }
 

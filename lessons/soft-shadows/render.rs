@@ -1,0 +1,427 @@
+//! Soft shadows: the render part, the GPU side of the lesson (its pipelines, its
+//! two map textures and its passes); the course part (settings, card, exercises,
+//! the registry row) is `mod.rs` beside it.
+
+use super::*;
+use crate::course::lesson::{Frame, Lesson};
+use crate::course::lessons::shadow_maps::{light_frustum, LightFrustum};
+use crate::gpu::{
+    draws, scene_depth, scene_targets, uniform_entry, Gpu, Out, Passes, PipelineSpec, Recorded,
+    ScenePipeline, SceneVertex,
+};
+use crate::i18n::{Lang, Tr};
+
+/// Depth and depth² along the light's axis. Two 32-bit floats: VSM's variance is a
+/// difference of two close numbers, which half floats would round away. Not
+/// filterable everywhere, so the shader filters by hand (`textureLoad`).
+const MAP_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Float;
+const MAP_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Bytes a map texel takes: the map, its blur copy (8 B each) and the light pass's
+/// depth buffer (4 B).
+const BYTES_PER_TEXEL: u64 = 8 + 8 + 4;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Uniforms {
+    clip_from_world: [f32; 16],
+    light_clip_from_world: [f32; 16],
+    light_position: [f32; 4],
+    eye_position: [f32; 4],
+    light_axis: [f32; 4],
+    bias: f32,
+    slope_bias: f32,
+    light_near: f32,
+    light_far: f32,
+    tan_half_fov: f32,
+    map_size: f32,
+    light_size: f32,
+    pcf_radius: i32,
+    search_samples: u32,
+    filter_samples: u32,
+    blur_radius: i32,
+    min_variance: f32,
+    bleed: f32,
+    esm_c: f32,
+    _pad: [f32; 2],
+}
+
+// 240 bytes, as the WGSL struct: two matrices, three vec4s, sixteen scalars.
+const _: () = assert!(std::mem::size_of::<Uniforms>() == 240);
+
+struct Map {
+    size: u32,
+    /// The map (read by the camera pass) and its copy (the first blur's output).
+    views: [wgpu::TextureView; 2],
+    depth: wgpu::TextureView,
+    /// Binding each of the two as `map`: [0] reads the map, [1] the copy.
+    bind_groups: [wgpu::BindGroup; 2],
+}
+
+pub struct SoftShadows {
+    uniforms: wgpu::Buffer,
+    layout: wgpu::BindGroupLayout,
+    pipeline_layout: wgpu::PipelineLayout,
+    module: wgpu::ShaderModule,
+    light_pipeline: wgpu::RenderPipeline,
+    /// `[method][down]`, for VSM (3) and ESM (4), built when first used.
+    blur_pipelines: std::collections::HashMap<(u32, bool), wgpu::RenderPipeline>,
+    /// One camera pipeline per method, built when first used.
+    camera_pipelines: [Option<ScenePipeline>; 5],
+    map: Option<Map>,
+    frustum: Option<LightFrustum>,
+    shown: Option<Settings>,
+}
+
+impl SoftShadows {
+    pub fn new(gpu: &Gpu) -> Self {
+        let device = &gpu.device;
+        let module = gpu.shader(SHADER);
+        let uniforms = gpu.uniform_buffer("soft-shadows uniforms", std::mem::size_of::<Uniforms>());
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("soft-shadows"),
+            entries: &[
+                uniform_entry(0),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("soft-shadows"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let map_target = [Some(wgpu::ColorTargetState {
+            format: MAP_FORMAT,
+            blend: None,
+            write_mask: wgpu::ColorWrites::ALL,
+        })];
+        let light_pipeline = gpu.pipeline(PipelineSpec {
+            label: "soft-shadows light",
+            layout: &pipeline_layout,
+            module: &module,
+            vertex: "vs_light",
+            buffers: &[Some(SceneVertex::LAYOUT)],
+            fragment: Some(("fs_light", &map_target)),
+            depth: wgpu::DepthStencilState {
+                format: MAP_DEPTH_FORMAT,
+                ..scene_depth(true, wgpu::CompareFunction::LessEqual)
+            },
+            primitive: Default::default(),
+        });
+        Self {
+            uniforms,
+            layout,
+            pipeline_layout,
+            module,
+            light_pipeline,
+            blur_pipelines: Default::default(),
+            camera_pipelines: Default::default(),
+            map: None,
+            frustum: None,
+            shown: None,
+        }
+    }
+
+    fn camera_pipeline(&mut self, gpu: &Gpu, method: Method) -> &ScenePipeline {
+        let k = method as usize;
+        if self.camera_pipelines[k].is_none() {
+            let spec = PipelineSpec {
+                label: "soft-shadows camera",
+                layout: &self.pipeline_layout,
+                module: &self.module,
+                vertex: "vs_main",
+                buffers: &[Some(SceneVertex::LAYOUT)],
+                fragment: Some(("fs_main", &scene_targets())),
+                depth: scene_depth(true, wgpu::CompareFunction::Less),
+                primitive: Default::default(),
+            };
+            self.camera_pipelines[k] = Some(gpu.specialised_scene_pipeline(spec, &[("METHOD", k as f64)]));
+        }
+        self.camera_pipelines[k].as_ref().expect("built above")
+    }
+
+    fn blur_pipeline(&mut self, gpu: &Gpu, method: Method, down: bool) -> wgpu::RenderPipeline {
+        let key = (method as u32, down);
+        let (layout, module) = (&self.pipeline_layout, &self.module);
+        self.blur_pipelines
+            .entry(key)
+            .or_insert_with(|| {
+                let target = [Some(wgpu::ColorTargetState {
+                    format: MAP_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })];
+                let spec = PipelineSpec {
+                    label: "soft-shadows blur",
+                    layout,
+                    module,
+                    vertex: "vs_blur",
+                    buffers: &[],
+                    fragment: Some(("fs_blur", &target)),
+                    // The pass borrows the light pass's depth buffer, untouched.
+                    depth: wgpu::DepthStencilState {
+                        format: MAP_DEPTH_FORMAT,
+                        ..scene_depth(false, wgpu::CompareFunction::Always)
+                    },
+                    primitive: Default::default(),
+                };
+                gpu.specialised_pipeline(
+                    spec,
+                    &[("METHOD", key.0 as f64), ("BLUR_DOWN", if down { 1.0 } else { 0.0 })],
+                )
+            })
+            .clone()
+    }
+
+    /// (Re)create the map and its copy when the size changes.
+    fn update_map(&mut self, gpu: &Gpu, size: u32) {
+        if self.map.as_ref().is_some_and(|m| m.size == size) {
+            return;
+        }
+        let desc = |label, format, usage| wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage,
+            view_formats: &[],
+        };
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+        let view = |label| {
+            gpu.device.create_texture(&desc(label, MAP_FORMAT, usage)).create_view(&Default::default())
+        };
+        let views = [view("soft-shadows map"), view("soft-shadows map copy")];
+        let depth = gpu
+            .device
+            .create_texture(&desc(
+                "soft-shadows map depth",
+                MAP_DEPTH_FORMAT,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            ))
+            .create_view(&Default::default());
+        let bind_group = |view: &wgpu::TextureView| {
+            gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("soft-shadows"),
+                layout: &self.layout,
+                entries: &[
+                    wgpu::BindGroupEntry { binding: 0, resource: self.uniforms.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(view) },
+                ],
+            })
+        };
+        let bind_groups = [bind_group(&views[0]), bind_group(&views[1])];
+        self.map = Some(Map { size, views, depth, bind_groups });
+    }
+}
+
+/// A pass that draws one full-screen triangle into `view` (the blur).
+#[allow(clippy::too_many_arguments)]
+fn blur_pass(
+    encoder: &mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    depth: &wgpu::TextureView,
+    pipeline: &wgpu::RenderPipeline,
+    bind_group: &wgpu::BindGroup,
+    out: Out<'_>,
+    label: Tr,
+) {
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label.en),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: depth,
+            depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Discard }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: out.timestamps(label),
+        ..Default::default()
+    });
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(0, bind_group, &[]);
+    pass.draw(0..3, 0..1);
+}
+
+impl Lesson for SoftShadows {
+    /// The map, its blur copy and the light pass's depth: size² × 20 bytes.
+    fn memory_bytes(&self, _view: (u32, u32)) -> u64 {
+        self.map.as_ref().map_or(0, |m| u64::from(m.size).pow(2) * BYTES_PER_TEXEL)
+    }
+
+    fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {
+        let state = frame.state;
+        let s: Settings = state.settings();
+        let light = state.common.light;
+        let frustum = light_frustum(frame.scene, light);
+        self.frustum = Some(frustum);
+        self.shown = Some(s);
+        // PCSS of a point light has no penumbra to estimate: drawn hard (status).
+        let method = if s.method == Method::Pcss && s.light_size <= 0.0 { Method::Hard } else { s.method };
+        let blur = blur_radius(&s);
+        let uniforms = Uniforms {
+            clip_from_world: frame.clip_from_world.to_cols_array(),
+            light_clip_from_world: frustum.light_clip_from_world.to_cols_array(),
+            light_position: light.extend(1.0).to_array(),
+            eye_position: state.common.camera.eye().extend(1.0).to_array(),
+            light_axis: frustum.axis.extend(0.0).to_array(),
+            bias: s.bias,
+            slope_bias: s.slope,
+            light_near: frustum.near,
+            light_far: frustum.far,
+            tan_half_fov: (frustum.fov_y * 0.5).tan(),
+            map_size: s.map_size as f32,
+            light_size: s.light_size,
+            pcf_radius: s.pcf_radius as i32,
+            search_samples: s.search_samples.max(1),
+            filter_samples: s.filter_samples.max(1),
+            blur_radius: blur as i32,
+            min_variance: s.min_variance,
+            bleed: s.bleed.min(0.95),
+            esm_c: s.esm_c.max(1.0),
+            _pad: [0.0; 2],
+        };
+        gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        self.update_map(gpu, s.map_size);
+        let filtered = matches!(method, Method::Vsm | Method::Esm) && blur > 0;
+        let blurs =
+            filtered.then(|| [self.blur_pipeline(gpu, method, false), self.blur_pipeline(gpu, method, true)]);
+        let camera = self.camera_pipeline(gpu, method).for_out(gpu, out);
+        let Some(map) = &self.map else { return Recorded::Drawn };
+
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("soft-shadows") });
+        {
+            let label = tr("light: depth and depth²", "источник: глубина и её квадрат");
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some(label.en),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &map.views[0],
+                    depth_slice: None,
+                    resolve_target: None,
+                    // Nothing drawn is as far as the far plane: depth 1, depth² 1.
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r: 1.0, g: 1.0, b: 0.0, a: 1.0 }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &map.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: out.timestamps(label),
+                ..Default::default()
+            });
+            pass.set_pipeline(&self.light_pipeline);
+            // The copy is bound (and unused): the map is this pass's target.
+            pass.set_bind_group(0, &map.bind_groups[1], &[]);
+            frame.scene_gpu.draw_all(&mut pass);
+        }
+        if let Some([across, down]) = &blurs {
+            // Across: the map into its copy; down: the copy back into the map.
+            blur_pass(
+                &mut encoder,
+                &map.views[1],
+                &map.depth,
+                across,
+                &map.bind_groups[0],
+                out,
+                tr("blur across", "размытие по x"),
+            );
+            blur_pass(
+                &mut encoder,
+                &map.views[0],
+                &map.depth,
+                down,
+                &map.bind_groups[1],
+                out,
+                tr("blur down", "размытие по y"),
+            );
+        }
+        gpu.queue.submit([encoder.finish()]);
+
+        let bind_group = map.bind_groups[0].clone();
+        let scene = frame.scene_gpu.clone();
+        let draw = draws(move |pass, _view| {
+            pass.set_pipeline(&camera);
+            pass.set_bind_group(0, &bind_group, &[]);
+            scene.draw_all(pass);
+        });
+        Recorded::Passes(Passes::scene(tr("camera, filtered lookup", "камера, фильтрованное чтение"), draw))
+    }
+
+    fn status(&self, lang: Lang) -> Vec<String> {
+        let (Some(s), Some(map)) = (&self.shown, &self.map) else { return Vec::new() };
+        let mib = (map.size as f64).powi(2) * BYTES_PER_TEXEL as f64 / (1024.0 * 1024.0);
+        let mut lines = vec![match lang {
+            Lang::En => {
+                format!("Map: {0}×{0} texels of depth and depth², {mib:.1} MiB with its blur copy", map.size)
+            }
+            Lang::Ru => format!(
+                "Карта: {0}×{0} текселей глубины и её квадрата, {mib:.1} МиБ с копией для размытия",
+                map.size
+            ),
+        }];
+        let taps = match s.method {
+            Method::Hard => 1,
+            Method::Pcf => (2 * s.pcf_radius + 1).pow(2),
+            Method::Pcss => s.search_samples + s.filter_samples,
+            Method::Vsm | Method::Esm => 4,
+        };
+        lines.push(match lang {
+            Lang::En => format!("Map reads per pixel: {taps}"),
+            Lang::Ru => format!("Чтений карты на пиксель: {taps}"),
+        });
+        if s.method == Method::Pcss && s.light_size <= 0.0 {
+            lines.push(
+                tr(
+                    "A point light has no penumbra: PCSS is drawn as the hard shadow.",
+                    "У точечного источника нет полутени: PCSS рисуется как жёсткая тень.",
+                )
+                .get(lang)
+                .to_string(),
+            );
+        }
+        let blur = blur_radius(s);
+        if matches!(s.method, Method::Vsm | Method::Esm) && blur < s.blur {
+            lines.push(match lang {
+                Lang::En => {
+                    format!("The blur is capped at a quarter of the map: {blur} texels, not {}.", s.blur)
+                }
+                Lang::Ru => format!("Размытие ограничено четвертью карты: {blur} текселей, а не {}.", s.blur),
+            });
+        }
+        if self.frustum.is_some_and(|f| f.clipped) {
+            lines.push(
+                tr(
+                    "The light is too close: part of the scene is outside the map and counts as lit.",
+                    "Свет слишком близко: часть сцены вне карты и считается освещённой.",
+                )
+                .get(lang)
+                .to_string(),
+            );
+        }
+        lines
+    }
+}
