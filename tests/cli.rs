@@ -77,6 +77,12 @@ fn render_writes_image_mask_and_scene() {
     assert_eq!((json["width"].as_u64(), json["height"].as_u64()), (Some(320), Some(200)));
     assert_eq!(json["clip_from_world"].as_array().unwrap().len(), 16);
     assert_eq!(json["light_position"], serde_json::json!([1.0, 6.0, 2.0]));
+    let lights = json["lights"].as_array().unwrap();
+    assert_eq!(lights.len(), 1, "one point light");
+    assert_eq!(
+        (&lights[0]["kind"], &lights[0]["position"]),
+        (&serde_json::json!("point"), &json["light_position"])
+    );
     let meshes = json["meshes"].as_array().unwrap();
     assert_eq!(meshes.iter().filter(|m| m["role"] == "receiver").count(), 1);
     assert!(meshes.iter().filter(|m| m["role"] == "occluder").count() >= 3);
@@ -122,6 +128,54 @@ fn scene_json_is_enough_for_the_truth() {
     let rgba: Vec<u8> = mask.pixels().flat_map(|p| [p.0[0], 0, 0, p.0[1]]).collect();
     let (stats, _) = shadowlab::truth::reference::MaskStats::compare(&rgba, &truth, None);
     assert!(stats.agreement() > 0.99, "{stats:?}");
+}
+
+/// The soft-shadows lesson's scene.json holds its light whole (a disc, its centre,
+/// the way it faces, its diameter), enough to recompute the area light's truth:
+/// the mask agrees with it as `tests/soft_shadows.rs` measures (mean error over
+/// the receiver 0.2% there for PCSS; the bar here, 1%, is the file's, not the
+/// technique's). The stacked plate is among the meshes.
+#[test]
+fn scene_json_describes_the_area_light() {
+    let dir = std::env::temp_dir().join(format!("shadowlab-area-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (img, mask, scene) = (dir.join("img.png"), dir.join("mask.png"), dir.join("scene.json"));
+    let args =
+        ["render", "--lesson", "soft-shadows", "--size", "320x180", "--set", "light-size=1.5&stacked=1"];
+    let paths = [
+        "--out",
+        img.to_str().unwrap(),
+        "--mask",
+        mask.to_str().unwrap(),
+        "--scene",
+        scene.to_str().unwrap(),
+    ];
+    let o = shadowlab(&[&args[..], &paths[..]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let json: shadowlab::edges::export::SceneJson =
+        serde_json::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
+    let [light] = &json.lights[..] else { panic!("one light: {:?}", json.lights) };
+    assert_eq!((light.kind.as_str(), light.size), ("disc", 1.5));
+    assert_eq!(light.position, json.light_position);
+    assert!((glam::Vec3::from_array(light.facing).length() - 1.0).abs() < 1e-5);
+    assert!(json.meshes.iter().any(|m| m.name == "plate"));
+    let truth = shadowlab::truth::area::SoftTruth::compute(
+        &json.truth_meshes(),
+        glam::Mat4::from_cols_array(&json.clip_from_world),
+        light.to_area(),
+        shadowlab::truth::area::REFERENCE_SAMPLES,
+        json.width,
+        json.height,
+    );
+    let mask = image::open(&mask).unwrap().to_luma_alpha8();
+    let rgba: Vec<u8> = mask.pixels().flat_map(|p| [p.0[0], 0, 0, p.0[1]]).collect();
+    let stats = shadowlab::truth::area::SoftStats::compare(
+        &rgba,
+        &truth,
+        Some(shadowlab::truth::scene::Role::Receiver),
+    );
+    assert!(stats.covered > 320 * 180 / 4 && stats.penumbra > 300, "{stats:?}");
+    assert!(stats.mean_error < 0.01, "{stats:?}");
 }
 
 /// The smallest image is still an image: every lesson renders it without a GPU error.

@@ -199,7 +199,13 @@ fn every_inspect_link_in_the_texts_shows_what_its_paragraph_says() {
     type Claim = fn(&Inspection) -> bool;
     /// The lesson, what its link shows, the paragraph's fix and what it shows then.
     type Row = (&'static str, Claim, &'static [(&'static str, &'static str)], Claim);
-    let claims: [Row; 6] = [
+    let claims: [Row; 7] = [
+        (
+            "soft-shadows",
+            |i| i.number("penumbra").is_some_and(|w| w > 0.5),
+            &[("light-size", "0.5")],
+            |i| i.number("penumbra").is_some_and(|w| w < 0.5),
+        ),
         (
             "shadow-maps",
             |i| {

@@ -54,7 +54,7 @@ const tradeoff = process.env.TRADEOFF !== '0';
 const frames = Number(process.env.FRAMES || 30);
 const presses = Number(process.env.PRESSES || 15);
 const rounds = Number(process.env.ROUNDS || 3);
-const lessons = (process.env.LESSONS || 'vertex-shadows,projected-shadows,shadow-volumes,shadow-maps,light-maps,overview').split(',');
+const lessons = (process.env.LESSONS || 'vertex-shadows,projected-shadows,shadow-volumes,shadow-maps,light-maps,overview,soft-shadows').split(',');
 const peerDir = process.env.PEER_DIR;
 const median = (xs) => { const s = [...xs].sort((a, b) => a - b); const n = s.length; return n % 2 ? s[(n - 1) / 2] : (s[n / 2 - 1] + s[n / 2]) / 2; };
 const fmt = (x) => x.toFixed(1);

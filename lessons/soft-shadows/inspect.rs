@@ -11,16 +11,14 @@ use crate::course::inspect::{camera_ray, f4, Explanation, Mark, Probe, Rays, Ste
 use crate::course::lessons::shadow_maps::{light_frustum, LightFrustum};
 use glam::{Vec2, Vec3, Vec4};
 use std::cell::RefCell;
-use std::collections::HashMap;
 
 struct Map<'a> {
     frustum: LightFrustum,
     size: u32,
     rays: &'a Rays,
-    /// Raw texels already cast: (d, d²).
-    raw: RefCell<HashMap<(i32, i32), Vec2>>,
-    /// Texels after the blur across (the copy), for the second pass.
-    across: RefCell<HashMap<(i32, i32), Vec2>>,
+    /// Texels after the blur across (the copy) already computed, for the second
+    /// pass (a few hundred at most: a list, not a map, keeps the wasm small).
+    across: RefCell<Vec<((i32, i32), Vec2)>>,
 }
 
 impl Map<'_> {
@@ -36,7 +34,7 @@ impl Map<'_> {
     /// The light pass's texel: (d, d²) of the first surface through its centre.
     fn raw(&self, texel: (i32, i32)) -> Vec2 {
         let (i, j) = self.clamp(texel);
-        *self.raw.borrow_mut().entry((i, j)).or_insert_with(|| {
+        {
             let n = self.size as f32;
             let x = (i as f32 + 0.5) / n * 2.0 - 1.0;
             let y = 1.0 - (j as f32 + 0.5) / n * 2.0;
@@ -55,7 +53,7 @@ impl Map<'_> {
                 }
                 None => Vec2::ONE,
             }
-        })
+        }
     }
 
     /// One box pass of radius `r` along `step` over `read`, as `fs_blur` computes it.
@@ -87,11 +85,11 @@ impl Map<'_> {
             return self.raw(texel);
         }
         let across = |t: (i32, i32)| {
-            if let Some(v) = self.across.borrow().get(&t) {
+            if let Some((_, v)) = self.across.borrow().iter().find(|(k, _)| *k == t) {
                 return *v;
             }
             let v = self.box_pass(t, (1, 0), blur, esm_c, |u| self.raw(u));
-            self.across.borrow_mut().insert(t, v);
+            self.across.borrow_mut().push((t, v));
             v
         };
         self.box_pass(texel, (0, 1), blur, esm_c, across)
@@ -155,7 +153,6 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
         frustum: light_frustum(probe.scene, light),
         size: s.map_size,
         rays: probe.rays,
-        raw: Default::default(),
         across: Default::default(),
     };
     let mut e = Explanation::default();
@@ -280,32 +277,23 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
             let f = q - q.floor();
             let at = |di, dj| map.read((i + di, j + dj), blur, esm);
             let m = at(0, 0).lerp(at(1, 0), f.x).lerp(at(0, 1).lerp(at(1, 1), f.x), f.y);
+            // ESM's blur keeps the log-average of exp(c·d); VSM's the mean and variance.
+            let variance = (m.y - m.x * m.x).max(s.min_variance);
+            let (en, ru) = match esm {
+                Some(_) => ("log-average".to_string(), "лог-средняя".to_string()),
+                None => {
+                    (format!("variance {variance:.6}, mean"), format!("дисперсия {variance:.6}, средняя"))
+                }
+            };
+            e.steps.push(Step::number(
+                "mean_depth",
+                m.x,
+                format!("Blurred map: {en} depth {}", f4(m.x)),
+                format!("Размытая карта: {ru} глубина {}", f4(m.x)),
+            ));
             if let Some(c) = esm {
-                e.steps.push(Step::number(
-                    "mean_depth",
-                    m.x,
-                    format!(
-                        "Blurred log-average depth {}: exp({c} × ({} − {})) clamped",
-                        f4(m.x),
-                        f4(m.x),
-                        f4(d)
-                    ),
-                    format!(
-                        "Размытая лог-средняя глубина {}: exp({c} × ({} − {})) с ограничением",
-                        f4(m.x),
-                        f4(m.x),
-                        f4(d)
-                    ),
-                ));
                 (c * (m.x - d)).exp().clamp(0.0, 1.0)
             } else {
-                let variance = (m.y - m.x * m.x).max(s.min_variance);
-                e.steps.push(Step::number(
-                    "mean_depth",
-                    m.x,
-                    format!("Blurred moments: mean {}, variance {:.6}", f4(m.x), variance),
-                    format!("Размытые моменты: среднее {}, дисперсия {:.6}", f4(m.x), variance),
-                ));
                 if d <= m.x {
                     1.0
                 } else {
@@ -317,11 +305,5 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
             }
         }
     };
-    e.steps.push(Step::number(
-        "visibility",
-        e.visibility,
-        format!("Drawn visibility: {:.3}", e.visibility),
-        format!("Нарисованная видимость: {:.3}", e.visibility),
-    ));
     e
 }

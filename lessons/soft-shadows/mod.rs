@@ -65,7 +65,7 @@ crate::settings! {
         bleed: f32 = 0.0, "bleed", tr("VSM light-bleeding reduction", "VSM: подавление просачивания"),
             Float { min: 0.0, max: 0.95 };
         esm_c: f32 = 80.0, "esm-c", tr("ESM exponent c", "ESM: показатель c"), Float { min: 1.0, max: 300.0 };
-        stacked: bool = false, "stacked", tr("Stacked plate over the box", "Пластина над кубом"), Bool;
+        stacked: bool = false, "stacked", tr("Low plate under the sphere's shadow", "Пластина под тенью шара"), Bool;
     }
 }
 
@@ -109,8 +109,8 @@ const CARD: Card = Card {
 const EXERCISES: &[Exercise] = &[
     Exercise {
         goal: tr(
-            "Predict, then try: a fixed 7×7 PCF kernel under a 2-unit light. Where the box touches the floor, is the shadow's edge as sharp as the truth's, or blurred as much as far from the contact?",
-            "Предскажите, затем проверьте: постоянное ядро PCF 7×7 под источником размером 2. Там, где куб касается пола, край тени так же резок, как в истине, или размыт так же, как вдали от контакта?",
+            "Predict, then try: a fixed 7×7 PCF kernel, a 2-unit light. Is the shadow sharp where the box touches the floor, as in the truth?",
+            "Предскажите, затем проверьте: постоянное ядро PCF 7×7, источник размера 2. Резка ли тень там, где куб касается пола, как в истине?",
         ),
         hint: tr(
             "A fixed kernel blurs by the same number of texels everywhere: it knows nothing of the distance to the blocker.",
@@ -129,11 +129,11 @@ const EXERCISES: &[Exercise] = &[
     Exercise {
         goal: tr(
             "Bleed light: with the stacked plate and VSM, draw more than 0.5% of the compared pixels lit where the ray tracer sees shadow.",
-            "Получите просачивание света: с пластиной над кубом и VSM нарисуйте освещёнными больше 0,5% сравниваемых пикселей там, где трассировщик видит тень.",
+            "Получите просачивание света: с пластиной и VSM нарисуйте освещёнными больше 0,5% сравниваемых пикселей там, где трассировщик видит тень.",
         ),
         hint: tr(
-            "Turn on the stacked plate, choose VSM and widen the blur: the plate's edge and the box lie at different depths in one kernel.",
-            "Включите пластину, выберите VSM и расширьте размытие: край пластины и куб оказываются на разной глубине в одном ядре.",
+            "Turn on the plate, choose VSM, widen the blur: two depths in one kernel.",
+            "Включите пластину, выберите VSM, расширьте размытие: две глубины в одном ядре.",
         ),
         check: Check::Truth(|s, f| s.settings::<Settings>().method == Method::Vsm && f.missed_shadow > 0.005),
         solution: "method=vsm&stacked=1&blur=12&light-size=0.3",
@@ -161,8 +161,8 @@ const EXERCISES: &[Exercise] = &[
             "Прочитайте оценку PCSS: под источником размера 2 закрепите (I) пиксель пола в тени шара, у которого оценённая полутень шире 0,5 единицы сцены.",
         ),
         hint: tr(
-            "Choose PCSS, set the light size to 2 and pin the floor inside the sphere's soft shadow: the inspector shows the blocker's and the receiver's distances and the width w = (d_receiver − d_blocker) · w_light / d_blocker.",
-            "Выберите PCSS, поставьте размер источника 2 и закрепите пол внутри мягкой тени шара: инспектор покажет расстояния до блокера и приёмника и ширину w = (d_приёмника − d_блокера) · w_источника / d_блокера.",
+            "PCSS, light size 2: pin the floor inside the sphere's soft shadow and read the penumbra line.",
+            "PCSS, размер источника 2: закрепите пол внутри мягкой тени шара и прочитайте строку о полутени.",
         ),
         check: Check::Pixel(|s, i| {
             s.settings::<Settings>().method == Method::Pcss
@@ -177,6 +177,9 @@ const EXERCISES: &[Exercise] = &[
 pub static DESC: LessonDesc = LessonDesc {
     resolution: Some("map-size"),
     area_light: Some(area_light),
+    // `bash .ci/bench`: each method at map 2048 (at 1280×720 there), GPU time per pass.
+    bench_res: &[2048],
+    bench_states: &["method=hard", "method=pcf", "method=pcss", "method=vsm", "method=esm"],
     inspect: Some(Inspector::Surface(inspect::inspect)),
     receiver: |state| ReceiverDesc {
         plane: state.common.plane(),

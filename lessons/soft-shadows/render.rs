@@ -63,8 +63,8 @@ pub struct SoftShadows {
     pipeline_layout: wgpu::PipelineLayout,
     module: wgpu::ShaderModule,
     light_pipeline: wgpu::RenderPipeline,
-    /// `[method][down]`, for VSM (3) and ESM (4), built when first used.
-    blur_pipelines: std::collections::HashMap<(u32, bool), wgpu::RenderPipeline>,
+    /// VSM across, VSM down, ESM across, ESM down; built when first used.
+    blur_pipelines: [Option<wgpu::RenderPipeline>; 4],
     /// One camera pipeline per method, built when first used.
     camera_pipelines: [Option<ScenePipeline>; 5],
     map: Option<Map>,
@@ -149,36 +149,31 @@ impl SoftShadows {
     }
 
     fn blur_pipeline(&mut self, gpu: &Gpu, method: Method, down: bool) -> wgpu::RenderPipeline {
-        let key = (method as u32, down);
-        let (layout, module) = (&self.pipeline_layout, &self.module);
-        self.blur_pipelines
-            .entry(key)
-            .or_insert_with(|| {
-                let target = [Some(wgpu::ColorTargetState {
-                    format: MAP_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })];
-                let spec = PipelineSpec {
-                    label: "soft-shadows blur",
-                    layout,
-                    module,
-                    vertex: "vs_blur",
-                    buffers: &[],
-                    fragment: Some(("fs_blur", &target)),
-                    // The pass borrows the light pass's depth buffer, untouched.
-                    depth: wgpu::DepthStencilState {
-                        format: MAP_DEPTH_FORMAT,
-                        ..scene_depth(false, wgpu::CompareFunction::Always)
-                    },
-                    primitive: Default::default(),
-                };
-                gpu.specialised_pipeline(
-                    spec,
-                    &[("METHOD", key.0 as f64), ("BLUR_DOWN", if down { 1.0 } else { 0.0 })],
-                )
-            })
-            .clone()
+        let k = 2 * (method == Method::Esm) as usize + down as usize;
+        if self.blur_pipelines[k].is_none() {
+            let target = [Some(wgpu::ColorTargetState {
+                format: MAP_FORMAT,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })];
+            let spec = PipelineSpec {
+                label: "soft-shadows blur",
+                layout: &self.pipeline_layout,
+                module: &self.module,
+                vertex: "vs_blur",
+                buffers: &[],
+                fragment: Some(("fs_blur", &target)),
+                // The pass borrows the light pass's depth buffer, untouched.
+                depth: wgpu::DepthStencilState {
+                    format: MAP_DEPTH_FORMAT,
+                    ..scene_depth(false, wgpu::CompareFunction::Always)
+                },
+                primitive: Default::default(),
+            };
+            let constants = [("METHOD", method as u32 as f64), ("BLUR_DOWN", if down { 1.0 } else { 0.0 })];
+            self.blur_pipelines[k] = Some(gpu.specialised_pipeline(spec, &constants));
+        }
+        self.blur_pipelines[k].clone().expect("built above")
     }
 
     /// (Re)create the map and its copy when the size changes.
@@ -383,16 +378,6 @@ impl Lesson for SoftShadows {
                 map.size
             ),
         }];
-        let taps = match s.method {
-            Method::Hard => 1,
-            Method::Pcf => (2 * s.pcf_radius + 1).pow(2),
-            Method::Pcss => s.search_samples + s.filter_samples,
-            Method::Vsm | Method::Esm => 4,
-        };
-        lines.push(match lang {
-            Lang::En => format!("Map reads per pixel: {taps}"),
-            Lang::Ru => format!("Чтений карты на пиксель: {taps}"),
-        });
         if s.method == Method::Pcss && s.light_size <= 0.0 {
             lines.push(
                 tr(

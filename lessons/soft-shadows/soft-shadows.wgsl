@@ -1,15 +1,8 @@
-// Soft shadows from a shadow map, five ways, against a light with an area: the
-// hard map (one comparison), PCF with a fixed kernel (Reeves, Salesin & Cook 1987),
-// PCSS (Fernando 2005: search for blockers, estimate the penumbra, filter that
-// wide), VSM (Donnelly & Lauritzen 2006: two moments, blurred, Chebyshev's bound)
-// and ESM (Annen et al. 2008: exp(c·d), blurred, an exponential test).
-//
-// The light pass stores the depth d along the light's axis, scaled to 0..1 from
-// its near to its far plane, and d² beside it, in a two-channel float texture; the
-// filtered methods blur it in two passes (across, then down); the camera pass
-// reads it with `textureLoad` (a float32 texture is not filterable everywhere) and
-// filters by hand. Which method a pipeline runs is a constant folded into it, so
-// no fragment carries the code of the other four.
+// Soft shadows from one shadow map, five ways: hard, PCF (Reeves et al. 1987),
+// PCSS (Fernando 2005), VSM (Donnelly & Lauritzen 2006), ESM (Annen et al. 2008).
+// The map holds d (depth along the light's axis, 0..1 near to far) and d²; VSM
+// and ESM blur it (across, then down). Float32 is not filterable everywhere, so
+// the camera pass filters by hand. The method is a constant of the pipeline.
 override METHOD: u32 = 0u; // 0 hard, 1 PCF, 2 PCSS, 3 VSM, 4 ESM
 override BLUR_DOWN: bool = false; // the blur pass's direction: across (x) or down (y)
 
@@ -39,7 +32,6 @@ struct Uniforms {
 };
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
-// The camera pass and the second blur read the map; the first blur its copy.
 @group(0) @binding(1) var map: texture_2d<f32>;
 
 // ---- Step 1: depth (and depth²) from the light -------------------------------------
@@ -84,9 +76,8 @@ fn texel(p: vec2<i32>) -> vec2<f32> {
     return textureLoad(map, clamp(p, vec2<i32>(0), last), 0).rg;
 }
 
-// A box of 2r + 1 texels along one axis. VSM averages the moments themselves. ESM
-// averages exp(c·d); kept as its logarithm over c (a depth again), computed from
-// the largest tap, so no exp(c·d) is ever stored and none overflows, whatever c is.
+// A box of 2r + 1 texels along one axis. ESM averages exp(c·d), stored as its
+// log over c from the largest tap: nothing overflows, whatever c is.
 @fragment
 fn fs_blur(in: BlurVaryings) -> @location(0) vec4<f32> {
     let p = vec2<i32>(in.clip.xy);
@@ -130,11 +121,9 @@ fn in_map(world: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * u.map_size, scaled_depth(clip.w));
 }
 
-// The receiver's own depth one texel over, as a gradient: a kernel's far taps
-// compare against the depth the receiver's plane has there, not the depth at its
-// centre, or a sloped receiver shadows itself under a wide kernel (receiver-plane
-// depth bias, Isidoro 2006). From the screen-space derivatives of `in_map`, taken
-// before any branch; limited to 0.02 a texel where the plane is seen edge-on.
+// Receiver-plane depth bias (Isidoro 2006): the receiver's depth per map texel,
+// from screen-space derivatives, so a wide kernel's taps compare against the
+// receiver's plane there; at most 0.02 a texel (planes seen edge-on).
 fn depth_gradient(m: vec3<f32>) -> vec2<f32> {
     let dx = dpdx(m);
     let dy = dpdy(m);
@@ -153,8 +142,7 @@ fn vogel(k: u32, n: u32, spin: f32) -> vec2<f32> {
     return vec2<f32>(cos(a), sin(a)) * r;
 }
 
-// A turn per pixel (interleaved gradient noise, Jimenez 2014): few samples then
-// give noise instead of the same band at every pixel.
+// A turn per pixel (interleaved gradient noise, Jimenez 2014): noise, not bands.
 fn spin(pixel: vec2<f32>) -> f32 {
     return 6.2831853 * fract(52.9829189 * fract(dot(pixel, vec2<f32>(0.06711056, 0.00583715))));
 }
@@ -182,8 +170,7 @@ fn visibility(world: vec3<f32>, face: vec3<f32>, pixel: vec2<f32>, grad: vec2<f3
     if cos_theta <= 0.0 {
         return 0.0; // facing away from the light's centre
     }
-    // The bias of the shadow-maps lesson: a constant plus the slope times one
-    // texel's footprint, toward the light.
+    // The shadow-maps lesson's bias: constant + slope × one texel's footprint.
     let slope = min(length(cross(face, u.light_axis.xyz)) / cos_theta, 10.0);
     let z = (u.light_clip_from_world * vec4<f32>(world, 1.0)).w;
     let footprint = 2.0 * z * u.tan_half_fov / u.map_size; // one texel, world units at z
@@ -214,8 +201,7 @@ fn visibility(world: vec3<f32>, face: vec3<f32>, pixel: vec2<f32>, grad: vec2<f3
         return sum / (n * n);
     }
     if METHOD == 2u {
-        // The blocker search: the light's disc seen from the receiver, cut by the
-        // map's near plane, is where any blocker must be. Its radius, in texels.
+        // Blocker search: the light seen from the point, cut by the near plane.
         let near = u.light_near;
         let per_texel = u.map_size / (2.0 * u.tan_half_fov); // texels per unit angle
         let search = min(0.5 * u.light_size * (clip.w - near) / (clip.w * near) * per_texel, 128.0);

@@ -131,6 +131,9 @@ pub struct LessonDesc {
     /// Values of the resolution the benchmark measures (empty: the default and the
     /// largest).
     pub bench_res: &'static [u32],
+    /// States `shadowlab bench` times at each of those sizes besides the default
+    /// (the soft-shadows lesson's five methods), each line with its GPU time per pass.
+    pub bench_states: &'static [&'static str],
     /// The lesson's WGSL files, each compiled after the shared prelude.
     pub shaders: &'static [Shader],
     /// Whether [`Lesson::render`] records its camera pass as draws (one pass and its
@@ -214,6 +217,7 @@ impl LessonDesc {
             normalize: no_normalize,
             actions: &[],
             bench_res: &[],
+            bench_states: &[],
             shaders: &[],
             on_screen: true,
             text_en: "",

@@ -1,6 +1,9 @@
 //! `scene.json`: what `shadowlab render --scene` writes, so anyone can recompute the
 //! ground truth independently: the exact triangles drawn, the camera and the light.
 
+use crate::course::lesson::State;
+use crate::state::params::Value;
+use crate::truth::area::{AreaLight, LightShape};
 use crate::truth::reference::TruthMesh;
 use crate::truth::scene::{Role, Scene};
 use glam::{Mat4, Vec3};
@@ -13,8 +16,77 @@ pub struct SceneJson {
     pub height: u32,
     /// Column-major, wgpu clip space (depth 0..1).
     pub clip_from_world: [f32; 16],
+    /// The first light's position (the point light, or the area light's centre).
     pub light_position: [f32; 3],
+    /// Every active light, whole: what the truth is traced against.
+    pub lights: Vec<LightJson>,
     pub meshes: Vec<MeshJson>,
+}
+
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+pub struct LightJson {
+    /// "point", "disc" or "square".
+    pub kind: String,
+    pub position: [f32; 3],
+    /// The unit direction an area light faces (emits into); a point light's is the
+    /// shadow map's axis toward the scene's centre, as for the area lights.
+    pub facing: [f32; 3],
+    /// The disc's diameter or the square's side, world units; 0 for a point.
+    pub size: f32,
+}
+
+impl LightJson {
+    fn point(position: Vec3, scene: &Scene) -> Self {
+        let facing = crate::truth::area::facing_points(position, &scene_points(scene));
+        Self { kind: "point".into(), position: position.to_array(), facing: facing.to_array(), size: 0.0 }
+    }
+
+    fn area(a: AreaLight) -> Self {
+        let kind = if a.size <= 0.0 {
+            "point"
+        } else {
+            match a.shape {
+                LightShape::Disc => "disc",
+                LightShape::Square => "square",
+            }
+        };
+        Self { kind: kind.into(), position: a.position.to_array(), facing: a.facing.to_array(), size: a.size }
+    }
+}
+
+impl LightJson {
+    /// The light as the area-light reference takes it (a point is size 0).
+    pub fn to_area(&self) -> AreaLight {
+        AreaLight {
+            shape: if self.kind == "square" { LightShape::Square } else { LightShape::Disc },
+            position: Vec3::from_array(self.position),
+            facing: Vec3::from_array(self.facing),
+            size: if self.kind == "point" { 0.0 } else { self.size },
+        }
+    }
+}
+
+fn scene_points(scene: &Scene) -> Vec<Vec3> {
+    scene.meshes.iter().flat_map(|m| m.positions.iter().copied()).collect()
+}
+
+/// The lights a state's truth sees: the first light (a point, or the lesson's area
+/// light) unless it is switched off (`light1-on=0`), and the second light where the
+/// lesson has one switched on (`light2-on`, `light2`).
+pub fn lights(state: &State, scene: &Scene) -> Vec<LightJson> {
+    let mut out = Vec::new();
+    if state.value("light1-on") != Some(Value::Bool(false)) {
+        out.push(match state.desc().area_light {
+            Some(area) => LightJson::area(area(state, scene)),
+            None => LightJson::point(state.common.light, scene),
+        });
+    }
+    if let (Some(Value::Bool(true)), Some(Value::Point(p))) =
+        (state.value("light2-on"), state.value("light2"))
+    {
+        out.push(LightJson::point(p, scene));
+    }
+    out
 }
 
 #[derive(Serialize, Deserialize, Debug, Clone)]
@@ -32,8 +104,8 @@ impl SceneJson {
         scene: &Scene,
         clip_from_world: Mat4,
         light: Vec3,
-        width: u32,
-        height: u32,
+        lights: Vec<LightJson>,
+        (width, height): (u32, u32),
     ) -> Self {
         Self {
             lesson: lesson.into(),
@@ -41,6 +113,7 @@ impl SceneJson {
             height,
             clip_from_world: clip_from_world.to_cols_array(),
             light_position: light.to_array(),
+            lights,
             meshes: scene
                 .meshes
                 .iter()

@@ -2,26 +2,31 @@
 //! fallback. The desktop app embeds both whole (from `epaint_default_fonts`, the
 //! files egui ships). The site serves Ubuntu Light cut down to [`UI_RANGES`]
 //! (`cargo site build` writes `dist/fonts/text.ttf`), which the page fetches and hands
-//! to the wasm: 27 KB instead of the 270 KB of both whole fonts. The web UI writes no
+//! to the wasm: 25 KB instead of the 270 KB of both whole fonts. The web UI writes no
 //! monospace text and no character Ubuntu lacks (the site's tests check), so Hack
 //! stays off the page.
 
 use std::sync::Arc;
 
-/// The characters the UI writes, as inclusive ranges: Latin, Latin-1, Greek,
-/// Cyrillic, the punctuation, super- and subscripts, arrows, mathematical operators
-/// and triangles the lessons use. A test checks every character in the sources.
+/// The characters the UI writes, as inclusive ranges: Latin, Latin-1 (a learner may
+/// type any of it into the Shader tab), lowercase Greek, Cyrillic, the punctuation,
+/// super- and subscripts, and the few mathematical operators the lessons write
+/// (minus, the root, infinity, ≈, ≠, ≤, ≥). A test checks every character in the
+/// sources. Uppercase Greek, the arrows and the rest of the operators block, which
+/// no UI text writes, are left out: 7 KB of the font a first visit fetches (2 KB
+/// compressed).
 pub const UI_RANGES: &[(char, char)] = &[
     (' ', '~'),
     ('\u{a0}', '\u{ff}'),
-    ('\u{391}', '\u{3c9}'),
+    ('\u{3b1}', '\u{3c9}'),
     ('\u{400}', '\u{45f}'),
     ('\u{2010}', '\u{2026}'),
     ('\u{2030}', '\u{203a}'),
     ('\u{2070}', '\u{208e}'),
-    ('\u{2190}', '\u{2194}'),
-    ('\u{2200}', '\u{226f}'),
-    ('\u{25b2}', '\u{25bf}'),
+    ('\u{2212}', '\u{2212}'),
+    ('\u{221a}', '\u{221e}'),
+    ('\u{2248}', '\u{2248}'),
+    ('\u{2260}', '\u{2265}'),
 ];
 
 /// Whether [`UI_RANGES`] keep `c`.

@@ -3,10 +3,9 @@
 // build, pkg-webgl2/), otherwise a readable explanation in place
 // of the canvas and data-backend="none". Never an uncaught error.
 //
-// In parts: the embed API (shadowlab-embed.js), the text's preset links
-// (shadowlab-links.js) and the tests' hooks (shadowlab-hooks.js).
+// In parts: the embed API (shadowlab-embed.js, loaded by the embed page alone), the
+// text's preset links (shadowlab-links.js) and the tests' hooks (shadowlab-hooks.js).
 
-import { startEmbedApi } from './shadowlab-embed.js';
 import { installPresetLinks } from './shadowlab-links.js';
 import { installTestHooks } from './shadowlab-hooks.js';
 
@@ -201,8 +200,13 @@ async function main() {
     await fail(lang === 'ru' ? 'Нет ни WebGPU, ни WebGL2.' : 'Neither WebGPU nor WebGL2 is available.');
     return;
   }
+  let embed = null;
   try {
-    [font] = await Promise.all([fetchFont(), load(adapter ? 'pkg' : 'pkg-webgl2')]);
+    [font, , embed] = await Promise.all([
+      fetchFont(),
+      load(adapter ? 'pkg' : 'pkg-webgl2'),
+      mode === 'embed' ? import('./shadowlab-embed.js') : null,
+    ]);
   } catch (e) {
     await fail(String(e));
     return;
@@ -228,7 +232,7 @@ async function main() {
     console.warn('shadowlab: WebGL context lost; restarting when the browser restores it');
   });
   canvas.addEventListener('webglcontextrestored', () => window.shadowlabRestart());
-  if (mode === 'embed') startEmbedApi(page);
+  if (embed) embed.startEmbedApi(page);
   // A page that goes (a deck's next slide removes its frame) gives its GPU context
   // back now rather than whenever it is collected.
   let lostOnHide = null;

@@ -147,7 +147,10 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.scene {
         let clip = stage.state.clip_from_world(w, h);
         let light = stage.state.common.light;
-        let json = SceneJson::new(&args.lesson, stage.scene(&gpu), clip, light, w, h);
+        let state = stage.state.clone();
+        let scene = stage.scene(&gpu);
+        let lights = crate::edges::export::lights(&state, scene);
+        let json = SceneJson::new(&args.lesson, scene, clip, light, lights, (w, h));
         std::fs::write(path, serde_json::to_string(&json)?)
             .with_context(|| format!("writing {}", path.display()))?;
     }
@@ -427,15 +430,35 @@ pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow:
             Some((_, res)) if desc.bench_res.is_empty() => vec![res, cap],
             Some(_) => desc.bench_res.iter().map(|r| (*r).min(cap)).collect(),
         };
-        for res in resolutions {
+        let variants: Vec<&str> =
+            if desc.bench_states.is_empty() { vec![""] } else { desc.bench_states.to_vec() };
+        for (res, variant) in resolutions.iter().flat_map(|r| variants.iter().map(move |v| (*r, *v))) {
+            if !variant.is_empty() {
+                stage.state = crate::course::lesson::State::new(desc, gpu.max_texture_size());
+                stage.state.apply_all(crate::course::lesson::query_pairs(variant))?;
+            }
             if let Some((spec, _)) = default {
                 stage.state.set_value(spec.key, crate::state::params::Value::Int(res as i32));
             }
             let median_ms = time_frames(&gpu, &mut stage, &target, frames, false);
             let moving_ms = time_frames(&gpu, &mut stage, &target, frames, true);
             let mut extra: String = stage.timings().iter().map(|(k, v)| format!(" {k}={v:.2}")).collect();
-            if let Some(gpu_ms) = stage.frame_times(&target).gpu_total() {
+            let times = stage.frame_times(&target);
+            if let Some(gpu_ms) = times.gpu_total() {
                 extra.push_str(&format!(" gpu_ms={gpu_ms:.2}"));
+            }
+            if !variant.is_empty() {
+                // Each pass's GPU time, where the device times passes.
+                let passes: Vec<String> = times
+                    .gpu
+                    .iter()
+                    .flatten()
+                    .map(|(label, ms)| format!("{}:{ms:.3}", label.en.replace(' ', "-")))
+                    .collect();
+                extra = format!(
+                    " state={variant}{extra} passes={}",
+                    if passes.is_empty() { "-".into() } else { passes.join(",") }
+                );
             }
             // The pixel inspector's CPU time for one pinned pixel of this state
             // (what a change costs on top of its frame while a pixel is pinned): the

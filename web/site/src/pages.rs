@@ -101,7 +101,9 @@ pub fn markdown_to_html(text: &str) -> Result<String> {
     }
     let mut out = String::new();
     html::push_html(&mut out, events.into_iter());
-    Ok(out)
+    // The text's figures load as the reader scrolls to them, not before the lesson's
+    // first frame (most lie below the fold; a first visit fetches none of them).
+    Ok(out.replace("<img src=", r#"<img loading="lazy" decoding="async" src="#))
 }
 
 /// A preset link that asks first (`shadowlab::state::predict`): the page's script reads the
@@ -117,11 +119,16 @@ fn predict_link(href: &str, p: &shadowlab::state::predict::Prediction) -> String
     )
 }
 
-/// The page script's parts, asked for beside it rather than after it has been read.
-fn preload(prefix: &str) -> String {
-    ["shadowlab-embed.js", "shadowlab-links.js", "shadowlab-hooks.js"]
+/// The page script's parts, asked for beside it rather than after it has been read;
+/// the embed API only on the embed page, the one page that loads it.
+fn preload(prefix: &str, embed: bool) -> String {
+    let parts = ["shadowlab-links.js", "shadowlab-hooks.js"];
+    let embed = embed.then_some("shadowlab-embed.js");
+    embed
+        .into_iter()
+        .chain(parts)
         .map(|m| format!(r#"<link rel="modulepreload" href="{prefix}{m}">"#))
-        .join("")
+        .collect()
 }
 
 pub fn escape(s: &str) -> String {
@@ -284,7 +291,7 @@ pub fn lesson_page(index: usize, lang: Lang, base_url: Option<&str>) -> Result<S
         embed = EMBED.get(lang),
         prev = pager(index.checked_sub(1), PREV, "prev"),
         next = pager(Some(index + 1), NEXT, "next"),
-        preload = preload("../"),
+        preload = preload("../", false),
     ))
 }
 
@@ -314,7 +321,7 @@ pub fn embed_page(base_url: Option<&str>) -> String {
             },
             ""
         ),
-        preload = preload(""),
+        preload = preload("", true),
     )
 }
 
