@@ -140,8 +140,17 @@ fn scene_json_describes_the_area_light() {
     let dir = std::env::temp_dir().join(format!("shadowlab-area-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (img, mask, scene) = (dir.join("img.png"), dir.join("mask.png"), dir.join("scene.json"));
-    let args =
-        ["render", "--lesson", "soft-shadows", "--size", "320x180", "--set", "light-size=1.5&stacked=1"];
+    let args = [
+        "render",
+        "--lesson",
+        "soft-shadows",
+        "--size",
+        "320x180",
+        "--set",
+        "light-size=1.5",
+        "--set",
+        "stacked=1",
+    ];
     let paths = [
         "--out",
         img.to_str().unwrap(),
