@@ -23,7 +23,10 @@ fs.mkdirSync(out, { recursive: true });
 assert.ok(fs.existsSync(path.join(dist, 'slides/en.html')), 'dist/slides is missing: run `cargo site build` first');
 
 // The lecture's own slide count: one `# ` heading per slide.
-const LECTURE_SLIDES = fs.readFileSync(path.join(root, 'lessons/deck/lecture.ru.md'), 'utf8').split('\n').filter((l) => l.startsWith('# ')).length;
+const headings = (file) => fs.readFileSync(path.join(root, file), 'utf8').split('\n').filter((l) => l.startsWith('# ')).length;
+const LECTURE_SLIDES = headings('lessons/deck/lecture.ru.md');
+// The decks: the lecture's slides, then the appendix (a slide per lesson past it).
+const DECK_SLIDES = headings('lessons/deck/ru.md');
 
 // A parent page of the embed API: it logs every message the lesson posts.
 const PARENT = (size) => `<!doctype html><link rel="icon" href="data:,"><title>parent</title>
@@ -65,11 +68,12 @@ async function currentLesson(page) {
 }
 
 for (const lang of ['en', 'ru']) {
-  test(`${lang} deck: the lecture's ${LECTURE_SLIDES} slides, live slides draw and step through their states`, async () => {
+  test(`${lang} deck: the lecture's ${LECTURE_SLIDES} slides and the appendix, live slides draw and step through their states`, async () => {
     const { page, problems } = await open(`/slides/${lang}.html`);
     await page.waitForFunction(() => document.documentElement.dataset.deck === 'ready');
-    assert.equal(await page.evaluate(() => Reveal.getTotalSlides()), LECTURE_SLIDES);
-    assert.equal(await page.locator('.slides > section aside.notes').count(), LECTURE_SLIDES, 'speaker notes on every slide');
+    assert.ok(DECK_SLIDES > LECTURE_SLIDES, 'an appendix after the lecture');
+    assert.equal(await page.evaluate(() => Reveal.getTotalSlides()), DECK_SLIDES);
+    assert.equal(await page.locator('.slides > section aside.notes').count(), DECK_SLIDES, 'speaker notes on every slide');
     const live = await page.evaluate(() => [...document.querySelectorAll('.slides > section')].map((s, i) => (s.querySelector('.live') ? i : -1)).filter((i) => i >= 0));
     assert.ok(live.length >= 6, `${live.length} live slides`);
     // Every live slide in English; the Russian deck has the same lessons and states
@@ -153,7 +157,7 @@ test('deck: the print view has the still of every live slide and loads no lesson
   assert.ok(stills.length >= 6, `${stills.length} live slides`);
   for (const [i, s] of stills.entries()) assert.ok(s.w === 640 && s.visible, `live slide ${i + 1}: still ${JSON.stringify(s)}`);
   assert.equal(await page.locator('iframe').count(), 0);
-  assert.equal(await page.locator('.pdf-page').count(), LECTURE_SLIDES, 'one page per slide');
+  assert.equal(await page.locator('.pdf-page').count(), DECK_SLIDES, 'one page per slide');
   await page.close();
   assert.deepEqual(problems, []);
 });
