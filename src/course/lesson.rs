@@ -293,7 +293,6 @@ impl LessonDesc {
     }
 }
 
-/// No derived values to keep in step.
 impl State {
     /// The ray tracer of this state's view at `width × height`: the point light, or
     /// the lesson's area light (`LessonDesc::area_light`).
@@ -308,6 +307,7 @@ impl State {
     }
 }
 
+/// No derived values to keep in step.
 pub fn no_normalize(_: &State, _: &mut State) {}
 
 /// The standard receiver: the plane of the controls, 10 units across, two triangles.

@@ -18,7 +18,9 @@ pub struct SceneJson {
     pub clip_from_world: [f32; 16],
     /// The first light's position (the point light, or the area light's centre).
     pub light_position: [f32; 3],
-    /// Every active light, whole: what the truth is traced against.
+    /// Every active light, whole: what the truth is traced against (absent from
+    /// files written before 2026-12-23).
+    #[serde(default)]
     pub lights: Vec<LightJson>,
     pub meshes: Vec<MeshJson>,
 }
@@ -52,9 +54,7 @@ impl LightJson {
         };
         Self { kind: kind.into(), position: a.position.to_array(), facing: a.facing.to_array(), size: a.size }
     }
-}
 
-impl LightJson {
     /// The light as the area-light reference takes it (a point is size 0).
     pub fn to_area(&self) -> AreaLight {
         AreaLight {
