@@ -453,7 +453,7 @@ pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow:
                     .gpu
                     .iter()
                     .flatten()
-                    .map(|(label, ms)| format!("{}:{ms:.3}", label.en.replace(' ', "-")))
+                    .map(|(label, ms)| format!("{}:{ms:.3}", slug(label.en)))
                     .collect();
                 extra = format!(
                     " state={variant}{extra} passes={}",
@@ -485,6 +485,17 @@ pub fn bench(lesson: Option<&str>, frames: usize, (w, h): (u32, u32)) -> anyhow:
         }
     }
     Ok(())
+}
+
+/// A pass's label as one token of a bench line: lowercase words joined by `-`
+/// (`light: depth and depth²` → `light-depth-and-depth²`).
+fn slug(label: &str) -> String {
+    let words: Vec<String> = label
+        .split(|c: char| !c.is_alphanumeric() && c != '²')
+        .filter(|w| !w.is_empty())
+        .map(str::to_lowercase)
+        .collect();
+    words.join("-")
 }
 
 /// The view size `shadowlab inspect` and `shadowlab exercise` explain a pixel in
