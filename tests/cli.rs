@@ -168,21 +168,17 @@ fn scene_json_describes_the_area_light() {
     assert_eq!(light.position, json.light_position);
     assert!((glam::Vec3::from_array(light.facing).length() - 1.0).abs() < 1e-5);
     assert!(json.meshes.iter().any(|m| m.name == "plate"));
-    let truth = shadowlab::truth::area::SoftTruth::compute(
+    use shadowlab::truth::{area, reference};
+    let truth = reference::Truth::trace(reference::Tracer::new(
         &json.truth_meshes(),
         glam::Mat4::from_cols_array(&json.clip_from_world),
-        light.to_area(),
-        shadowlab::truth::area::REFERENCE_SAMPLES,
+        area::SampledLight::new(light.to_area(), area::REFERENCE_SAMPLES),
         json.width,
         json.height,
-    );
+    ));
     let mask = image::open(&mask).unwrap().to_luma_alpha8();
     let rgba: Vec<u8> = mask.pixels().flat_map(|p| [p.0[0], 0, 0, p.0[1]]).collect();
-    let stats = shadowlab::truth::area::SoftStats::compare(
-        &rgba,
-        &truth,
-        Some(shadowlab::truth::scene::Role::Receiver),
-    );
+    let stats = reference::SoftStats::compare(&rgba, &truth, Some(shadowlab::truth::scene::Role::Receiver));
     assert!(stats.covered > 320 * 180 / 4 && stats.penumbra > 300, "{stats:?}");
     assert!(stats.mean_error < 0.01, "{stats:?}");
 }

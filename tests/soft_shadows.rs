@@ -10,8 +10,8 @@ mod common;
 use common::{gpu, out_dir, state};
 use shadowlab::course::lessons::soft_shadows::area_light;
 use shadowlab::course::measure::{measure, measure_soft, SoftMeasurement};
-use shadowlab::truth::area::{soft_heatmap, SoftStats, SoftTruth, REFERENCE_SAMPLES};
-use shadowlab::truth::reference::TruthMesh;
+use shadowlab::truth::area::{SampledLight, REFERENCE_SAMPLES};
+use shadowlab::truth::reference::{soft_heatmap, SoftStats, Tracer, Truth, TruthMesh};
 use shadowlab::truth::scene::Role;
 
 const SIZE: (u32, u32) = (320, 180);
@@ -20,12 +20,8 @@ fn save(name: &str, m: &SoftMeasurement) {
     let dir = out_dir();
     let (w, h) = (m.width, m.height);
     let grey = |v: &[u8]| -> Vec<u8> { v.chunks_exact(4).flat_map(|p| [p[0], p[0], p[0], 255]).collect() };
-    let truth: Vec<u8> = m
-        .truth
-        .pixels
-        .iter()
-        .flat_map(|p| [(p.visibility * 255.0) as u8; 3].into_iter().chain([255]))
-        .collect();
+    let truth: Vec<u8> =
+        m.truth.visibility.iter().flat_map(|v| [(v * 255.0) as u8; 3].into_iter().chain([255])).collect();
     for (suffix, pixels) in [
         ("", m.color.clone()),
         (".mask", grey(&m.mask)),
@@ -178,17 +174,72 @@ fn the_reference_has_converged() {
     let light = area_light(&st, &scene);
     let clip = st.clip_from_world(SIZE.0, SIZE.1);
     let meshes = TruthMesh::from_scene(&scene);
-    let coarse = SoftTruth::compute(&meshes, clip, light, REFERENCE_SAMPLES, SIZE.0, SIZE.1);
-    let fine = SoftTruth::compute(&meshes, clip, light, 4 * REFERENCE_SAMPLES, SIZE.0, SIZE.1);
-    let diffs: Vec<f32> = coarse
-        .pixels
-        .iter()
-        .zip(&fine.pixels)
-        .filter(|(_, f)| f.role == Some(Role::Receiver) && f.visibility > 0.0 && f.visibility < 1.0)
-        .map(|(c, f)| (c.visibility - f.visibility).abs())
+    let trace = |n| Truth::trace(Tracer::new(&meshes, clip, SampledLight::new(light, n), SIZE.0, SIZE.1));
+    let (coarse, fine) = (trace(REFERENCE_SAMPLES), trace(4 * REFERENCE_SAMPLES));
+    let diffs: Vec<f32> = (coarse.visibility.iter().zip(&fine.visibility).zip(&fine.pixels))
+        .filter(|((_, f), p)| p.role == Some(Role::Receiver) && **f > 0.0 && **f < 1.0)
+        .map(|((c, f), _)| (c - f).abs())
         .collect();
     let mean = diffs.iter().sum::<f32>() / diffs.len() as f32;
     eprintln!("256 vs 1024 samples: mean {mean:.4} over {} penumbra pixels", diffs.len());
     assert!(diffs.len() > 500, "a penumbra to measure");
     assert!(mean < 0.01, "{mean:.4}");
+}
+
+/// The controls panel's live figures (`course::probe`: the view at 160 × 90, traced
+/// while the student works) and the heatmap painted from them. Small as they are,
+/// they rank the methods as the full-size measurement does (PCSS at least 30% under
+/// the fixed kernel in the penumbra), they are [`measure_soft`]'s figures at that
+/// size (one comparison, not two), the heatmap shows both signs of the fixed
+/// kernel's error (too dark outside the contact's edge, too light inside it), and
+/// turning the heatmap on shows the figure without measuring again.
+#[test]
+fn the_live_figures_rank_the_methods_and_paint_the_heatmap() {
+    use shadowlab::course::probe::{Agreement, Probe};
+    use shadowlab::course::stage::Stage;
+    let gpu = gpu();
+    let live = |pairs: &[(&str, &str)]| -> (Probe, Agreement) {
+        let mut stage = Stage::with_state(&gpu, state(&gpu, "soft-shadows", pairs));
+        let mut probe = Probe::default();
+        for _ in 0..100_000 {
+            if probe.update(&gpu, &mut stage, 0, 16.0 / 9.0) {
+                let figure = probe.last.clone().expect("a figure");
+                return (probe, figure);
+            }
+            gpu.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+        }
+        panic!("the probe never finished");
+    };
+    let soft = |a: &Agreement| a.soft.as_ref().expect("an area light's figures").0;
+    let pcf_state = [("method", "pcf"), ("pcf-radius", "3")];
+    let (probe, pcf) = live(&pcf_state);
+    let (_, pcss) = live(&[("method", "pcss")]);
+    eprintln!(
+        "live {}x{}: PCSS {:.4}, PCF {:.4} in the penumbra",
+        pcss.width,
+        pcss.height,
+        soft(&pcss).penumbra_error,
+        soft(&pcf).penumbra_error
+    );
+    assert!((pcf.width, pcf.height) == (160, 90));
+    assert!(soft(&pcf).penumbra > 100, "a penumbra to measure: {:?}", soft(&pcf));
+    assert!(soft(&pcss).penumbra_error <= 0.7 * soft(&pcf).penumbra_error);
+    let m = measure_soft(
+        &gpu,
+        state(&gpu, "soft-shadows", &pcf_state),
+        (pcf.width, pcf.height),
+        area_light,
+        REFERENCE_SAMPLES,
+        Some(Role::Receiver),
+    )
+    .unwrap();
+    assert_eq!(m.stats, soft(&pcf), "the probe's figures are measure_soft's");
+    let (_, image) = pcf.soft.as_ref().unwrap();
+    assert_eq!(image.len(), (pcf.width * pcf.height * 4) as usize);
+    let red = image.chunks_exact(4).filter(|p| p[0] as i32 > p[2] as i32 + 20).count();
+    let blue = image.chunks_exact(4).filter(|p| p[2] as i32 > p[0] as i32 + 20).count();
+    eprintln!("heatmap: {red} pixels too dark, {blue} too light");
+    assert!(red > 20 && blue > 20, "{red} red, {blue} blue");
+    let with_heatmap = state(&gpu, "soft-shadows", &[pcf_state[0], pcf_state[1], ("heatmap", "1")]);
+    assert!(probe.current(&with_heatmap, 0).is_some(), "the heatmap's toggle measures nothing again");
 }

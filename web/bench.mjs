@@ -27,6 +27,11 @@
 //               key press: (key − keyfloor) / moving, the page's own part of it;
 //               pinned_key_ms is the key-press frame with a pixel pinned in the
 //               inspector (`inspect=0.5,0.6`), pinned_to_key its ratio to the unpinned one;
+//   soft ...    the soft-shadows lesson's five methods at map 2048, 1280×720, controls
+//               folded away: each one's bench frame and, where the backend times passes
+//               (timestamp queries), each pass's GPU time (`data-gpu-ms`); beside them
+//               the three.js page with its PCF and its VSM (`shadowMap.type`, which the
+//               peer page takes from `?shadow-type=` in the copy this bench lays out);
 //   bake ...    the light-maps lesson's bake (the receiver's map and the occluders'
 //               atlas) at each density: its CPU time (bake_ms, the page's own count,
 //               spread over frames), the wall time from the first frame to the baked
@@ -90,6 +95,18 @@ addEventListener('keydown', () => requestAnimationFrame(() => { frame++; clear((
 </script></body></html>`;
 const ours = await serve(dist, { '/bench-blank.html': BLANK });
 const peer = peerDir && fs.existsSync(path.join(peerDir, 'three.webgpu.js')) ? await serve(peerDir) : null;
+// The peer page draws with PCF; a copy that takes the shadow map's type from the URL
+// times three.js's VSM too (the soft line). Said, not guessed, if the page changed.
+const PEER_TYPE_LINE = 'renderer.shadowMap.type = THREE.PCFShadowMap;';
+let peerTypes = false;
+if (peer) {
+  const page = fs.readFileSync(path.join(peerDir, 'index.html'), 'utf8');
+  peerTypes = page.includes(PEER_TYPE_LINE);
+  if (peerTypes) {
+    const typed = "renderer.shadowMap.type = THREE[q.get('shadow-type') || 'PCFShadowMap'];";
+    fs.writeFileSync(path.join(peerDir, 'index-typed.html'), page.replace(PEER_TYPE_LINE, typed));
+  } else console.log(`soft peer skipped: the peer page no longer sets \`${PEER_TYPE_LINE}\``);
+}
 if (!peer) console.log(`peer skipped: no three.js peer page in PEER_DIR=${peerDir || '(unset)'} (.ci/bench lays it out from ../shared/peers/three-shadows/)`);
 
 // The two pages, described the same way: where the frame counter is and how to open it.
@@ -114,6 +131,19 @@ async function pageBench(context, url, counter) {
   const ms = Number(await page.evaluate((sel) => document.querySelector(sel).dataset.benchMs, counter));
   await page.close();
   return ms;
+}
+
+// The GPU time of each pass of a live page's frames (`data-gpu-ms`, as
+// "label=ms;label=ms"), once a few frames are drawn: "untimed" where the backend has
+// no timestamp queries (WebGL2, or an adapter without them).
+async function gpuPasses(context, url, counter) {
+  const page = await context.newPage();
+  await page.goto(url);
+  await page.waitForFunction((sel) => Number(document.querySelector(sel)?.dataset.frame) > 0, counter, { timeout: 120_000 });
+  const passes = await page.waitForFunction((sel) => document.querySelector(sel)?.dataset.gpuMs, counter, { timeout: 10_000 })
+    .then((h) => h.jsonValue(), () => null);
+  await page.close();
+  return passes ? passes.replaceAll(' ', '-') : 'untimed';
 }
 
 // Time from a key press until the frame it causes is on screen: the page's frame
@@ -284,6 +314,21 @@ for (const backend of ['webgpu', 'webgl2']) {
     const pinned = await keyFrames(context, OURS.live(lesson, 'inspect=0.5,0.6'), OURS.counter);
     const shell = Math.max(keys - blank, 0) / moving;
     console.log(`lesson backend=${backend} lesson=${lesson} bench_ms=${fmt(bench)} moving_ms=${fmt(moving)} key_ms=${fmt(keys)} key_to_bench=${(keys / bench).toFixed(2)} key_to_moving=${(keys / moving).toFixed(2)} shell_to_moving=${shell.toFixed(2)} pinned_key_ms=${fmt(pinned)} pinned_to_key=${(pinned / keys).toFixed(2)} size=1280x720`);
+  }
+  // The soft-shadows lesson's methods, and three.js's PCF and VSM at the same size.
+  if (lessons.includes('soft-shadows')) {
+    for (const method of ['hard', 'pcf', 'pcss', 'vsm', 'esm']) {
+      const q = `method=${method}&map-size=2048&controls=0`;
+      const bench = await pageBench(context, OURS.bench('soft-shadows', q), OURS.counter);
+      const passes = await gpuPasses(context, OURS.live('soft-shadows', q), OURS.counter);
+      console.log(`soft backend=${backend} page=ours method=${method} bench_ms=${fmt(bench)} gpu_passes=${passes} frames=${frames} size=1280x720 map=2048`);
+    }
+    for (const type of peerTypes ? ['PCFShadowMap', 'VSMShadowMap'] : []) {
+      const renderer = backend === 'webgpu' ? 'webgpu' : 'webgl';
+      const url = `${peer.base}/index-typed.html?renderer=${renderer}&res=2048&bench=${frames}&shadow-type=${type}`;
+      const bench = await pageBench(context, url, THREE.counter);
+      console.log(`soft backend=${backend} page=three shadow_type=${type} bench_ms=${fmt(bench)} frames=${frames} size=1280x720 map=2048`);
+    }
   }
   // The light map's bake at each density: the page's own CPU time for it and its
   // bytes (`data-figures`), and the wall time from the first frame to the baked one.

@@ -178,7 +178,8 @@ impl Overview {
         if self.tracer.as_ref().is_none_or(|(k, _)| *k != key) {
             let scene = Scene::demo(frame.scene.receiver);
             let clip_from_world = s.clip_from_world(w, h);
-            let tracer = Tracer::new(&TruthMesh::from_scene(&scene), clip_from_world, s.common.light, w, h);
+            let tracer =
+                Tracer::new(&TruthMesh::from_scene(&scene), clip_from_world, s.truth_light(&scene), w, h);
             self.tracer = Some((key, tracer));
         }
         let Some((_, tracer)) = &mut self.tracer else { return };

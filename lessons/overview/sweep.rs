@@ -335,7 +335,7 @@ impl Sweep {
                 let tracer = Tracer::new(
                     &TruthMesh::from_scene(&scene),
                     clip,
-                    spec.state.common.light,
+                    spec.state.truth_light(&scene),
                     self.size.0,
                     self.size.1,
                 );

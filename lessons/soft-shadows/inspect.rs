@@ -305,5 +305,43 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
             }
         }
     };
+    traced(probe, &s, map.frustum.axis, &mut e);
     e
+}
+
+/// What the ray tracer says at the point, beside the method's reading: the share of
+/// the light the point sees, and the penumbra its true blockers cast by similar
+/// triangles, w = (d_r − d_b)·w_light/d_b, with d_b the mean depth along the
+/// light's axis of what blocks each blocked light sample: the width PCSS's blocker
+/// search estimates from the map.
+fn traced(probe: &Probe<'_>, s: &Settings, axis: Vec3, e: &mut Explanation) {
+    let light = probe.state.truth_light(probe.scene);
+    let (point, normal) = (probe.surface.point, probe.surface.normal);
+    let seen = light.visibility(probe.rays.bvh(), point, normal, probe.eye());
+    e.steps.push(Step::number(
+        "true_visibility",
+        seen,
+        format!("The ray tracer: the point sees {} of the light ({} samples)", f4(seen), light.samples.len()),
+        format!("Трассировщик: точка видит {} источника ({} выборок)", f4(seen), light.samples.len()),
+    ));
+    let origin = point + normal * crate::truth::visibility::EPSILON;
+    let depth = |p: Vec3| (p - light.light.position).dot(axis);
+    let (mut blocked, mut sum) = (0u32, 0.0f32);
+    for &sample in &light.samples {
+        if let Some((_, _, t)) = probe.rays.first(origin, sample - origin, 0.0, 1.0) {
+            blocked += 1;
+            sum += depth(origin + (sample - origin) * t);
+        }
+    }
+    if blocked == 0 || s.light_size <= 0.0 {
+        return;
+    }
+    let (d_b, d_r) = (sum / blocked as f32, depth(point));
+    let width = (d_r - d_b) * s.light_size / d_b.max(1e-4);
+    e.steps.push(Step::number(
+        "true_penumbra",
+        width,
+        format!("Its true blockers lie {d_b:.3} from the light on average, the point {d_r:.3}: a penumbra {} wide by similar triangles", f4(width)),
+        format!("Её истинные блокеры в среднем на {d_b:.3} от источника, точка на {d_r:.3}: полутень шириной {} по подобным треугольникам", f4(width)),
+    ));
 }

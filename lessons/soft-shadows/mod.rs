@@ -66,6 +66,15 @@ crate::settings! {
             Float { min: 0.0, max: 0.95 };
         esm_c: f32 = 80.0, "esm-c", tr("ESM exponent c", "ESM: показатель c"), Float { min: 1.0, max: 300.0 };
         stacked: bool = false, "stacked", tr("Low plate under the sphere's shadow", "Пластина под тенью шара"), Bool;
+        heatmap: bool = false, "heatmap", tr("Signed error heatmap", "Карта ошибок со знаком"), Bool;
+    }
+}
+
+impl Settings {
+    /// Whether `state` is this lesson's with its heatmap on (the app paints the
+    /// probe's signed error over the view).
+    pub fn heatmap_of(state: &State) -> bool {
+        state.id() == DESC.id && state.settings::<Settings>().heatmap
     }
 }
 

@@ -9,7 +9,6 @@
 use crate::course::state::State;
 use crate::i18n::Lang;
 use crate::truth::raycast::Bvh;
-use crate::truth::reference::light_visible;
 use crate::truth::scene::{Role, Scene};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
@@ -487,13 +486,7 @@ pub fn inspect_with(state: &State, scene: &Scene, rays: &Rays, pick: Pick, size:
     let light = state.common.light;
     // The lesson's truth: the point light, or the share of its area light (lit at
     // half or more), as the reference tracer decides.
-    let lit = match state.desc().area_light.map(|area| area(state, scene)) {
-        Some(area) if area.size > 0.0 => {
-            let samples = area.samples(crate::truth::area::REFERENCE_SAMPLES);
-            area.visibility(rays.bvh(), point, normal, near, &samples) >= 0.5
-        }
-        _ => light_visible(rays.bvh(), point, normal, near, light),
-    };
+    let lit = state.truth_light(scene).lit(rays.bvh(), point, normal, near);
     let faces_light = normal.dot(light - point) > 0.0;
     let blocker = (!lit && faces_light)
         .then(|| {

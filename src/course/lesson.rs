@@ -298,11 +298,18 @@ impl State {
     /// the lesson's area light (`LessonDesc::area_light`).
     pub fn tracer(&self, scene: &Scene, width: u32, height: u32) -> crate::truth::reference::Tracer {
         use crate::truth::reference::{Tracer, TruthMesh};
-        let meshes = TruthMesh::from_scene(scene);
         let clip = self.clip_from_world(width, height);
+        Tracer::new(&TruthMesh::from_scene(scene), clip, self.truth_light(scene), width, height)
+    }
+
+    /// The light the truth traces for this state: the lesson's area light counted
+    /// over [`REFERENCE_SAMPLES`](crate::truth::area::REFERENCE_SAMPLES), or the
+    /// point light.
+    pub fn truth_light(&self, scene: &Scene) -> crate::truth::area::SampledLight {
+        use crate::truth::area::{SampledLight, REFERENCE_SAMPLES};
         match self.desc().area_light {
-            Some(area) => Tracer::with_area(&meshes, clip, area(self, scene), width, height),
-            None => Tracer::new(&meshes, clip, self.common.light, width, height),
+            Some(area) => SampledLight::new(area(self, scene), REFERENCE_SAMPLES),
+            None => SampledLight::point(self.common.light),
         }
     }
 }

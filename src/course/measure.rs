@@ -5,9 +5,9 @@
 use crate::course::lesson::State;
 use crate::course::stage::Stage;
 use crate::gpu::{read_texture_rgba8, Gpu, GpuError, Target};
-use crate::truth::area::{AreaLight, SoftStats, SoftTruth};
+use crate::truth::area::{AreaLight, SampledLight};
 pub use crate::truth::reference::heatmap;
-use crate::truth::reference::{MaskStats, Truth, TruthMesh, Verdict};
+use crate::truth::reference::{MaskStats, SoftStats, Tracer, Truth, TruthMesh, Verdict};
 use crate::truth::scene::{Role, Scene};
 
 pub struct Measurement {
@@ -59,7 +59,7 @@ pub struct SoftMeasurement {
     pub height: u32,
     pub color: Vec<u8>,
     pub mask: Vec<u8>,
-    pub truth: SoftTruth,
+    pub truth: Truth,
     pub stats: SoftStats,
 }
 
@@ -82,7 +82,8 @@ pub fn measure_soft(
     let state = stage.state.clone();
     let scene = stage.scene(gpu);
     let area = light(&state, scene);
-    let truth = SoftTruth::compute(&TruthMesh::from_scene(scene), clip, area, samples, width, height);
+    let light = SampledLight::new(area, samples);
+    let truth = Truth::trace(Tracer::new(&TruthMesh::from_scene(scene), clip, light, width, height));
     let stats = SoftStats::compare(&mask, &truth, only);
     Ok(SoftMeasurement { width, height, color, mask, truth, stats })
 }

@@ -1,5 +1,7 @@
 //! The current view's agreement with the ray-traced truth, measured small while the
-//! Shader tab is open, so that an edit's effect is a number as well as a picture.
+//! Shader tab is open, so that an edit's effect is a number as well as a picture,
+//! and in a lesson with an area light all the while the controls are shown: the
+//! soft figures against the light's visible share, and their signed heatmap.
 //! The lesson renders its mask into a [`PROBE_WIDTH`]-wide target of the view's
 //! aspect, read back without blocking; the CPU ray caster traces the same view a
 //! few rows per frame meanwhile (the overview's figures, the same comparison).
@@ -7,7 +9,8 @@
 use crate::course::lesson::State;
 use crate::course::stage::Stage;
 use crate::gpu::{Gpu, Readback, Target};
-use crate::truth::reference::{MaskStats, Tracer};
+use crate::truth::reference::{soft_heatmap, MaskStats, SoftStats, Tracer};
+use crate::truth::scene::Role;
 use crate::truth::scene::Scene;
 use web_time::{Duration, Instant};
 
@@ -26,6 +29,10 @@ pub struct Agreement {
     /// The shader version it was measured with.
     pub version: u64,
     pub stats: MaskStats,
+    /// Under an area light: the drawn visibility against the share of the light
+    /// each floor pixel sees, and the signed error as an RGBA8 image (red: too
+    /// dark, blue: too light).
+    pub soft: Option<(SoftStats, Vec<u8>)>,
 }
 
 type Key = (State, u64, u32, u32);
@@ -44,6 +51,20 @@ pub struct Probe {
     running: Option<Running>,
     measured: Option<Key>,
     pub last: Option<Agreement>,
+    /// Figures measured so far: a new `last` has a new count (what an image made
+    /// of it, the heatmap's texture, is kept by).
+    pub count: u64,
+}
+
+/// The state a figure is of: a heatmap's toggle shows a figure, it changes none.
+fn measured(state: &State) -> State {
+    let mut state = state.clone();
+    state.set_value("heatmap", crate::state::params::Value::Bool(false));
+    state
+}
+
+fn size(aspect: f32) -> (u32, u32) {
+    (PROBE_WIDTH, ((PROBE_WIDTH as f32 / aspect.max(0.1)).round() as u32).clamp(16, 320))
 }
 
 impl Probe {
@@ -51,8 +72,8 @@ impl Probe {
     /// changed, carry on with a measurement under way, and say whether a new
     /// figure arrived. `aspect` is the view's width over its height.
     pub fn update(&mut self, gpu: &Gpu, stage: &mut Stage, version: u64, aspect: f32) -> bool {
-        let (w, h) = (PROBE_WIDTH, ((PROBE_WIDTH as f32 / aspect.max(0.1)).round() as u32).clamp(16, 320));
-        let key = (stage.state.clone(), version, w, h);
+        let (w, h) = size(aspect);
+        let key = (measured(&stage.state), version, w, h);
         if self.running.is_none() && self.measured.as_ref() != Some(&key) && stage.progress().is_none() {
             self.start(gpu, stage, key);
         }
@@ -77,10 +98,28 @@ impl Probe {
             return false;
         }
         let Some(Running { key, mask: Some(mask), tracer, .. }) = self.running.take() else { return false };
-        let (stats, _) = MaskStats::compare(&mask, &tracer.finish(), None);
-        self.last = Some(Agreement { width: key.2, height: key.3, version: key.1, stats });
+        let truth = tracer.finish();
+        let (stats, _) = MaskStats::compare(&mask, &truth, None);
+        let soft =
+            key.0.desc().area_light.is_some().then(|| {
+                (SoftStats::compare(&mask, &truth, Some(Role::Receiver)), soft_heatmap(&mask, &truth))
+            });
+        self.last = Some(Agreement { width: key.2, height: key.3, version: key.1, stats, soft });
         self.measured = Some(key);
+        self.count += 1;
         true
+    }
+
+    /// Whether [`Probe::update`] would render `state` this frame: it draws with the
+    /// lesson, so the view is then not drawn on the screen (the probe would
+    /// overwrite the uniforms the screen's draws read).
+    pub fn will_render(&self, state: &State, version: u64, aspect: f32) -> bool {
+        let (w, h) = size(aspect);
+        self.running.is_none()
+            && self
+                .measured
+                .as_ref()
+                .is_none_or(|k| (&k.0, k.1, k.2, k.3) != (&measured(state), version, w, h))
     }
 
     /// The last figure, if it was measured with the shader `version` (one of an
@@ -93,7 +132,7 @@ impl Probe {
     /// nothing newer is being measured).
     pub fn current(&self, state: &State, version: u64) -> Option<&Agreement> {
         let key = self.measured.as_ref()?;
-        (self.running.is_none() && key.0 == *state && key.1 == version).then_some(())?;
+        (self.running.is_none() && key.0 == measured(state) && key.1 == version).then_some(())?;
         self.last.as_ref()
     }
 

@@ -142,6 +142,13 @@ impl Host for PageHost {
         set_attribute(&canvas, "data-agreement", &agreement);
     }
 
+    /// `data-soft`: the soft figures (see `Host::soft_report`).
+    fn soft_report(&mut self, report: &str) {
+        if let Some(canvas) = self.canvas() {
+            set_attribute(&canvas, "data-soft", report);
+        }
+    }
+
     /// `data-exercises="1=met;2=not-met;3=checking;4=right"`.
     fn exercise_report(&mut self, report: &str) {
         if let Some(canvas) = self.canvas() {

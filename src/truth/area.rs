@@ -9,9 +9,7 @@
 
 use crate::i18n::tr;
 use crate::truth::raycast::Bvh;
-use crate::truth::reference::{first_hit, MeshBvh, TruthMesh};
-use crate::truth::scene::Role;
-use glam::{Mat4, Vec2, Vec3};
+use glam::{Vec2, Vec3};
 
 crate::choice! {
     /// The emitting surface's outline.
@@ -107,192 +105,40 @@ impl AreaLight {
     }
 }
 
-/// What the reference found for one pixel under the area light.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SoftPixel {
-    pub role: Option<Role>,
-    /// The share of the light this pixel's point sees (0 for the background).
-    pub visibility: f32,
+/// A pixel counts as lit when it sees at least this share of the light: the rule
+/// of the masks (visibility ≥ 0.5 is drawn lit) and of the lit/shadow truth.
+pub const LIT_AT: f32 = 0.5;
+
+/// The light the reference traces: an area light and the samples its surface is
+/// counted over (one, its centre, for a point light). The tracer, the pixel
+/// inspector and the probe ask it the same question.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampledLight {
+    pub light: AreaLight,
+    pub samples: Vec<Vec3>,
 }
 
-pub struct SoftTruth {
-    pub width: u32,
-    pub height: u32,
-    pub pixels: Vec<SoftPixel>,
-}
-
-/// The reference image traced a few rows at a time, with the GPU's pixel centres
-/// (the same camera rays as `reference::Tracer`).
-pub struct SoftTracer {
-    meshes: MeshBvh,
-    world_from_clip: Mat4,
-    light: AreaLight,
-    samples: Vec<Vec3>,
-    width: u32,
-    height: u32,
-    pixels: Vec<SoftPixel>,
-}
-
-impl SoftTracer {
-    pub fn new(
-        meshes: &[TruthMesh],
-        clip_from_world: Mat4,
-        light: AreaLight,
-        samples: u32,
-        width: u32,
-        height: u32,
-    ) -> Self {
-        Self {
-            meshes: MeshBvh::new(meshes),
-            world_from_clip: clip_from_world.inverse(),
-            samples: light.samples(samples),
-            light,
-            width,
-            height,
-            pixels: Vec::with_capacity((width * height) as usize),
-        }
+impl SampledLight {
+    /// `light` counted over `n` samples (see [`AreaLight::samples`]).
+    pub fn new(light: AreaLight, n: u32) -> Self {
+        Self { samples: light.samples(n), light }
     }
 
-    pub fn done(&self) -> bool {
-        self.pixels.len() >= (self.width * self.height) as usize
+    /// The point light of the lecture's lessons: one sample, no facing.
+    pub fn point(position: Vec3) -> Self {
+        Self::new(AreaLight { shape: LightShape::Disc, position, facing: -Vec3::Y, size: 0.0 }, 1)
     }
 
-    pub fn progress(&self) -> f32 {
-        self.pixels.len() as f32 / (self.width * self.height).max(1) as f32
+    /// The share of the light that `point` (on a surface with geometric normal
+    /// `normal`, seen from `viewer`) sees: 0 or 1 for a point light.
+    pub fn visibility(&self, bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3) -> f32 {
+        self.light.visibility(bvh, point, normal, viewer, &self.samples)
     }
 
-    /// Trace up to `count` more rows.
-    pub fn rows(&mut self, count: u32) {
-        let first = self.pixels.len() as u32 / self.width.max(1);
-        for j in first..(first + count).min(self.height) {
-            for i in 0..self.width {
-                let bvh = &self.meshes.bvh;
-                let pixel = match first_hit(bvh, self.world_from_clip, i, j, self.width, self.height) {
-                    None => SoftPixel { role: None, visibility: 0.0 },
-                    Some(hit) => SoftPixel {
-                        role: Some(self.meshes.mesh_of(hit.triangle).1),
-                        visibility: self.light.visibility(
-                            bvh,
-                            hit.point,
-                            hit.normal,
-                            hit.viewer,
-                            &self.samples,
-                        ),
-                    },
-                };
-                self.pixels.push(pixel);
-            }
-        }
+    /// Whether `point` counts as lit: it sees at least [`LIT_AT`] of the light.
+    pub fn lit(&self, bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3) -> bool {
+        self.visibility(bvh, point, normal, viewer) >= LIT_AT
     }
-
-    pub fn finish(self) -> SoftTruth {
-        SoftTruth { width: self.width, height: self.height, pixels: self.pixels }
-    }
-}
-
-impl SoftTruth {
-    pub fn compute(
-        meshes: &[TruthMesh],
-        clip_from_world: Mat4,
-        light: AreaLight,
-        samples: u32,
-        width: u32,
-        height: u32,
-    ) -> SoftTruth {
-        let mut tracer = SoftTracer::new(meshes, clip_from_world, light, samples, width, height);
-        tracer.rows(height);
-        tracer.finish()
-    }
-}
-
-/// A soft mask (R = the visibility the technique drew, 0..255; A > 0 where covered)
-/// against the area light's truth, over the pixels whose true surface has role `only`.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SoftStats {
-    /// Pixels compared (covered in both).
-    pub covered: usize,
-    /// Mean |drawn − true| visibility over them.
-    pub mean_error: f64,
-    /// Pixels in the true penumbra (0 < truth < 1), and the mean error there.
-    pub penumbra: usize,
-    pub penumbra_error: f64,
-    /// The mean signed error there (drawn − true): below 0 too dark, above too light.
-    pub penumbra_bias: f64,
-    /// True umbra (truth 0) pixels, and the share of them drawn lit (≥ 0.5) or
-    /// brighter than 0.2 (light bleeding).
-    pub umbra: usize,
-    pub umbra_lit: f64,
-    pub umbra_bright: f64,
-    /// Fully lit (truth 1) pixels, and the share of them drawn dark (< 0.5).
-    pub lit: usize,
-    pub lit_dark: f64,
-}
-
-/// A truth sample counts as umbra or fully lit within this much (one sample in
-/// 1 024 is 0.001).
-const SURE: f32 = 1e-4;
-
-impl SoftStats {
-    pub fn compare(mask_rgba: &[u8], truth: &SoftTruth, only: Option<Role>) -> SoftStats {
-        assert_eq!(mask_rgba.len(), truth.pixels.len() * 4, "mask and truth differ in size");
-        let mut s = SoftStats::default();
-        let mut pen_bias = 0.0;
-        let (mut err, mut pen_err, mut umbra_lit, mut umbra_bright, mut lit_dark) = (0.0, 0.0, 0, 0, 0);
-        for (px, t) in mask_rgba.chunks_exact(4).zip(&truth.pixels) {
-            if px[3] == 0 || t.role.is_none() || (only.is_some() && t.role != only) {
-                continue;
-            }
-            let drawn = px[0] as f32 / 255.0;
-            let e = (drawn - t.visibility).abs() as f64;
-            s.covered += 1;
-            err += e;
-            if t.visibility <= SURE {
-                s.umbra += 1;
-                umbra_lit += (drawn >= 0.5) as usize;
-                umbra_bright += (drawn > 0.2) as usize;
-            } else if t.visibility >= 1.0 - SURE {
-                s.lit += 1;
-                lit_dark += (drawn < 0.5) as usize;
-            } else {
-                s.penumbra += 1;
-                pen_err += e;
-                pen_bias += (drawn - t.visibility) as f64;
-            }
-        }
-        let share = |a: usize, b: usize| if b == 0 { 0.0 } else { a as f64 / b as f64 };
-        s.mean_error = if s.covered == 0 { 0.0 } else { err / s.covered as f64 };
-        s.penumbra_error = if s.penumbra == 0 { 0.0 } else { pen_err / s.penumbra as f64 };
-        s.penumbra_bias = if s.penumbra == 0 { 0.0 } else { pen_bias / s.penumbra as f64 };
-        s.umbra_lit = share(umbra_lit, s.umbra);
-        s.umbra_bright = share(umbra_bright, s.umbra);
-        s.lit_dark = share(lit_dark, s.lit);
-        s
-    }
-}
-
-/// The signed error as an image: drawn too dark in red, too light in blue, by how
-/// much; agreement in the truth's grey; the background black.
-pub fn soft_heatmap(mask_rgba: &[u8], truth: &SoftTruth) -> Vec<u8> {
-    mask_rgba
-        .chunks_exact(4)
-        .zip(&truth.pixels)
-        .flat_map(|(px, t)| {
-            if px[3] == 0 || t.role.is_none() {
-                return [0, 0, 0, 255];
-            }
-            let d = px[0] as f32 / 255.0 - t.visibility;
-            let grey = (40.0 + t.visibility * 100.0) as u8;
-            let k = (d.abs() * 2.0).min(1.0);
-            let mix = |a: u8, b: u8| (a as f32 + (b as f32 - a as f32) * k) as u8;
-            if d < -0.02 {
-                [mix(grey, 255), mix(grey, 40), mix(grey, 40), 255]
-            } else if d > 0.02 {
-                [mix(grey, 40), mix(grey, 120), mix(grey, 255), 255]
-            } else {
-                [grey, grey, grey, 255]
-            }
-        })
-        .collect()
 }
 
 #[cfg(test)]
@@ -353,26 +199,5 @@ mod tests {
         }
         let behind = AreaLight { facing: Vec3::Y, ..l };
         assert_eq!(behind.visibility(&bvh, Vec3::new(5.0, 0.0, 0.0), Vec3::Y, viewer, &samples), 0.0);
-    }
-
-    #[test]
-    fn stats_split_umbra_penumbra_and_lit() {
-        let px = |role, visibility| SoftPixel { role: Some(role), visibility };
-        let truth = SoftTruth {
-            width: 4,
-            height: 1,
-            pixels: vec![
-                px(Role::Receiver, 0.0),
-                px(Role::Receiver, 0.5),
-                px(Role::Receiver, 1.0),
-                SoftPixel { role: None, visibility: 0.0 },
-            ],
-        };
-        let mask = [255, 0, 0, 255, 128, 0, 0, 255, 0, 0, 0, 255, 255, 0, 0, 255];
-        let s = SoftStats::compare(&mask, &truth, Some(Role::Receiver));
-        assert_eq!((s.covered, s.umbra, s.penumbra, s.lit), (3, 1, 1, 1));
-        assert_eq!((s.umbra_lit, s.umbra_bright, s.lit_dark), (1.0, 1.0, 1.0));
-        assert!((s.penumbra_error - (128.0 / 255.0 - 0.5)).abs() < 1e-6);
-        assert!((s.mean_error - (1.0 + 1.0 + (128.0 / 255.0 - 0.5)) / 3.0).abs() < 1e-6);
     }
 }

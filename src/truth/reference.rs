@@ -2,7 +2,7 @@
 //! triangles a lesson draws (the same data `scene.json` holds), with the pixel
 //! centres the GPU uses. Every technique's test compares its mask with this.
 
-use crate::truth::area::{AreaLight, REFERENCE_SAMPLES};
+use crate::truth::area::{SampledLight, LIT_AT};
 use crate::truth::raycast::Bvh;
 use crate::truth::scene::{Role, Scene};
 use glam::{Mat4, Vec3, Vec4};
@@ -35,6 +35,9 @@ pub struct Truth {
     pub width: u32,
     pub height: u32,
     pub pixels: Vec<PixelTruth>,
+    /// The share of the light each pixel's point sees (0 or 1 for a point light;
+    /// 0 for the background): what a soft mask is compared with ([`SoftStats`]).
+    pub visibility: Vec<f32>,
 }
 
 /// Whether `light` is visible from `point` on a surface with geometric normal
@@ -52,8 +55,9 @@ impl Truth {
         tracer.finish()
     }
 
-    /// Ray-trace a `width × height` image. Pixel (i, j) has its centre at NDC
-    /// x = (i + 0.5)/W·2 − 1, y = 1 − (j + 0.5)/H·2, exactly as the rasteriser samples.
+    /// Ray-trace a `width × height` image under the point light `light`. Pixel
+    /// (i, j) has its centre at NDC x = (i + 0.5)/W·2 − 1, y = 1 − (j + 0.5)/H·2,
+    /// exactly as the rasteriser samples.
     pub fn compute(
         meshes: &[TruthMesh],
         clip_from_world: Mat4,
@@ -61,29 +65,24 @@ impl Truth {
         width: u32,
         height: u32,
     ) -> Truth {
-        let mut tracer = Tracer::new(meshes, clip_from_world, light, width, height);
-        tracer.rows(height);
-        tracer.finish()
+        Self::trace(Tracer::new(meshes, clip_from_world, SampledLight::point(light), width, height))
     }
 }
 
-/// The same ray tracing a few rows at a time (the overview's reference image, on
-/// the web, without threads). `Truth::compute` is this run to the end, so the
-/// two give identical pixels.
+/// The same ray tracing a few rows at a time (the overview's reference image and
+/// the Shader tab's probe, on the web, without threads). `Truth::compute` is this
+/// run to the end, so the two give identical pixels.
 pub struct Tracer {
     meshes: MeshBvh,
     world_from_clip: Mat4,
-    light: Vec3,
-    /// An area light and its samples, where the lesson's light has an area: a pixel
-    /// then counts as lit when it sees at least half of the light.
-    area: Option<(AreaLight, Vec<Vec3>)>,
+    light: SampledLight,
     width: u32,
     height: u32,
     pixels: Vec<PixelTruth>,
+    visibility: Vec<f32>,
 }
 
-/// The meshes' triangles in one BVH, each knowing its mesh: what both references
-/// trace (this one, and the area light's in `truth::area`).
+/// The meshes' triangles in one BVH, each knowing its mesh.
 pub struct MeshBvh {
     pub bvh: Bvh,
     owner: Vec<u16>,
@@ -109,32 +108,25 @@ impl MeshBvh {
 }
 
 impl Tracer {
-    /// The tracer of a light with an area (`truth::area`): a pixel is lit when it
-    /// sees at least half of the light's surface ([`REFERENCE_SAMPLES`] samples).
-    /// A size-0 light is the point light.
-    pub fn with_area(
+    /// Trace `meshes` seen through `clip_from_world` under `light`: a point light
+    /// ([`SampledLight::point`]) or an area light counted over its samples, where
+    /// a pixel is lit when it sees at least half of it ([`SampledLight::lit`]).
+    pub fn new(
         meshes: &[TruthMesh],
         clip_from_world: Mat4,
-        area: AreaLight,
+        light: SampledLight,
         width: u32,
         height: u32,
     ) -> Self {
-        let mut tracer = Self::new(meshes, clip_from_world, area.position, width, height);
-        if area.size > 0.0 {
-            tracer.area = Some((area, area.samples(REFERENCE_SAMPLES)));
-        }
-        tracer
-    }
-
-    pub fn new(meshes: &[TruthMesh], clip_from_world: Mat4, light: Vec3, width: u32, height: u32) -> Self {
+        let n = (width * height) as usize;
         Self {
             meshes: MeshBvh::new(meshes),
             world_from_clip: clip_from_world.inverse(),
             light,
-            area: None,
             width,
             height,
-            pixels: Vec::with_capacity((width * height) as usize),
+            pixels: Vec::with_capacity(n),
+            visibility: Vec::with_capacity(n),
         }
     }
 
@@ -149,34 +141,31 @@ impl Tracer {
     /// Trace up to `count` more rows.
     pub fn rows(&mut self, count: u32) {
         let first = self.pixels.len() as u32 / self.width.max(1);
-        for j in first..(first + count).min(self.height) {
+        for j in first..first.saturating_add(count).min(self.height) {
             for i in 0..self.width {
                 let bvh = &self.meshes.bvh;
-                let pixel = match first_hit(bvh, self.world_from_clip, i, j, self.width, self.height) {
-                    None => PixelTruth { mesh: None, role: None, lit: false },
-                    Some(hit) => {
-                        let (mesh, role) = self.meshes.mesh_of(hit.triangle);
-                        let lit = match &self.area {
-                            None => light_visible(bvh, hit.point, hit.normal, hit.viewer, self.light),
-                            Some((area, samples)) => {
-                                area.visibility(bvh, hit.point, hit.normal, hit.viewer, samples) >= 0.5
-                            }
-                        };
-                        PixelTruth { mesh: Some(mesh), role: Some(role), lit }
-                    }
-                };
+                let (pixel, visibility) =
+                    match first_hit(bvh, self.world_from_clip, i, j, self.width, self.height) {
+                        None => (PixelTruth { mesh: None, role: None, lit: false }, 0.0),
+                        Some(hit) => {
+                            let (mesh, role) = self.meshes.mesh_of(hit.triangle);
+                            let v = self.light.visibility(bvh, hit.point, hit.normal, hit.viewer);
+                            (PixelTruth { mesh: Some(mesh), role: Some(role), lit: v >= LIT_AT }, v)
+                        }
+                    };
                 self.pixels.push(pixel);
+                self.visibility.push(visibility);
             }
         }
     }
 
     pub fn finish(self) -> Truth {
-        Truth { width: self.width, height: self.height, pixels: self.pixels }
+        Truth { width: self.width, height: self.height, pixels: self.pixels, visibility: self.visibility }
     }
 }
 
 /// Where the camera ray through pixel (i, j)'s centre first meets a triangle.
-pub struct CameraHit {
+struct CameraHit {
     pub triangle: usize,
     pub point: Vec3,
     /// The triangle's geometric normal (unit, either side).
@@ -186,16 +175,9 @@ pub struct CameraHit {
 }
 
 /// The camera ray of pixel (i, j) of a `width × height` image (its centre at NDC
-/// x = (i + 0.5)/W·2 − 1, y = 1 − (j + 0.5)/H·2) against `bvh`: the one primary ray
-/// of the point-light and the area-light references.
-pub fn first_hit(
-    bvh: &Bvh,
-    world_from_clip: Mat4,
-    i: u32,
-    j: u32,
-    width: u32,
-    height: u32,
-) -> Option<CameraHit> {
+/// x = (i + 0.5)/W·2 − 1, y = 1 − (j + 0.5)/H·2) against `bvh`: the reference's
+/// primary ray.
+fn first_hit(bvh: &Bvh, world_from_clip: Mat4, i: u32, j: u32, width: u32, height: u32) -> Option<CameraHit> {
     let unproject = |x: f32, y: f32, z: f32| {
         let p = world_from_clip * Vec4::new(x, y, z, 1.0);
         p.truncate() / p.w
@@ -302,6 +284,97 @@ pub fn heatmap(verdicts: &[Verdict], mask_rgba: &[u8]) -> Vec<u8> {
 pub const HEAT_FALSE_SHADOW: [u8; 4] = [255, 40, 40, 255];
 pub const HEAT_MISSED_SHADOW: [u8; 4] = [40, 120, 255, 255];
 
+/// A soft mask (R = the visibility the technique drew, 0..255; A > 0 where covered)
+/// against the area light's truth, over the pixels whose true surface has role `only`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SoftStats {
+    /// Pixels compared (covered in both).
+    pub covered: usize,
+    /// Mean |drawn − true| visibility over them.
+    pub mean_error: f64,
+    /// Pixels in the true penumbra (0 < truth < 1), and the mean error there.
+    pub penumbra: usize,
+    pub penumbra_error: f64,
+    /// The mean signed error there (drawn − true): below 0 too dark, above too light.
+    pub penumbra_bias: f64,
+    /// True umbra (truth 0) pixels, and the share of them drawn lit (≥ 0.5) or
+    /// brighter than 0.2 (light bleeding).
+    pub umbra: usize,
+    pub umbra_lit: f64,
+    pub umbra_bright: f64,
+    /// Fully lit (truth 1) pixels, and the share of them drawn dark (< 0.5).
+    pub lit: usize,
+    pub lit_dark: f64,
+}
+
+/// A truth sample counts as umbra or fully lit within this much (one sample in
+/// 1 024 is 0.001).
+const SURE: f32 = 1e-4;
+
+impl SoftStats {
+    pub fn compare(mask_rgba: &[u8], truth: &Truth, only: Option<Role>) -> SoftStats {
+        assert_eq!(mask_rgba.len(), truth.pixels.len() * 4, "mask and truth differ in size");
+        let mut s = SoftStats::default();
+        let mut pen_bias = 0.0;
+        let (mut err, mut pen_err, mut umbra_lit, mut umbra_bright, mut lit_dark) = (0.0, 0.0, 0, 0, 0);
+        for ((px, t), &v) in mask_rgba.chunks_exact(4).zip(&truth.pixels).zip(&truth.visibility) {
+            if px[3] == 0 || t.role.is_none() || (only.is_some() && t.role != only) {
+                continue;
+            }
+            let drawn = px[0] as f32 / 255.0;
+            let e = (drawn - v).abs() as f64;
+            s.covered += 1;
+            err += e;
+            if v <= SURE {
+                s.umbra += 1;
+                umbra_lit += (drawn >= 0.5) as usize;
+                umbra_bright += (drawn > 0.2) as usize;
+            } else if v >= 1.0 - SURE {
+                s.lit += 1;
+                lit_dark += (drawn < 0.5) as usize;
+            } else {
+                s.penumbra += 1;
+                pen_err += e;
+                pen_bias += (drawn - v) as f64;
+            }
+        }
+        let share = |a: usize, b: usize| if b == 0 { 0.0 } else { a as f64 / b as f64 };
+        s.mean_error = if s.covered == 0 { 0.0 } else { err / s.covered as f64 };
+        s.penumbra_error = if s.penumbra == 0 { 0.0 } else { pen_err / s.penumbra as f64 };
+        s.penumbra_bias = if s.penumbra == 0 { 0.0 } else { pen_bias / s.penumbra as f64 };
+        s.umbra_lit = share(umbra_lit, s.umbra);
+        s.umbra_bright = share(umbra_bright, s.umbra);
+        s.lit_dark = share(lit_dark, s.lit);
+        s
+    }
+}
+
+/// The signed error as an image: drawn too dark in red, too light in blue, by how
+/// much; agreement in the truth's grey; the background black.
+pub fn soft_heatmap(mask_rgba: &[u8], truth: &Truth) -> Vec<u8> {
+    mask_rgba
+        .chunks_exact(4)
+        .zip(&truth.pixels)
+        .zip(&truth.visibility)
+        .flat_map(|((px, t), &v)| {
+            if px[3] == 0 || t.role.is_none() {
+                return [0, 0, 0, 255];
+            }
+            let d = px[0] as f32 / 255.0 - v;
+            let grey = (40.0 + v * 100.0) as u8;
+            let k = (d.abs() * 2.0).min(1.0);
+            let mix = |a: u8, b: u8| (a as f32 + (b as f32 - a as f32) * k) as u8;
+            if d < -0.02 {
+                [mix(grey, 255), mix(grey, 40), mix(grey, 40), 255]
+            } else if d > 0.02 {
+                [mix(grey, 40), mix(grey, 120), mix(grey, 255), 255]
+            } else {
+                [grey, grey, grey, 255]
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -324,5 +397,27 @@ mod tests {
         assert!(light_visible(&bvh, Vec3::new(4.5, 0.0, -4.5), Vec3::Y, viewer, light));
         // The receiver seen from below is lit only if the light were below it too.
         assert!(!light_visible(&bvh, Vec3::new(4.5, 0.0, -4.5), Vec3::Y, Vec3::new(4.0, -3.0, -4.0), light));
+    }
+
+    #[test]
+    fn stats_split_umbra_penumbra_and_lit() {
+        let px = |role, lit| PixelTruth { mesh: Some(0), role: Some(role), lit };
+        let truth = Truth {
+            width: 4,
+            height: 1,
+            pixels: vec![
+                px(Role::Receiver, false),
+                px(Role::Receiver, true),
+                px(Role::Receiver, true),
+                PixelTruth { mesh: None, role: None, lit: false },
+            ],
+            visibility: vec![0.0, 0.5, 1.0, 0.0],
+        };
+        let mask = [255, 0, 0, 255, 128, 0, 0, 255, 0, 0, 0, 255, 255, 0, 0, 255];
+        let s = SoftStats::compare(&mask, &truth, Some(Role::Receiver));
+        assert_eq!((s.covered, s.umbra, s.penumbra, s.lit), (3, 1, 1, 1));
+        assert_eq!((s.umbra_lit, s.umbra_bright, s.lit_dark), (1.0, 1.0, 1.0));
+        assert!((s.penumbra_error - (128.0 / 255.0 - 0.5)).abs() < 1e-6);
+        assert!((s.mean_error - (1.0 + 1.0 + (128.0 / 255.0 - 0.5)) / 3.0).abs() < 1e-6);
     }
 }

@@ -157,6 +157,53 @@ for (const backend of ['webgpu', 'webgl2']) {
     assert.deepEqual(problems, []);
   });
 
+  // The soft-shadows panel's live figures against the ray-traced area light: the
+  // page's probe (160×90, traced in the page) ranks PCSS under the fixed kernel in
+  // the penumbra, as tests/soft_shadows.rs does natively; and the heatmap toggle
+  // paints the signed error over the view (red too dark, blue too light) without
+  // measuring again.
+  test(`${backend}: soft shadows are measured live, and the heatmap paints the error`, async () => {
+    const figures = async (page) => {
+      await page.waitForFunction(() => !!document.getElementById('lesson-canvas').dataset.soft, null, { timeout: 180_000 });
+      return Object.fromEntries((await attr(page, 'data-soft')).split(';').map((kv) => kv.split('=')).map(([k, v]) => [k, Number(v)]));
+    };
+    const { page, problems } = await open(backend, '/en/soft-shadows.html?method=pcss');
+    await firstFrame(page);
+    const pcss = await figures(page);
+    assert.deepEqual(await page.evaluate(() => window.shadowlabSet('method=pcf&pcf-radius=3')), []);
+    await page.waitForFunction(() => !document.getElementById('lesson-canvas').dataset.soft, null, { timeout: 30_000 });
+    const pcf = await figures(page);
+    console.log(`${backend} soft-shadows live: PCSS ${pcss.penumbra}, PCF ${pcf.penumbra} in the penumbra`);
+    assert.ok(pcf.penumbra > 0.02, JSON.stringify(pcf));
+    assert.ok(pcss.penumbra <= 0.7 * pcf.penumbra, `PCSS ${pcss.penumbra} vs PCF ${pcf.penumbra}`);
+    // The heatmap's colours over the view (CSS px = screenshot px here): its red
+    // keeps green equal to blue (the scene's orange box does not), its blue is
+    // bluer than the scene's sphere at that red.
+    const [vx, vy, vw, vh] = (await attr(page, 'data-view')).split(',').map(Number);
+    const tinted = async (name) => {
+      const shot = decodePng(await page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-${name}.png`) }));
+      let red = 0, blue = 0;
+      for (let y = vy; y < vy + vh; y++) {
+        for (let x = vx; x < vx + vw; x++) {
+          const i = (y * shot.width + x) * 4;
+          const [r, g, b] = [shot.rgba[i], shot.rgba[i + 1], shot.rgba[i + 2]];
+          if (r > g + 20 && Math.abs(g - b) <= 3) red++;
+          if (b > r + 20 && b - g > 1.4 * (g - r)) blue++;
+        }
+      }
+      return { red, blue };
+    };
+    const plain = await tinted('soft-pcf');
+    assert.deepEqual(await page.evaluate(() => window.shadowlabSet('heatmap=1')), []);
+    await page.waitForTimeout(500);
+    assert.ok(await attr(page, 'data-soft'), 'the heatmap shows the figure already measured');
+    const painted = await tinted('soft-heatmap');
+    console.log(`${backend} heatmap: red ${painted.red}, blue ${painted.blue} (without it ${plain.red}, ${plain.blue})`);
+    assert.ok(painted.red > plain.red + 300 && painted.blue > plain.blue + 300, JSON.stringify({ plain, painted }));
+    await page.close();
+    assert.deepEqual(problems, []);
+  });
+
   // Each lesson's "ask a pixel why" link, opened as a page URL: the pixel is pinned
   // and explained in the panel (screenshots for a person to look at); the
   // overview's explains the same spot in every tile.

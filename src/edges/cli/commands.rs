@@ -135,7 +135,15 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
         Some(path) => Stage::with_lesson(&gpu, state.clone(), edited_lesson(&gpu, state.desc(), path)?),
     };
     stage.render(&gpu, &target);
-    let color = read_texture_rgba8(&gpu, &target.color)?;
+    let mut color = read_texture_rgba8(&gpu, &target.color)?;
+    // The soft-shadows heatmap: the signed error against the area light's truth,
+    // traced at the image's size (as the app paints it over the view, from its probe).
+    if crate::course::lessons::soft_shadows::Settings::heatmap_of(&stage.state) {
+        let mask = read_texture_rgba8(&gpu, target.mask()?)?;
+        let state = stage.state.clone();
+        let truth = crate::truth::reference::Truth::trace(state.tracer(stage.scene(&gpu), w, h));
+        color = crate::truth::reference::soft_heatmap(&mask, &truth);
+    }
     image::save_buffer(&args.out, &color, w, h, image::ColorType::Rgba8)
         .with_context(|| format!("writing {}", args.out.display()))?;
     if let Some(path) = &args.mask {

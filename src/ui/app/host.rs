@@ -45,6 +45,10 @@ pub trait Host {
     /// "edited" or "error"; `problems` one "LINE:COL: message" each; `agreement` the
     /// truth probe's figure (0..1) where measured.
     fn shader_report(&mut self, _status: &str, _problems: &[String], _agreement: Option<f64>) {}
+    /// The view's soft figures against the area light's truth, when they change:
+    /// `mean=…;penumbra=…;bias=…;umbra_lit=…;umbra_bright=…;lit_dark=…` (empty while
+    /// the view is measured, or where the lesson has no area light).
+    fn soft_report(&mut self, _report: &str) {}
     /// The Exercises tab's verdicts, when they change (`1=met;2=not-met;3=-;4=right`).
     fn exercise_report(&mut self, _report: &str) {}
     /// The pinned pixel's explanation, when it is computed (`key=value` pairs, see
@@ -115,7 +119,7 @@ impl Host for DesktopHost {}
 pub(super) type ShaderReport = (String, Vec<String>, Option<f64>);
 /// What the host was last told: the layout, the description, the Shader tab's
 /// report, the exercises' verdicts.
-pub(super) type Reported = (Layout, String, ShaderReport, String);
+pub(super) type Reported = (Layout, String, ShaderReport, String, String);
 
 impl App {
     /// Tell the host where things are and what the state is, when either changed.
@@ -156,6 +160,17 @@ impl App {
         if verdicts != self.reported.3 {
             self.host.exercise_report(&verdicts);
             self.reported.3 = verdicts;
+        }
+        let soft = self.probe.current(&self.stage.state, self.shader_version()).and_then(|a| a.soft.as_ref());
+        let soft = soft.map_or(String::new(), |(s, _)| {
+            format!(
+                "mean={:.4};penumbra={:.4};bias={:.4};umbra_lit={:.4};umbra_bright={:.4};lit_dark={:.4}",
+                s.mean_error, s.penumbra_error, s.penumbra_bias, s.umbra_lit, s.umbra_bright, s.lit_dark
+            )
+        });
+        if soft != self.reported.4 {
+            self.host.soft_report(&soft);
+            self.reported.4 = soft;
         }
         if let Some(editor) = &self.editor {
             let problems: Vec<String> = editor.problems.iter().map(ToString::to_string).collect();

@@ -61,6 +61,15 @@ const AGREEMENT: Tr =
     tr("Agreement with the ray-traced truth, this view", "Совпадение с трассировкой лучей, этот вид");
 const FALSE_SHADOW: Tr = tr("false shadow", "ложная тень");
 const MISSED_SHADOW: Tr = tr("missed shadow", "пропущенная тень");
+const SOFT_TRUTH: Tr =
+    tr("Against the ray-traced area light", "Сравнение с трассированным протяжённым источником");
+const FLOOR: Tr = tr("the floor", "пол");
+const MEAN_ERROR: Tr = tr("mean visibility error", "средняя ошибка видимости");
+const IN_PENUMBRA: Tr = tr("in the true penumbra", "в истинной полутени");
+const SIGNED: Tr = tr("signed, + too light:", "со знаком, + светлее:");
+const UMBRA_LIT: Tr = tr("umbra drawn lit", "тень нарисована светом");
+const UMBRA_BRIGHT: Tr = tr("brighter than 0.2", "светлее 0,2");
+const LIT_DARK: Tr = tr("lit drawn dark", "свет нарисован тенью");
 const MEASURING: Tr = tr("Measuring against the ray-traced truth…", "Сравнение с трассировкой лучей…");
 const CAPPED: Tr = tr("px per CSS px; the screen has", "пикс. на CSS-пиксель; у экрана");
 const TOO_SMALL: Tr =
@@ -122,6 +131,8 @@ pub struct App {
     editor_rect: Option<egui::Rect>,
     /// The agreement figure the Shader tab shows.
     probe: crate::course::probe::Probe,
+    /// The soft-shadows heatmap's texture, made of the probe's figure number `.0`.
+    heat_texture: Option<(u64, egui::TextureHandle)>,
     /// The overview's trade-off plot: its measurements, while it is shown.
     sweep: Option<crate::course::lessons::overview::sweep::Sweep>,
     /// When the pointer last moved over the app (or a button or wheel was used)
@@ -197,6 +208,7 @@ impl App {
             editor: None,
             editor_rect: None,
             probe: Default::default(),
+            heat_texture: None,
             sweep: None,
             reported_plot: Default::default(),
             plot_input: None,

@@ -151,6 +151,10 @@ impl App {
             for line in self.stage.status(self.lang) {
                 ui.label(line);
             }
+            if self.stage.desc().area_light.is_some() {
+                ui.separator();
+                self.soft_truth_ui(ui);
+            }
             if let Some(viewport) = &self.viewport {
                 ui.separator();
                 for line in self.stage.frame_times(&viewport.target).lines(self.lang) {
@@ -181,9 +185,51 @@ impl App {
         });
     }
 
+    /// The view against the area light's truth, live: the probe's soft figures over
+    /// the floor. An earlier view's stay, greyed, while this one is measured.
+    fn soft_truth_ui(&self, ui: &mut egui::Ui) {
+        let version = self.shader_version();
+        let current = self.probe.current(&self.stage.state, version).is_some();
+        let Some((a, s)) = self.probe.figure(version).and_then(|a| Some((a, &a.soft.as_ref()?.0))) else {
+            ui.weak(MEASURING.get(self.lang));
+            return;
+        };
+        let l = self.lang;
+        let pct = |x: f64| 100.0 * x;
+        let lines = [
+            format!("{} ({}×{}, {})", SOFT_TRUTH.get(l), a.width, a.height, FLOOR.get(l)),
+            format!("{}: {:.3}", MEAN_ERROR.get(l), s.mean_error),
+            format!(
+                "{}: {:.3} ({} {:+.3})",
+                IN_PENUMBRA.get(l),
+                s.penumbra_error,
+                SIGNED.get(l),
+                s.penumbra_bias
+            ),
+            format!(
+                "{}: {:.1}% · {}: {:.1}%",
+                UMBRA_LIT.get(l),
+                pct(s.umbra_lit),
+                UMBRA_BRIGHT.get(l),
+                pct(s.umbra_bright)
+            ),
+            format!("{}: {:.1}%", LIT_DARK.get(l), pct(s.lit_dark)),
+        ];
+        for line in lines {
+            if current {
+                ui.label(line);
+            } else {
+                ui.weak(line);
+            }
+        }
+        if !current {
+            ui.weak(MEASURING.get(l));
+        }
+    }
+
     /// The Shader tab: the truth's verdict on the current view, then the editor.
     pub(super) fn shader_tab_ui(&mut self, ui: &mut egui::Ui) {
-        let version = self.editor.as_ref().map_or(0, |e| e.version);
+        let version = self.shader_version();
         match self.probe.figure(version) {
             Some(a) => {
                 let share = |n: usize| 100.0 * n as f64 / a.stats.covered.max(1) as f64;

@@ -92,15 +92,31 @@ impl App {
     /// own pixels: the lesson can, eframe's pass has the depth, passes
     /// are not timed (the screen's pass is egui's, with no timestamps of ours), and
     /// nothing else draws with the lesson before egui's pass is submitted (an
-    /// exercise's check, the Shader tab's probe: they would overwrite the uniforms
-    /// the screen's draws read).
+    /// exercise's check, the probe starting a measurement: they would overwrite
+    /// the uniforms the screen's draws read).
     pub(super) fn on_screen(&self, viewport: &Viewport, smooth: bool) -> bool {
+        let aspect = viewport.target.width as f32 / viewport.target.height as f32;
         self.screen
             && self.stage.desc().on_screen
             && !smooth
             && viewport.target.timer.is_none()
             && !self.exercises.busy()
-            && !(self.tab == Tab::Shader && self.show_controls && self.editor.is_some())
+            && !(self.probing() && self.probe.will_render(&self.stage.state, self.shader_version(), aspect))
+    }
+
+    /// Whether the probe measures the view against the truth: for the Shader tab's
+    /// figure, and in a lesson with an area light for its soft figures and heatmap
+    /// (shown with the controls, or over the view).
+    pub(super) fn probing(&self) -> bool {
+        let soft = self.stage.desc().area_light.is_some()
+            && (self.show_controls
+                || crate::course::lessons::soft_shadows::Settings::heatmap_of(&self.stage.state));
+        soft || (self.tab == Tab::Shader && self.show_controls && self.editor.is_some())
+    }
+
+    /// The version of the shader the view is drawn with (0: the lesson's own).
+    pub(super) fn shader_version(&self) -> u64 {
+        self.editor.as_ref().map_or(0, |e| e.version)
     }
 
     /// Start a wanted benchmark at the view's size; report a finished one.
@@ -228,9 +244,11 @@ impl App {
             }
             ui.ctx().request_repaint_after(web_time::Duration::from_millis(16));
         }
-        // The Shader tab's figure: the view measured small against the truth.
-        if let (Tab::Shader, true, Some(editor)) = (self.tab, self.show_controls, &self.editor) {
-            if self.probe.update(&self.gpu, &mut self.stage, editor.version, w as f32 / h as f32) {
+        // The Shader tab's figure, the soft figures: the view measured small
+        // against the truth.
+        if self.probing() {
+            let version = self.shader_version();
+            if self.probe.update(&self.gpu, &mut self.stage, version, w as f32 / h as f32) {
                 ui.ctx().request_repaint();
             }
             if self.probe.busy() {
@@ -247,6 +265,7 @@ impl App {
                 ViewportPaint { image: viewport.image.clone(), smooth },
             )),
         };
+        self.heatmap_ui(ui, rect);
         let response = response.on_hover_text(DRAG_HINT.get(self.lang));
         // Captions the lesson asks for (the overview's tile names), over the image.
         for ([x, y], text) in self.stage.labels(self.lang) {
@@ -434,5 +453,38 @@ impl App {
                 camera.zoom((-scroll * 0.002).exp());
             }
         }
+    }
+
+    /// The signed error against the area light's truth over the view, where the
+    /// lesson's heatmap is on: the probe's soft figure of this view, drawn with its
+    /// pixels (red: too dark, blue: too light, grey: within 0.02); a note while the
+    /// view is measured.
+    fn heatmap_ui(&mut self, ui: &egui::Ui, rect: egui::Rect) {
+        use crate::course::lessons::soft_shadows::Settings;
+        if !Settings::heatmap_of(&self.stage.state) {
+            return;
+        }
+        // Only the current view's: an earlier one's would not line up with it.
+        let Some(a) = self.probe.current(&self.stage.state, self.shader_version()) else {
+            let at = rect.left_bottom() + egui::vec2(8.0, -8.0);
+            ui.painter().text(
+                at,
+                egui::Align2::LEFT_BOTTOM,
+                MEASURING.get(self.lang),
+                egui::FontId::proportional(14.0),
+                egui::Color32::WHITE,
+            );
+            return;
+        };
+        let Some((_, image)) = &a.soft else { return };
+        if self.heat_texture.as_ref().is_none_or(|(n, _)| *n != self.probe.count) {
+            let picture =
+                egui::ColorImage::from_rgba_unmultiplied([a.width as usize, a.height as usize], image);
+            let texture = ui.ctx().load_texture("soft-heatmap", picture, egui::TextureOptions::NEAREST);
+            self.heat_texture = Some((self.probe.count, texture));
+        }
+        let Some((_, texture)) = &self.heat_texture else { return };
+        let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+        ui.painter().image(texture.id(), rect, uv, egui::Color32::WHITE);
     }
 }
