@@ -317,7 +317,7 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
 fn traced(probe: &Probe<'_>, s: &Settings, axis: Vec3, e: &mut Explanation) {
     let light = probe.state.truth_light(probe.scene);
     let (point, normal) = (probe.surface.point, probe.surface.normal);
-    let seen = light.visibility(probe.rays.bvh(), point, normal, probe.eye());
+    let seen = probe.truth.visibility;
     e.steps.push(Step::number(
         "true_visibility",
         seen,

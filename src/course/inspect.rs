@@ -74,6 +74,9 @@ pub struct Surface {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TruthAt {
     pub lit: bool,
+    /// The share of the light the point sees (0 or 1 for a point light): `lit` is
+    /// this at [`LIT_AT`](crate::truth::area::LIT_AT) or more.
+    pub visibility: f32,
     /// What blocks the shadow ray, and how far along it from the point; `None` when
     /// lit, or when the surface faces away from the light (an attached shadow).
     pub blocker: Option<(&'static str, f32)>,
@@ -486,7 +489,8 @@ pub fn inspect_with(state: &State, scene: &Scene, rays: &Rays, pick: Pick, size:
     let light = state.common.light;
     // The lesson's truth: the point light, or the share of its area light (lit at
     // half or more), as the reference tracer decides.
-    let lit = state.truth_light(scene).lit(rays.bvh(), point, normal, near);
+    let visibility = state.truth_light(scene).visibility(rays.bvh(), point, normal, near);
+    let lit = visibility >= crate::truth::area::LIT_AT;
     let faces_light = normal.dot(light - point) > 0.0;
     let blocker = (!lit && faces_light)
         .then(|| {
@@ -495,7 +499,7 @@ pub fn inspect_with(state: &State, scene: &Scene, rays: &Rays, pick: Pick, size:
                 .map(|(m, _, t)| (scene.meshes[m].name, (light - origin).length() * t))
         })
         .flatten();
-    let truth = TruthAt { lit, blocker, faces_light };
+    let truth = TruthAt { lit, visibility, blocker, faces_light };
     let probe = Probe { state, scene, rays, clip_from_world, size, pixel, surface, truth };
     let explanation = match state.desc().inspect {
         Some(Inspector::Surface(f)) => Some(f(&probe)),

@@ -106,7 +106,8 @@ impl AreaLight {
 }
 
 /// A pixel counts as lit when it sees at least this share of the light: the rule
-/// of the masks (visibility ≥ 0.5 is drawn lit) and of the lit/shadow truth.
+/// of the masks (visibility ≥ 0.5 is drawn lit) and of the lit/shadow truth (the
+/// tracer's and the inspector's).
 pub const LIT_AT: f32 = 0.5;
 
 /// The light the reference traces: an area light and the samples its surface is
@@ -133,11 +134,6 @@ impl SampledLight {
     /// `normal`, seen from `viewer`) sees: 0 or 1 for a point light.
     pub fn visibility(&self, bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3) -> f32 {
         self.light.visibility(bvh, point, normal, viewer, &self.samples)
-    }
-
-    /// Whether `point` counts as lit: it sees at least [`LIT_AT`] of the light.
-    pub fn lit(&self, bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3) -> bool {
-        self.visibility(bvh, point, normal, viewer) >= LIT_AT
     }
 }
 

@@ -110,7 +110,7 @@ impl MeshBvh {
 impl Tracer {
     /// Trace `meshes` seen through `clip_from_world` under `light`: a point light
     /// ([`SampledLight::point`]) or an area light counted over its samples, where
-    /// a pixel is lit when it sees at least half of it ([`SampledLight::lit`]).
+    /// a pixel is lit when it sees at least half of it ([`LIT_AT`]).
     pub fn new(
         meshes: &[TruthMesh],
         clip_from_world: Mat4,
