@@ -1,8 +1,10 @@
-// 200 random page URLs (100 per backend) over every lesson page in both languages and
+// 80 random page URLs (40 per backend; SHADOWLAB_FUZZ_URLS=N for more) over every lesson page in both languages and
 // the embed page, with random keys (each lesson's own, the page's, junk) and values
 // (NaN, ±inf, 1e308, empty, unicode, huge numbers, wrong arity, broken escapes):
 // every page draws a frame or explains why, with no page error and no Rust panic.
-// The seed is printed; SHADOWLAB_FUZZ_SEED=N replays a run.
+// The seed is printed; SHADOWLAB_FUZZ_SEED=N replays a run. Each CI run draws a new
+// seed, so the runs together cover far more than one; 80 keeps this file near two
+// minutes of CI (it was six at 200).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
@@ -61,7 +63,7 @@ after(async () => {
   server.close();
 });
 
-// 100 URLs on each backend; the two browsers run side by side (each page is mostly
+// Half the URLs on each backend; the two browsers run side by side (each page is mostly
 // waiting on its GPU process).
 async function visit(backend, urls) {
   const context = await browsers[backend].newContext({ viewport: { width: 400, height: 300 } });
@@ -98,9 +100,11 @@ async function visit(backend, urls) {
   return `${backend}: ${drawn} drew a frame, ${explained} explained why`;
 }
 
-test('200 random URLs (100 per backend) each draw a frame or explain why', async () => {
+const COUNT = Math.max(2, Math.round(Number(process.env.SHADOWLAB_FUZZ_URLS) / 2) * 2 || 80);
+
+test(`${COUNT} random URLs (${COUNT / 2} per backend) each draw a frame or explain why`, async () => {
   // The URLs are drawn up front, so that a seed names the same ones whatever the timing.
-  const urls = Array.from({ length: 200 }, randomUrl);
-  const lines = await Promise.all([visit('webgpu', urls.slice(0, 100)), visit('webgl2', urls.slice(100))]);
+  const urls = Array.from({ length: COUNT }, randomUrl);
+  const lines = await Promise.all([visit('webgpu', urls.slice(0, COUNT / 2)), visit('webgl2', urls.slice(COUNT / 2))]);
   console.log(`# ${lines.join('; ')} (seed ${seed})`);
 });

@@ -163,9 +163,12 @@ for (const backend of ['webgpu', 'webgl2']) {
   // paints the signed error over the view (red too dark, blue too light) without
   // measuring again.
   test(`${backend}: soft shadows are measured live, and the heatmap paints the error`, async () => {
+    // Read in the same evaluation that sees it set: the page clears `data-soft`
+    // whenever it measures again (a view that changed size after the first frame,
+    // on a slow machine, did so between a wait and a separate read).
     const figures = async (page) => {
-      await page.waitForFunction(() => !!document.getElementById('lesson-canvas').dataset.soft, null, { timeout: 180_000 });
-      return Object.fromEntries((await attr(page, 'data-soft')).split(';').map((kv) => kv.split('=')).map(([k, v]) => [k, Number(v)]));
+      const soft = await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.soft || false, null, { timeout: 180_000 });
+      return Object.fromEntries((await soft.jsonValue()).split(';').map((kv) => kv.split('=')).map(([k, v]) => [k, Number(v)]));
     };
     const { page, problems } = await open(backend, '/en/soft-shadows.html?method=pcss');
     await firstFrame(page);
