@@ -5,7 +5,8 @@
 //! centres, mapped onto the disc by Shirley and Chiu's concentric map), each
 //! asked the course's one shadow-ray question (`visibility::light_reaches`), so
 //! the figures are deterministic and the point light is the one-sample case.
-//! Pure glam.
+//! The sun (a directional light) is the tracer's third kind: one direction for
+//! every point. Pure glam.
 
 use crate::i18n::tr;
 use crate::truth::raycast::Bvh;
@@ -111,18 +112,38 @@ impl AreaLight {
 pub const LIT_AT: f32 = 0.5;
 
 /// The light the reference traces: an area light and the samples its surface is
-/// counted over (one, its centre, for a point light). The tracer, the pixel
-/// inspector and the probe ask it the same question.
+/// counted over (one, its centre, for a point light), or the sun. The tracer, the
+/// pixel inspector and the probe ask it the same question.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SampledLight {
     pub light: AreaLight,
     pub samples: Vec<Vec3>,
+    /// The sun's unit direction (from the ground toward it), for a directional
+    /// light: then every point asks that one direction, to infinity
+    /// ([`crate::truth::sun::sun_reaches`]), and `light` is only where it stands,
+    /// [`SUN_DISTANCE`] away along it, for what reads a light's position.
+    pub sun: Option<Vec3>,
 }
+
+/// How far from the origin a sun's stand-in position lies: far beyond any scene of
+/// the course (the large one is 320 m across).
+pub const SUN_DISTANCE: f32 = 1.0e5;
 
 impl SampledLight {
     /// `light` counted over `n` samples (see [`AreaLight::samples`]).
     pub fn new(light: AreaLight, n: u32) -> Self {
-        Self { samples: light.samples(n), light }
+        Self { samples: light.samples(n), light, sun: None }
+    }
+
+    /// The sun, shining along `-toward` (`toward` points from the ground to it).
+    pub fn sun(toward: Vec3) -> Self {
+        let toward = toward.try_normalize().unwrap_or(Vec3::Y);
+        let position = toward * SUN_DISTANCE;
+        Self {
+            light: AreaLight { shape: LightShape::Disc, position, facing: -toward, size: 0.0 },
+            samples: vec![position],
+            sun: Some(toward),
+        }
     }
 
     /// The point light of the lecture's lessons: one sample, no facing.
@@ -133,7 +154,13 @@ impl SampledLight {
     /// The share of the light that `point` (on a surface with geometric normal
     /// `normal`, seen from `viewer`) sees: 0 or 1 for a point light.
     pub fn visibility(&self, bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3) -> f32 {
-        self.light.visibility(bvh, point, normal, viewer, &self.samples)
+        match self.sun {
+            Some(toward) => {
+                let n = if normal.dot(viewer - point) < 0.0 { -normal } else { normal };
+                f32::from(u8::from(crate::truth::sun::sun_reaches(bvh, point, n, toward)))
+            }
+            None => self.light.visibility(bvh, point, normal, viewer, &self.samples),
+        }
     }
 }
 

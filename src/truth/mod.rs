@@ -4,6 +4,7 @@
 
 pub mod area;
 pub mod camera;
+pub mod cascades;
 pub mod clip;
 pub mod lights;
 pub mod projection;
@@ -11,4 +12,5 @@ pub mod raycast;
 pub mod reference;
 pub mod scene;
 pub mod silhouette;
+pub mod sun;
 pub mod visibility;
