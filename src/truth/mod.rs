@@ -6,6 +6,7 @@ pub mod area;
 pub mod camera;
 pub mod cascades;
 pub mod clip;
+pub mod depth_map;
 pub mod large_scene;
 pub mod lights;
 pub mod projection;

@@ -1,0 +1,144 @@
+//! The cascades lesson's bars, measured on its CPU model of the sun's maps
+//! (`truth::depth_map`) against the ray tracer, over the large scene and its walk:
+//! four stabilised cascades against one map over the whole scene at the same total
+//! texels, and the shimmer of a walking camera with stabilisation on and off. The
+//! GPU lesson will be held to its model by a test of its own, as every lesson's
+//! inspector is; these bars say which defaults make the lesson teach what it says.
+
+use glam::Vec3;
+use shadowlab::truth::area::SampledLight;
+use shadowlab::truth::cascades::{fit, CascadeSettings, Cascades, Fit, ViewFrustum};
+use shadowlab::truth::depth_map::{CascadeMaps, DepthMap, Offset};
+use shadowlab::truth::large_scene::{walk_view, Layout, DEFAULT_SEED};
+use shadowlab::truth::raycast::Bvh;
+use shadowlab::truth::scene::Mesh;
+use shadowlab::truth::sun::Sun;
+
+const SUN: Sun = Sun { azimuth: 225.0, elevation: 40.0 };
+const SIZE: (u32, u32) = (192, 108);
+
+/// The lesson's defaults: 150 m of shadows in four cascades, λ 0.9.
+fn settings(resolution: u32, fit: Fit) -> CascadeSettings {
+    CascadeSettings { distance: 150.0, count: 4, lambda: 0.9, resolution, fit }
+}
+
+/// What one pixel sees: the point, its surface's normal turned to the viewer, and
+/// its depth along the view.
+struct Seen {
+    point: Vec3,
+    normal: Vec3,
+    depth: f32,
+}
+
+/// The camera rays of a `SIZE` image of `view`, as the reference casts them.
+fn seen(bvh: &Bvh, view: &ViewFrustum) -> Vec<Option<Seen>> {
+    let world_from_clip = view.clip_from_world().inverse();
+    let (w, h) = SIZE;
+    let mut out = Vec::with_capacity((w * h) as usize);
+    for j in 0..h {
+        for i in 0..w {
+            let x = (i as f32 + 0.5) / w as f32 * 2.0 - 1.0;
+            let y = 1.0 - (j as f32 + 0.5) / h as f32 * 2.0;
+            let near = world_from_clip.project_point3(Vec3::new(x, y, 0.0));
+            let far = world_from_clip.project_point3(Vec3::new(x, y, 1.0));
+            out.push(bvh.closest_hit(near, far - near, 0.0, 1.0).map(|hit| {
+                let t = bvh.triangles()[hit.triangle];
+                let n = (t[1] - t[0]).cross(t[2] - t[0]).normalize();
+                let point = near + (far - near) * hit.t;
+                let normal = if n.dot(near - point) < 0.0 { -n } else { n };
+                Seen { point, normal, depth: (point - view.eye).dot(view.forward) }
+            }));
+        }
+    }
+    out
+}
+
+struct World {
+    triangles: Vec<[Vec3; 3]>,
+    bvh: Bvh,
+    casters: Vec<Vec3>,
+}
+
+fn world() -> World {
+    let scene = Layout::generate(DEFAULT_SEED).scene();
+    let triangles: Vec<[Vec3; 3]> = scene.meshes.iter().flat_map(Mesh::triangles).collect();
+    World { bvh: Bvh::new(triangles.clone()), triangles, casters: Layout::casters() }
+}
+
+/// Along the whole walk (eight places, the colonnade among them), the share of
+/// pixels within the shadow distance whose verdict disagrees with the ray tracer:
+/// four stabilised 2048² cascades against one 4096² map over the scene (the same
+/// 16.8 million texels). The bar: at least 3× fewer wrong pixels; measured
+/// 0.0129 against 0.0021 (6.1×).
+#[test]
+fn four_cascades_get_at_least_three_times_fewer_pixels_wrong_than_one_map() {
+    let w = world();
+    let toward = SUN.toward();
+    let truth = SampledLight::sun(toward);
+    let one =
+        DepthMap::render(fit(&w.casters, toward, 4096, Fit::Tight, &w.casters), w.triangles.iter().copied());
+    let (mut wrong_one, mut wrong_four, mut compared) = (0usize, 0usize, 0usize);
+    let mut acne = 0usize;
+    let none = Offset { normal_texels: 0.0, constant: 0.0 };
+    for k in 0..8 {
+        let view = walk_view(0.075 + k as f32 / 8.0, SIZE.0 as f32 / SIZE.1 as f32);
+        let four = CascadeMaps::render(
+            Cascades::new(&view, toward, &settings(2048, Fit::Stable), &w.casters),
+            &w.triangles,
+        );
+        for s in seen(&w.bvh, &view).into_iter().flatten().filter(|s| s.depth <= 150.0) {
+            let lit = truth.visibility(&w.bvh, s.point, s.normal, view.eye) >= 0.5;
+            compared += 1;
+            wrong_one +=
+                usize::from(one.lit(s.point, s.normal, toward, Offset::default()).unwrap_or(true) != lit);
+            wrong_four += usize::from(four.lit(s.point, s.normal, s.depth, toward, Offset::default()) != lit);
+            acne += usize::from(lit && !four.lit(s.point, s.normal, s.depth, toward, none));
+        }
+    }
+    let (one, four) = (wrong_one as f64 / compared as f64, wrong_four as f64 / compared as f64);
+    let acne = acne as f64 / compared as f64;
+    println!("wrong pixels along the walk: one map {one:.4}, four cascades {four:.4}, lit drawn dark without the offset {acne:.4} ({compared} pixels)");
+    assert!(compared > 50_000, "{compared}");
+    // Why the lookup moves off the surface: without it the lit ground shadows
+    // itself between texel centres (acne), far more pixels than all the errors.
+    assert!(acne > 10.0 * four, "acne without the offset {acne:.4} against {four:.4}");
+    assert!(one >= 3.0 * four, "one map {one:.4} against four cascades {four:.4}");
+}
+
+/// The shimmer figure: the camera steps 5 cm along its path; the share of the
+/// pixels (within the shadow distance) whose world point gets another verdict from
+/// the next frame's maps, although nothing in the world moved. Stabilised fits keep
+/// each world point on the same spot of its texel; tight fits slide by fractions of
+/// a texel and the shadow edges crawl. The bar: a tenth or less; measured
+/// 0.00180 against 0.00008 (maps of 1024², four places along the walk).
+#[test]
+fn stabilised_cascades_shimmer_at_most_a_tenth_as_much() {
+    let w = world();
+    let toward = SUN.toward();
+    let aspect = SIZE.0 as f32 / SIZE.1 as f32;
+    let step = 0.05 / shadowlab::truth::large_scene::PATH_LENGTH;
+    let shimmer = |how: Fit| {
+        let (mut changed, mut total) = (0usize, 0usize);
+        for k in 0..4 {
+            let t = 0.59 + k as f32 * 0.05;
+            let (a, b) = (walk_view(t, aspect), walk_view(t + step, aspect));
+            let maps = |v: &ViewFrustum| {
+                CascadeMaps::render(Cascades::new(v, toward, &settings(1024, how), &w.casters), &w.triangles)
+            };
+            let (ma, mb) = (maps(&a), maps(&b));
+            for s in seen(&w.bvh, &a).into_iter().flatten().filter(|s| s.depth <= 150.0) {
+                let depth_b = (s.point - b.eye).dot(b.forward);
+                total += 1;
+                changed += usize::from(
+                    ma.lit(s.point, s.normal, s.depth, toward, Offset::default())
+                        != mb.lit(s.point, s.normal, depth_b, toward, Offset::default()),
+                );
+            }
+        }
+        changed as f64 / total as f64
+    };
+    let (tight, stable) = (shimmer(Fit::Tight), shimmer(Fit::Stable));
+    println!("shimmer over a 5 cm step: tight {tight:.5}, stabilised {stable:.5}");
+    assert!(tight > 0.0005, "the tight fit crawls: {tight}");
+    assert!(stable <= tight / 10.0, "stabilised {stable:.5} against tight {tight:.5}");
+}
