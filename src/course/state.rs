@@ -135,7 +135,7 @@ impl State {
                 let spec = self.desc().specs()[i];
                 let (value, note) = spec.check(value).ok_or_else(|| InputError::BadValue {
                     key: key.into(),
-                    value: format!("{value:?}"),
+                    value: value.to_string(),
                     expected: spec.describe(),
                 })?;
                 self.set_setting(i, value, note)?

@@ -74,6 +74,20 @@ pub enum Value {
     Point(Vec3),
 }
 
+/// As a refused change's message names it. Not `Debug`: the site's wasm is built
+/// with `-Zfmt-debug=shallow`, which prints a derived `Debug` without its fields.
+impl std::fmt::Display for Value {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Value::Float(v) => write!(f, "{v}"),
+            Value::Int(v) => write!(f, "{v}"),
+            Value::Bool(v) => write!(f, "{}", u8::from(*v)),
+            Value::Choice(i) => write!(f, "choice #{i}"),
+            Value::Point(p) => write!(f, "{},{},{}", p.x, p.y, p.z),
+        }
+    }
+}
+
 impl Spec {
     /// A whole-number setting (for tables written by hand, such as the overview's knobs).
     pub const fn int(key: &'static str, label: Tr, min: i32, max: i32, default: i32) -> Self {

@@ -14,12 +14,21 @@ const TARGET: &str = "wasm32-unknown-unknown";
 /// formatting of a message nobody on the page reads (`-Cpanic=immediate-abort`:
 /// a panic, a bug the browser tests fail on, is a wasm trap, `RuntimeError:
 /// unreachable` in the console); and no
-/// file:line of each panic site (`-Zlocation-detail=none`). Without rustup, or
+/// file:line of each panic site (`-Zlocation-detail=none`). A fourth,
+/// `-Zfmt-debug=shallow`, makes every derived `Debug` print its type's or variant's
+/// name without its fields: 34 KB off the WebGL2 brotli wasm (2.6%, 1 326 426 →
+/// 1 292 150 bytes before wasm-bindgen, measured 2026-12-24), most of it wgpu's and
+/// naga's error types. What the page writes never rests on a derived `Debug` (a
+/// refused value is named by `Value`'s `Display`), nor does the Shader tab's error
+/// line (its first line, on WebGL2 naga's: "Entry point fs_main at Fragment is
+/// invalid", a unit variant's name, printed whole); the price is in the console's
+/// warnings, whose wgpu and naga errors name their types without the fields.
+/// Without rustup, or
 /// where the toolchain cannot be installed, or with `SHADOWLAB_STABLE_WASM=1`, the
 /// active (stable) toolchain builds it, 5% larger, with panic messages.
 const NIGHTLY: &str = "nightly-2026-05-20";
 /// Added to `.cargo/config.toml`'s wasm flags (cargo joins the two lists).
-const NIGHTLY_FLAGS: &str = r#"target.wasm32-unknown-unknown.rustflags=["-Zlocation-detail=none", "-Zunstable-options", "-Cpanic=immediate-abort"]"#;
+const NIGHTLY_FLAGS: &str = r#"target.wasm32-unknown-unknown.rustflags=["-Zlocation-detail=none", "-Zunstable-options", "-Cpanic=immediate-abort", "-Zfmt-debug=shallow"]"#;
 
 /// Which toolchain builds the wasm (see [`NIGHTLY`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
