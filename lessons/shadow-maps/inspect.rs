@@ -132,12 +132,7 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
     let ndc = clip.truncate() / clip.w;
     if ndc.x.abs() > 1.0 || ndc.y.abs() > 1.0 || ndc.z < 0.0 || ndc.z > 1.0 {
         e.visibility = 1.0;
-        e.steps.push(Step::new(
-            "outside",
-            1,
-            "Outside the light's frustum: the map knows nothing, counted lit",
-            "Вне пирамиды света: карта ничего не знает, считается освещённой",
-        ));
+        e.steps.push(Step::outside_frustum());
         return e;
     }
     let reference = ndc.z;

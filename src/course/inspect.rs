@@ -155,6 +155,17 @@ impl Step {
             Lang::Ru => &self.ru,
         }
     }
+
+    /// The point falls outside the light's frustum, where a shadow map knows
+    /// nothing: the shadow-map lessons count it lit (as their shaders do).
+    pub fn outside_frustum() -> Self {
+        Self::new(
+            "outside",
+            1,
+            "Outside the light's frustum: the map knows nothing, counted lit",
+            "Вне пирамиды света: карта ничего не знает, считается освещённой",
+        )
+    }
 }
 
 /// Something the explanation talks about, drawn over the view: a segment in the

@@ -154,6 +154,10 @@ pub struct LessonDesc {
     /// The lesson's light as an area (the soft-shadows lesson): its truth is then the
     /// share of that light each pixel sees, and a pixel counts as lit at half or more.
     pub area_light: Option<fn(&State, &Scene) -> crate::truth::area::AreaLight>,
+    /// Settings that change only what is painted over the view (the soft-shadows
+    /// lesson's error heatmap), not the shadows: the probe's figure of a state holds
+    /// whatever they are, so turning one on measures nothing again.
+    pub view_only: &'static [&'static str],
 }
 
 /// A lesson on the landing page: its thumbnail, what it teaches, and its row of the
@@ -227,6 +231,7 @@ impl LessonDesc {
             exercises: &[],
             inspect: None,
             area_light: None,
+            view_only: &[],
         }
     }
 

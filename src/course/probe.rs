@@ -56,10 +56,15 @@ pub struct Probe {
     pub count: u64,
 }
 
-/// The state a figure is of: a heatmap's toggle shows a figure, it changes none.
+/// The state a figure is of: its lesson's view-only settings
+/// ([`crate::course::lesson::LessonDesc::view_only`], a heatmap's toggle) at their
+/// defaults, since they show a figure and change none.
 fn measured(state: &State) -> State {
     let mut state = state.clone();
-    state.set_value("heatmap", crate::state::params::Value::Bool(false));
+    let desc = state.desc();
+    for spec in desc.specs().iter().filter(|s| desc.view_only.contains(&s.key)) {
+        state.set_value(spec.key, spec.default);
+    }
     state
 }
 
@@ -165,5 +170,21 @@ impl Probe {
         let scene = Scene::demo((state.desc().receiver)(state));
         let tracer = state.tracer(&scene, w, h);
         self.running = Some(Running { key, readback: Some(readback), mask: None, tracer });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::course::lessons::LESSONS;
+
+    /// A view-only key that names no setting of its lesson would leave the probe
+    /// measuring again on a toggle it was meant to ignore.
+    #[test]
+    fn every_view_only_key_is_a_setting_of_its_lesson() {
+        for desc in LESSONS {
+            for key in desc.view_only {
+                assert!(desc.specs().iter().any(|s| s.key == *key), "{}: `{key}` is no setting", desc.id);
+            }
+        }
     }
 }
