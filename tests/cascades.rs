@@ -11,8 +11,10 @@ use shadowlab::truth::cascades::{fit, CascadeSettings, Cascades, Fit, ViewFrustu
 use shadowlab::truth::depth_map::{CascadeMaps, DepthMap, Offset};
 use shadowlab::truth::large_scene::{walk_view, Layout, DEFAULT_SEED};
 use shadowlab::truth::raycast::Bvh;
+use shadowlab::truth::reference::first_hit;
 use shadowlab::truth::scene::Mesh;
 use shadowlab::truth::sun::Sun;
+use shadowlab::truth::visibility::facing_viewer;
 
 const SUN: Sun = Sun { azimuth: 225.0, elevation: 40.0 };
 const SIZE: (u32, u32) = (192, 108);
@@ -30,27 +32,21 @@ struct Seen {
     depth: f32,
 }
 
-/// The camera rays of a `SIZE` image of `view`, as the reference casts them.
+/// The camera rays of a `SIZE` image of `view`: the reference's own primary rays
+/// (`reference::first_hit`), each normal turned to the side the viewer sees.
 fn seen(bvh: &Bvh, view: &ViewFrustum) -> Vec<Option<Seen>> {
     let world_from_clip = view.clip_from_world().inverse();
     let (w, h) = SIZE;
-    let mut out = Vec::with_capacity((w * h) as usize);
-    for j in 0..h {
-        for i in 0..w {
-            let x = (i as f32 + 0.5) / w as f32 * 2.0 - 1.0;
-            let y = 1.0 - (j as f32 + 0.5) / h as f32 * 2.0;
-            let near = world_from_clip.project_point3(Vec3::new(x, y, 0.0));
-            let far = world_from_clip.project_point3(Vec3::new(x, y, 1.0));
-            out.push(bvh.closest_hit(near, far - near, 0.0, 1.0).map(|hit| {
-                let t = bvh.triangles()[hit.triangle];
-                let n = (t[1] - t[0]).cross(t[2] - t[0]).normalize();
-                let point = near + (far - near) * hit.t;
-                let normal = if n.dot(near - point) < 0.0 { -n } else { n };
-                Seen { point, normal, depth: (point - view.eye).dot(view.forward) }
-            }));
-        }
-    }
-    out
+    (0..h)
+        .flat_map(|j| (0..w).map(move |i| (i, j)))
+        .map(|(i, j)| {
+            first_hit(bvh, world_from_clip, i, j, w, h).map(|hit| Seen {
+                point: hit.point,
+                normal: facing_viewer(hit.normal, hit.point, hit.viewer),
+                depth: (hit.point - view.eye).dot(view.forward),
+            })
+        })
+        .collect()
 }
 
 struct World {

@@ -94,7 +94,7 @@ impl AreaLight {
     /// The share of `samples` (this light's) that `point`, on a surface with
     /// geometric normal `normal` seen from `viewer`, sees: 0 in the umbra, 1 fully lit.
     pub fn visibility(&self, bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3, samples: &[Vec3]) -> f32 {
-        let n = if normal.dot(viewer - point) < 0.0 { -normal } else { normal };
+        let n = crate::truth::visibility::facing_viewer(normal, point, viewer);
         let seen = samples
             .iter()
             .filter(|s| {
@@ -156,7 +156,7 @@ impl SampledLight {
     pub fn visibility(&self, bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3) -> f32 {
         match self.sun {
             Some(toward) => {
-                let n = if normal.dot(viewer - point) < 0.0 { -normal } else { normal };
+                let n = crate::truth::visibility::facing_viewer(normal, point, viewer);
                 f32::from(u8::from(crate::truth::sun::sun_reaches(bvh, point, n, toward)))
             }
             None => self.light.visibility(bvh, point, normal, viewer, &self.samples),

@@ -123,13 +123,13 @@ impl Kind {
     }
 }
 
-/// `other` moved by `world_from_object`, added to `mesh`.
+/// `other` moved by `world_from_object` ([`Mesh::transformed`]), added to `mesh`.
 fn append(mesh: &mut Mesh, other: &Mesh, world_from_object: Mat4) {
     let base = mesh.positions.len() as u32;
-    let normal_from_object = world_from_object.inverse().transpose();
-    mesh.positions.extend(other.positions.iter().map(|p| world_from_object.transform_point3(*p)));
-    mesh.normals.extend(other.normals.iter().map(|n| normal_from_object.transform_vector3(*n).normalize()));
-    mesh.indices.extend(other.indices.iter().map(|i| base + i));
+    let moved = other.clone().transformed(world_from_object);
+    mesh.positions.extend(moved.positions);
+    mesh.normals.extend(moved.normals);
+    mesh.indices.extend(moved.indices.iter().map(|i| base + i));
 }
 
 /// One placed occluder.

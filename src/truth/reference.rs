@@ -44,7 +44,7 @@ pub struct Truth {
 /// `normal` (either orientation) seen from `viewer`: the shared shadow-ray test,
 /// on the side of the surface the viewer sees.
 pub fn light_visible(bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3, light: Vec3) -> bool {
-    let n = if normal.dot(viewer - point) < 0.0 { -normal } else { normal };
+    let n = crate::truth::visibility::facing_viewer(normal, point, viewer);
     crate::truth::visibility::light_reaches(bvh, point, n, light)
 }
 
@@ -165,7 +165,7 @@ impl Tracer {
 }
 
 /// Where the camera ray through pixel (i, j)'s centre first meets a triangle.
-struct CameraHit {
+pub struct CameraHit {
     pub triangle: usize,
     pub point: Vec3,
     /// The triangle's geometric normal (unit, either side).
@@ -177,7 +177,14 @@ struct CameraHit {
 /// The camera ray of pixel (i, j) of a `width × height` image (its centre at NDC
 /// x = (i + 0.5)/W·2 − 1, y = 1 − (j + 0.5)/H·2) against `bvh`: the reference's
 /// primary ray.
-fn first_hit(bvh: &Bvh, world_from_clip: Mat4, i: u32, j: u32, width: u32, height: u32) -> Option<CameraHit> {
+pub fn first_hit(
+    bvh: &Bvh,
+    world_from_clip: Mat4,
+    i: u32,
+    j: u32,
+    width: u32,
+    height: u32,
+) -> Option<CameraHit> {
     let unproject = |x: f32, y: f32, z: f32| {
         let p = world_from_clip * Vec4::new(x, y, z, 1.0);
         p.truncate() / p.w

@@ -48,7 +48,8 @@ impl Mesh {
         })
     }
 
-    fn transformed(mut self, world_from_object: Mat4) -> Self {
+    /// The mesh moved by `world_from_object` (normals by its inverse transpose).
+    pub fn transformed(mut self, world_from_object: Mat4) -> Self {
         let normal_from_object = world_from_object.inverse().transpose();
         for p in &mut self.positions {
             *p = world_from_object.transform_point3(*p);

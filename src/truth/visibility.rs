@@ -28,6 +28,16 @@ pub fn light_reaches(bvh: &Bvh, point: Vec3, normal: Vec3, light: Vec3) -> bool 
     !bvh.any_hit(origin, light - origin, 0.0, LIGHT_END)
 }
 
+/// `normal` turned to the side of its surface that `viewer` sees from `point`:
+/// the side a shadow ray leaves from (the reference's triangles are two-sided).
+pub fn facing_viewer(normal: Vec3, point: Vec3, viewer: Vec3) -> Vec3 {
+    if normal.dot(viewer - point) < 0.0 {
+        -normal
+    } else {
+        normal
+    }
+}
+
 pub struct Occlusion {
     bvh: Bvh,
 }
