@@ -1,4 +1,4 @@
-//! Soak, on lavapipe: 1 000 lesson switches and 1 000 resolution changes through
+//! Soak, on lavapipe: 400 lesson switches and 400 resolution changes through
 //! `Stage`, each rendered. Afterwards wgpu's live-object counts (buffers, views, bind
 //! groups, shader modules, buffer and texture memory) are back where they were after
 //! a warm-up, and the process's resident memory grew by less than 10%: a lecturer's
@@ -6,7 +6,9 @@
 //!
 //! The warm-up is long (100 of each lesson): the first hundred builds of a lesson
 //! grow the process by 15–40 MB (lavapipe's shader compiler and the allocator
-//! settling), after which 1 200 more move it by under 1 MB. wgpu-hal's `textures`
+//! settling), after which 1 200 more move it by under 1 MB. The counters are exact,
+//! so a leak of one GPU object per change fails after any number of changes; 400 of
+//! each keep the run near a minute (1 000 took 160 s of CI). wgpu-hal's `textures`
 //! and `render_pipelines` counters are printed but not compared: on Vulkan they do
 //! not count creations (they go negative), a counter bug, not a leak.
 
@@ -88,11 +90,12 @@ fn switching_lessons_and_resolutions_leaks_nothing() {
     settle(&gpu, &target);
     let (before, memory_before) = (counts(&gpu), resident_kib());
 
-    cycle(1_000);
-    eprintln!("resident memory after 1 000 switches: {} KiB", resident_kib());
+    const CHANGES: usize = 400;
+    cycle(CHANGES);
+    eprintln!("resident memory after {CHANGES} switches: {} KiB", resident_kib());
     for desc in LESSONS.iter().filter(|d| range(d).is_some_and(|(min, _, max)| max > min)) {
         let mut stage = Stage::new(&gpu, desc);
-        resolutions(&mut stage, 1_000 / LESSONS.len() + 1);
+        resolutions(&mut stage, CHANGES / LESSONS.len() + 1);
         eprintln!("resident memory after {}'s resolutions: {} KiB", desc.id, resident_kib());
     }
     settle(&gpu, &target);

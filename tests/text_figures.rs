@@ -99,10 +99,28 @@ fn measured(gpu: &Gpu, f: &Figure) -> f64 {
 #[test]
 fn every_quoted_figure_is_what_the_lesson_measures() {
     let gpu = gpu();
+    let all: Vec<&Figure> = figures().iter().collect();
+    // The rows are measured on as many threads as there are cores (up to 4): the ray
+    // tracer is single-threaded, and most of each row's time. On two cores the test
+    // took 58 s here; on one thread it took 145 s of the last CI rehearsal. Each row
+    // has its own Stage; they share the device.
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let values = std::sync::Mutex::new(vec![f64::NAN; all.len()]);
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(1, 4);
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(f) = all.get(i) else { break };
+                let value = measured(&gpu, f);
+                values.lock().unwrap()[i] = value;
+            });
+        }
+    });
+    let values = values.into_inner().unwrap();
     let mut off = Vec::new();
     let mut rows = Vec::new();
-    for f in figures() {
-        let value = measured(&gpu, f);
+    for (f, &value) in all.into_iter().zip(&values) {
         eprintln!(
             "{:<18} printed {:>8}  measured {value:.4}",
             f.key,

@@ -90,8 +90,7 @@ impl<K: Clone + PartialEq> Schedule<K> {
         }
         Some(match &self.settling {
             Some((settling, start)) if settling == key => {
-                let frame = now.saturating_duration_since(*start);
-                frame.saturating_sub(last_render).clamp(FRAME_BUDGET, SETTLING_BUDGET)
+                rest_of_frame(now.saturating_duration_since(*start), last_render)
             }
             _ => {
                 self.changed_at = Some(now);
@@ -120,6 +119,47 @@ impl<K: Clone + PartialEq> Schedule<K> {
     /// (the last frame went on the screen). It counts as filled from now on.
     pub fn fill_stale_target(&mut self) -> bool {
         std::mem::take(&mut self.target_stale)
+    }
+}
+
+/// The CPU time slow work gets in the frame after one that took `frame` from its
+/// start to the next, `own` of it spent on the frame's own rendering or work: the
+/// rest (the time the frame took to show), within [`FRAME_BUDGET`]..[`SETTLING_BUDGET`].
+/// On a fast device a frame is shown in a few milliseconds and the work keeps
+/// [`FRAME_BUDGET`]; on a CPU rasteriser, where showing one takes 60 ms, the work gets
+/// a comparable share instead of a sixth.
+fn rest_of_frame(frame: Duration, own: Duration) -> Duration {
+    frame.saturating_sub(own).clamp(FRAME_BUDGET, SETTLING_BUDGET)
+}
+
+/// The budget of slow work that runs a slice a frame while the picture it feeds does
+/// not change (the trade-off plot's sweep), by the rule a lesson's own unfinished work
+/// follows ([`Schedule::frame`]): [`FRAME_BUDGET`] for the first slice, then the rest
+/// of the last frame.
+#[derive(Debug, Default)]
+pub struct Pacer {
+    /// When the last slice began, and how long it took.
+    last: Option<(Instant, Duration)>,
+}
+
+impl Pacer {
+    /// The next slice's budget, at `now`.
+    pub fn budget(&self, now: Instant) -> Duration {
+        match self.last {
+            Some((start, used)) => rest_of_frame(now.saturating_duration_since(start), used),
+            None => FRAME_BUDGET,
+        }
+    }
+
+    /// A slice began at `start` and took `used`.
+    pub fn worked(&mut self, start: Instant, used: Duration) {
+        self.last = Some((start, used));
+    }
+
+    /// The work paused (the learner interacts, or it is done): the next slice is a
+    /// first one again, whatever time passed meanwhile.
+    pub fn pause(&mut self) {
+        self.last = None;
     }
 }
 
@@ -152,6 +192,24 @@ mod tests {
         assert_eq!(settling_delay(Duration::MAX), Duration::ZERO);
         // The pause is shorter than the window, or it would outlast it.
         assert!(SETTLING_PAUSE < INTERACTING);
+    }
+
+    #[test]
+    fn paced_work_gets_the_rest_of_the_last_frame() {
+        let t0 = Instant::now();
+        let mut p = Pacer::default();
+        assert_eq!(p.budget(t0), FRAME_BUDGET, "the first slice");
+        // A fast device: 12 ms of work in a 16.7 ms frame leaves less than the floor.
+        p.worked(t0, FRAME_BUDGET);
+        assert_eq!(p.budget(t0 + 17 * MS), FRAME_BUDGET);
+        // A slow device: the frame took 12 ms of work and 30 ms to show.
+        assert_eq!(p.budget(t0 + 42 * MS), 30 * MS);
+        // A CPU rasteriser, 60 ms to show: never more than the settling budget.
+        p.worked(t0 + 42 * MS, 30 * MS);
+        assert_eq!(p.budget(t0 + 132 * MS), SETTLING_BUDGET);
+        // After a pause the time that passed is not a frame's.
+        p.pause();
+        assert_eq!(p.budget(t0 + 20_000 * MS), FRAME_BUDGET);
     }
 
     #[test]

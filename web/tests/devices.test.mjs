@@ -1,6 +1,6 @@
 // Phones and tablets: every page (each lesson in both languages, and the embed page)
 // in Chromium's emulation of a Pixel 7 and an iPad Mini held upright, on WebGPU and
-// on WebGL2: a frame is drawn, the scene covers at least half of the canvas, the
+// on WebGL2 (each pair of backend and device in one language, crossed: `LANG`): a frame is drawn, the scene covers at least half of the canvas, the
 // view is not rendered past 2 device pixels per CSS pixel, nothing overflows the
 // screen. Then, by touch on both: one-finger drag orbits, a pinch zooms, the
 // controls fold and open and their first slider moves, the light's dot drags the
@@ -105,10 +105,18 @@ async function gesture(page, origin, tracks) {
 
 const line = (from, to, steps = 8) => Array.from({ length: steps + 1 }, (_, i) => [from[0] + (to[0] - from[0]) * i / steps, from[1] + (to[1] - from[1]) * i / steps]);
 
+// Each backend and device draws every lesson in one language, the languages crossed
+// (WebGPU: the phone in English and the tablet in Russian; WebGL2 the other way), so
+// each device sees each page in both languages and each backend both devices. A page's
+// layout depends on its language and the screen, not on the backend; a page's drawing
+// on the backend and the screen, not on the language. All 68 pairs took 290 s of CI.
+const LANG = { webgpu: { phone: 'en', tablet: 'ru' }, webgl2: { phone: 'ru', tablet: 'en' } };
+
 for (const backend of BACKENDS) {
   for (const device of Object.keys(DEVICES)) {
-    const pages = [...['en', 'ru'].flatMap((lang) => lessons.map((id) => `/${lang}/${id}.html`)), '/embed.html?lesson=shadow-volumes'];
-    test(`${backend} on a ${device}: every page draws its scene first`, async () => {
+    const lang = LANG[backend][device];
+    const pages = [...lessons.map((id) => `/${lang}/${id}.html`), '/embed.html?lesson=shadow-volumes'];
+    test(`${backend} on a ${device}: every page in ${lang === 'en' ? 'English' : 'Russian'} draws its scene first`, async () => {
       const context = await browsers[backend].newContext(contextOptions(device));
       for (const url of pages) {
         const { page, problems } = await load(context, url);

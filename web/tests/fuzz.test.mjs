@@ -1,10 +1,10 @@
-// 80 random page URLs (40 per backend; SHADOWLAB_FUZZ_URLS=N for more) over every lesson page in both languages and
+// 48 random page URLs (24 per backend; SHADOWLAB_FUZZ_URLS=N for more) over every lesson page in both languages and
 // the embed page, with random keys (each lesson's own, the page's, junk) and values
 // (NaN, ±inf, 1e308, empty, unicode, huge numbers, wrong arity, broken escapes):
 // every page draws a frame or explains why, with no page error and no Rust panic.
 // The seed is printed; SHADOWLAB_FUZZ_SEED=N replays a run. Each CI run draws a new
-// seed, so the runs together cover far more than one; 80 keeps this file near two
-// minutes of CI (it was six at 200).
+// seed, so the runs together cover far more than one; 48 keep this file near two
+// minutes of CI (80 took 3.5, 200 six).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
@@ -100,7 +100,7 @@ async function visit(backend, urls) {
   return `${backend}: ${drawn} drew a frame, ${explained} explained why`;
 }
 
-const COUNT = Math.max(2, Math.round(Number(process.env.SHADOWLAB_FUZZ_URLS) / 2) * 2 || 80);
+const COUNT = Math.max(2, Math.round(Number(process.env.SHADOWLAB_FUZZ_URLS) / 2) * 2 || 48);
 
 test(`${COUNT} random URLs (${COUNT / 2} per backend) each draw a frame or explain why`, async () => {
   // The URLs are drawn up front, so that a seed names the same ones whatever the timing.

@@ -140,6 +140,8 @@ pub struct App {
     /// When the pointer last moved over the app (or a button or wheel was used)
     /// while the plot was shown: its sweep waits while the student interacts.
     plot_input: Option<web_time::Instant>,
+    /// The sweep's slice of each frame.
+    sweep_pacer: crate::ui::schedule::Pacer,
     /// What the host was last told of the plot: its points' places, its progress,
     /// the state it shows.
     reported_plot: (Vec<String>, String, Option<State>),
@@ -215,6 +217,7 @@ impl App {
             sweep: None,
             reported_plot: Default::default(),
             plot_input: None,
+            sweep_pacer: Default::default(),
             inspector: Default::default(),
             exercises: Default::default(),
             toggle: None,

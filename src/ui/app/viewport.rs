@@ -6,10 +6,6 @@ use super::panels::PanelSlot;
 use super::*;
 use crate::ui::schedule::{Next, TIMINGS_REFRESH};
 
-/// CPU time a frame gives the trade-off plot's measurements: the time the overview
-/// gives its truth and tiles after a change.
-const SWEEP_BUDGET: web_time::Duration = FRAME_BUDGET;
-
 /// CPU time a frame gives a lesson's own figures ([`crate::course::lesson::Lesson::work`]):
 /// what the truth probe gives its ray caster.
 const LESSON_WORK_BUDGET: web_time::Duration = web_time::Duration::from_millis(6);
@@ -353,13 +349,24 @@ impl App {
         }
         let resting =
             self.plot_input.is_none_or(|t| now.duration_since(t) >= crate::ui::schedule::INTERACTING);
+        // Its slice of a frame: what the overview gives its truth after a change, then
+        // the time the last frame took to show (`schedule::Pacer`). On SwiftShader an
+        // egui frame of the plot takes about 60 ms to show; a fixed 12 ms slice left
+        // the sweep a sixth of the time (3 min for the 65 states on WebGPU).
         if resting {
-            sweep.update(&self.gpu, &self.stage.state, Some(SWEEP_BUDGET));
+            let start = web_time::Instant::now();
+            sweep.update(&self.gpu, &self.stage.state, Some(self.sweep_pacer.budget(start)));
+            self.sweep_pacer.worked(start, start.elapsed());
             if sweep.busy() {
                 ui.ctx().request_repaint();
+            } else {
+                self.sweep_pacer.pause();
             }
-        } else if sweep.busy() {
-            ui.ctx().request_repaint_after(crate::ui::schedule::INTERACTING);
+        } else {
+            self.sweep_pacer.pause();
+            if sweep.busy() {
+                ui.ctx().request_repaint_after(crate::ui::schedule::INTERACTING);
+            }
         }
         // The "Show controls" button sits over the view's top left while they are hidden.
         let indent = if self.show_controls { 0.0 } else { 150.0 };

@@ -16,7 +16,8 @@ mod write;
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 
-const USAGE: &str = "usage: cargo site build [--base-url URL]   write dist/
+const USAGE: &str = "usage: cargo site build [--base-url URL] [--clippy]   write dist/ (--clippy: lint the
+                                   crate for wasm32 with clippy, -D warnings, in the same two builds)
        cargo site serve [--port N] [--host ADDR] [--no-build]   build, then serve dist/ on
                                    127.0.0.1 (or ADDR, e.g. 0.0.0.0 for the network), port 8080 by default
        cargo site pages [--base-url URL]   rewrite only the HTML (after editing lessons/*/*.md)
@@ -49,7 +50,7 @@ fn run(args: Vec<String>) -> Result<()> {
     let base = base_url(&args)?;
     let base = base.as_deref();
     match args.first().map(String::as_str) {
-        Some("build") => build(&root, &dist, base),
+        Some("build") => build(&root, &dist, base, args.iter().any(|a| a == "--clippy")),
         Some("pages") => {
             write::write_all(&root, &dist, base)?;
             deck::write(&root, &dist, base)?;
@@ -71,7 +72,7 @@ fn run(args: Vec<String>) -> Result<()> {
                 }
             }
             if !no_build {
-                build(&root, &dist, None)?;
+                build(&root, &dist, None, false)?;
             }
             serve::serve(&dist, &host, port)
         }
@@ -79,17 +80,22 @@ fn run(args: Vec<String>) -> Result<()> {
     }
 }
 
-fn build(root: &Path, dist: &Path, base_url: Option<&str>) -> Result<()> {
+/// `clippy`: the crate is compiled by clippy-driver with `-D warnings` (`.ci/test`'s
+/// wasm32 gate): both builds' features are linted, and the dependencies are built
+/// once for the wasm instead of checked once more for the lints alone.
+fn build(root: &Path, dist: &Path, base_url: Option<&str>, clippy: bool) -> Result<()> {
     if dist.exists() {
         std::fs::remove_dir_all(dist).with_context(|| format!("clearing {}", dist.display()))?;
     }
-    let mut toolchain = wasm::Toolchain::pick();
+    let mut toolchain = wasm::Toolchain::pick(clippy);
     for build in wasm::Build::ALL {
-        let wasm = match wasm::compile(root, build, toolchain) {
-            Err(e) if toolchain == wasm::Toolchain::Nightly => {
+        let wasm = match wasm::compile(root, build, toolchain, clippy) {
+            // A lint that fails the nightly build fails the gate: the active
+            // toolchain's build would hide it behind a 5% larger wasm.
+            Err(e) if toolchain == wasm::Toolchain::Nightly && !clippy => {
                 eprintln!("site: warning: the nightly wasm build failed ({e:#}); building with the active toolchain (about 5% larger)");
                 toolchain = wasm::Toolchain::Stable;
-                wasm::compile(root, build, toolchain)?
+                wasm::compile(root, build, toolchain, clippy)?
             }
             result => result?,
         };

@@ -38,14 +38,17 @@ pub enum Toolchain {
 }
 
 impl Toolchain {
-    /// The pinned nightly, installed with its std sources and the wasm target when
-    /// missing; the active toolchain where that cannot be done.
-    pub fn pick() -> Self {
+    /// The pinned nightly, installed with its std sources and the wasm target (and
+    /// clippy, for `clippy`) when missing; the active toolchain where that cannot be
+    /// done.
+    pub fn pick(clippy: bool) -> Self {
         if std::env::var_os("SHADOWLAB_STABLE_WASM").is_some_and(|v| v == "1") {
             return Toolchain::Stable;
         }
         let has = |kind, want| rustup_has(Some(NIGHTLY), kind, want) == Some(true);
-        let ready = || has("target", TARGET) && has("component", "rust-src");
+        let ready = || {
+            has("target", TARGET) && has("component", "rust-src") && (!clippy || has("component", "clippy"))
+        };
         if Command::new("rustup").arg("--version").output().is_err() {
             return Toolchain::Stable;
         }
@@ -59,7 +62,7 @@ impl Toolchain {
                     "--profile",
                     "minimal",
                     "--component",
-                    "rust-src",
+                    if clippy { "rust-src,clippy" } else { "rust-src" },
                     "--target",
                     TARGET,
                 ])
@@ -85,7 +88,9 @@ fn rustup_has(toolchain: Option<&str>, kind: &str, want: &str) -> Option<bool> {
         command.arg(format!("+{toolchain}"));
     }
     let out = command.args([kind, "list", "--installed"]).output().ok()?;
-    Some(out.status.success() && String::from_utf8_lossy(&out.stdout).lines().any(|l| l.trim() == want))
+    // A component with a host is listed with it ("clippy-x86_64-unknown-linux-gnu").
+    let listed = |l: &str| l == want || l.strip_prefix(want).is_some_and(|rest| rest.starts_with('-'));
+    Some(out.status.success() && String::from_utf8_lossy(&out.stdout).lines().any(|l| listed(l.trim())))
 }
 
 /// Install the wasm target with rustup when it is missing.
@@ -141,7 +146,7 @@ impl Build {
 /// web` with the build's features, on `toolchain`; returns the .wasm (the next build
 /// overwrites it: bind it first). The crate is an rlib in Cargo.toml; the wasm's
 /// cdylib is asked for here alone.
-pub fn compile(root: &Path, build: Build, toolchain: Toolchain) -> Result<PathBuf> {
+pub fn compile(root: &Path, build: Build, toolchain: Toolchain, clippy: bool) -> Result<PathBuf> {
     let mut command = match toolchain {
         Toolchain::Stable => {
             ensure_target()?;
@@ -162,11 +167,29 @@ pub fn compile(root: &Path, build: Build, toolchain: Toolchain) -> Result<PathBu
         .args(["rustc", "--lib", "--crate-type", "cdylib", "--locked", "-p", "shadowlab"])
         .args(["--target", TARGET, "--profile", "web"])
         .args(build.features())
-        // The wasm is built by rustc itself: a clippy-driver that lints the native
-        // build (`.ci/test` sets it for the workspace) is the active toolchain's,
-        // and the clippy gate for wasm32 is a build of its own.
+        // A clippy-driver that lints the native build (`.ci/test` sets it for the
+        // workspace) is the active toolchain's; the wasm's, where asked for, is this
+        // build's own.
         .env_remove("RUSTC_WORKSPACE_WRAPPER")
         .env_remove("CLIPPY_ARGS");
+    if clippy {
+        // The lints of the crate (the workspace member) alone: std and the
+        // dependencies are compiled by rustc as before, and clippy-driver compiles
+        // the crate as rustc would.
+        let mut which = Command::new("rustup");
+        which.arg("which");
+        if toolchain == Toolchain::Nightly {
+            which.args(["--toolchain", NIGHTLY]);
+        }
+        let out = which.arg("clippy-driver").output().context("running `rustup which clippy-driver`")?;
+        if !out.status.success() {
+            bail!("clippy-driver not found for the {toolchain:?} toolchain: `rustup component add clippy`");
+        }
+        let driver = String::from_utf8_lossy(&out.stdout).trim().to_string();
+        command
+            .env("RUSTC_WORKSPACE_WRAPPER", driver)
+            .env("CLIPPY_ARGS", "-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__");
+    }
     if toolchain == Toolchain::Nightly {
         command.args(["-Zbuild-std=std,panic_abort", "--config", NIGHTLY_FLAGS]);
         // The outer `cargo run` names its own toolchain's tools; this build has its own.
