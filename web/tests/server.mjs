@@ -19,7 +19,11 @@ export function serve(dist, extra = {}) {
     if (!file.startsWith(dist)) { res.writeHead(403); res.end(); return; }
     if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
     if (!fs.existsSync(file)) { res.writeHead(404); res.end('404'); return; }
-    const headers = { 'Content-Type': TYPES[path.extname(file)] || 'application/octet-stream', 'Cache-Control': 'no-cache', 'Vary': 'Accept-Encoding' };
+    // The wasm builds' folders are cached for an hour, the rest revalidated, as
+    // `cargo site serve` does (web/site/src/serve.rs): a page loaded again reuses
+    // the wasm and Chromium's compiled code for it.
+    const cached = ['pkg', 'pkg-webgl2'].some((dir) => file.startsWith(path.join(dist, dir) + path.sep));
+    const headers = { 'Content-Type': TYPES[path.extname(file)] || 'application/octet-stream', 'Cache-Control': cached ? 'public, max-age=3600' : 'no-cache', 'Vary': 'Accept-Encoding' };
     const accept = req.headers['accept-encoding'] || '';
     for (const [ext, coding] of [['.br', 'br'], ['.gz', 'gzip']]) {
       if (new RegExp(`\\b${coding}\\b(?!;q=0)`).test(accept) && fs.existsSync(file + ext)) {
