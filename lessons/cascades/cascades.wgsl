@@ -7,8 +7,15 @@
 
 struct Uniforms {
     clip_from_world: mat4x4<f32>,
-    // Light clip space from world, one per cascade (orthographic: w = 1).
-    cascade_clip: array<mat4x4<f32>, 4>,
+    // Light space from world: the sun's view, the same for every cascade.
+    sun_view: mat4x4<f32>,
+    // Cascade i's orthographic projection of light space: it scales and offsets
+    // each axis, clip = scale * light + offset. Four vectors, not four matrices:
+    // the cascade differs from pixel to pixel, and a matrix picked per pixel is
+    // sixteen loads per pixel where a vector is four (on a CPU rasteriser, each
+    // a gather over the pixels of a quad).
+    cascade_scale: array<vec4<f32>, 4>,
+    cascade_offset: array<vec4<f32>, 4>,
     // The picture's eye (for the side the viewer sees).
     eye: vec4<f32>,
     // The walker's eye and unit forward: cascades are chosen by depth along it,
@@ -58,6 +65,12 @@ fn vs_main(v: SceneVertex) -> SceneVaryings {
     return scene_varyings(v, u.clip_from_world);
 }
 
+// Where `p` falls in cascade i's light clip space.
+fn cascade_clip(i: u32, p: vec3<f32>) -> vec3<f32> {
+    let light = (u.sun_view * vec4<f32>(p, 1.0)).xyz;
+    return u.cascade_scale[i].xyz * light + u.cascade_offset[i].xyz;
+}
+
 // Whether the sun reaches `world` by cascade i's map: 1 lit, 0 shadow. The point
 // moves off its surface by 1.5 of the cascade's texels along the normal and 2 cm
 // toward the sun first (crate::truth::depth_map::Offset, which tests/cascades.rs
@@ -65,7 +78,7 @@ fn vs_main(v: SceneVertex) -> SceneVaryings {
 // offset a lit surface shadows itself between centres ("acne").
 fn lit_in(i: u32, world: vec3<f32>, face: vec3<f32>) -> f32 {
     let p = world + face * (1.5 * u.texel[i]) + u.toward.xyz * 0.02;
-    let ndc = (u.cascade_clip[i] * vec4<f32>(p, 1.0)).xyz;
+    let ndc = cascade_clip(i, p);
     if any(abs(ndc.xy) > vec2<f32>(1.0)) | (ndc.z < 0.0) | (ndc.z > 1.0) {
         return 1.0; // off the map: the map knows nothing, call it lit
     }
@@ -75,7 +88,7 @@ fn lit_in(i: u32, world: vec3<f32>, face: vec3<f32>) -> f32 {
 
 // Where `world` falls on cascade i's map, in texels.
 fn texel_of(i: u32, world: vec3<f32>) -> vec2<f32> {
-    let ndc = (u.cascade_clip[i] * vec4<f32>(world, 1.0)).xy;
+    let ndc = cascade_clip(i, world).xy;
     return vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * u.resolution;
 }
 

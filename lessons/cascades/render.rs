@@ -23,7 +23,9 @@ const DEPTH_STRIDE: u64 = 256;
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct Uniforms {
     clip_from_world: [f32; 16],
-    cascade_clip: [[f32; 16]; 4],
+    sun_view: [f32; 16],
+    cascade_scale: [[f32; 4]; 4],
+    cascade_offset: [[f32; 4]; 4],
     eye: [f32; 4],
     walker_eye: [f32; 4],
     walker_forward: [f32; 4],
@@ -38,8 +40,8 @@ struct Uniforms {
     _pad: [f32; 3],
 }
 
-// 448 bytes, as the WGSL struct: five matrices, six vec4s, eight scalars.
-const _: () = assert!(std::mem::size_of::<Uniforms>() == 448);
+// 384 bytes, as the WGSL struct: two matrices, fourteen vec4s, eight scalars.
+const _: () = assert!(std::mem::size_of::<Uniforms>() == 384);
 
 const TINT: u32 = 1;
 const HEATMAP: u32 = 2;
@@ -372,18 +374,21 @@ impl CascadedShadows {
         eye: Vec3,
         flags: u32,
     ) -> Uniforms {
-        let mut cascade_clip = [[0.0; 16]; 4];
+        let (mut cascade_scale, mut cascade_offset) = ([[0.0; 4]; 4], [[0.0; 4]; 4]);
         let mut splits = [f32::MAX; 4];
         let mut texel = [0.0; 4];
         for (i, fit) in cascades.fits.iter().enumerate().take(4) {
-            cascade_clip[i] = fit.clip_from_world.to_cols_array();
+            cascade_scale[i] = fit.scale.extend(0.0).to_array();
+            cascade_offset[i] = fit.offset.extend(0.0).to_array();
             splits[i] = cascades.splits[i + 1];
             texel[i] = fit.texel.max_element();
         }
         let limited = if s.fit == Coverage::Scene { 0 } else { LIMITED };
         Uniforms {
             clip_from_world: clip_from_world.to_cols_array(),
-            cascade_clip,
+            sun_view: crate::truth::cascades::light_from_world(toward(frame.state)).to_cols_array(),
+            cascade_scale,
+            cascade_offset,
             eye: eye.extend(1.0).to_array(),
             walker_eye: walker.eye.extend(1.0).to_array(),
             walker_forward: walker.forward.normalize().extend(0.0).to_array(),

@@ -97,6 +97,11 @@ pub fn light_from_world(toward: Vec3) -> Mat4 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LightFit {
     pub clip_from_world: Mat4,
+    /// The same projection after the sun's view ([`light_from_world`], one for every
+    /// map of a sun): an orthographic projection only scales and offsets light
+    /// space, `clip = scale * light + offset`, each axis on its own.
+    pub scale: Vec3,
+    pub offset: Vec3,
     pub texel: Vec2,
     pub resolution: u32,
 }
@@ -164,6 +169,8 @@ pub fn fit(points: &[Vec3], toward: Vec3, resolution: u32, fit: Fit, casters: &[
         Mat4::orthographic_rh(x0, x1.max(x0 + 1e-4), y0, y1.max(y0 + 1e-4), -zhi.z - margin, -zlo.z + margin);
     LightFit {
         clip_from_world: ortho * view,
+        scale: Vec3::new(ortho.x_axis.x, ortho.y_axis.y, ortho.z_axis.z),
+        offset: ortho.w_axis.truncate(),
         texel: Vec2::new((x1 - x0) / res, (y1 - y0) / res),
         resolution: resolution.max(1),
     }
@@ -312,6 +319,11 @@ mod tests {
             for p in corners.iter().chain(&casters) {
                 let z = f.clip_from_world.project_point3(*p).z;
                 assert!((0.0..=1.0).contains(&z), "{how:?}: {p} at depth {z}");
+                // The shader's form of the same projection: the sun's view, then
+                // the fit's scale and offset (to float round-off at 160 m).
+                let split = f.scale * light_from_world(toward).transform_point3(*p) + f.offset;
+                let whole = f.clip_from_world.project_point3(*p);
+                assert!(split.distance(whole) < 1e-5, "{how:?}: {p}: {split} against {whole}");
             }
         }
     }
