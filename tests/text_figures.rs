@@ -101,9 +101,9 @@ fn every_quoted_figure_is_what_the_lesson_measures() {
     let gpu = gpu();
     let all: Vec<&Figure> = figures().iter().collect();
     // The rows are measured on as many threads as there are cores (up to 4): the ray
-    // tracer is single-threaded, and most of each row's time. On two cores the test
-    // took 58 s here; on one thread it took 145 s of the last CI rehearsal. Each row
-    // has its own Stage; they share the device.
+    // tracer is single-threaded, and most of each row's time. In a fresh clone's run
+    // on two cores the test took 103 s, on one thread 145 s. Each row has its own
+    // Stage; they share the device.
     let next = std::sync::atomic::AtomicUsize::new(0);
     let values = std::sync::Mutex::new(vec![f64::NAN; all.len()]);
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(1, 4);

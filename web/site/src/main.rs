@@ -50,7 +50,20 @@ fn run(args: Vec<String>) -> Result<()> {
     let base = base_url(&args)?;
     let base = base.as_deref();
     match args.first().map(String::as_str) {
-        Some("build") => build(&root, &dist, base, args.iter().any(|a| a == "--clippy")),
+        Some("build") => {
+            let mut rest = args[1..].iter();
+            let mut clippy = false;
+            while let Some(flag) = rest.next() {
+                match flag.as_str() {
+                    "--clippy" => clippy = true,
+                    "--base-url" => {
+                        rest.next();
+                    }
+                    other => bail!("unknown option `{other}`\n{USAGE}"),
+                }
+            }
+            build(&root, &dist, base, clippy)
+        }
         Some("pages") => {
             write::write_all(&root, &dist, base)?;
             deck::write(&root, &dist, base)?;
