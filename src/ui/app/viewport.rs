@@ -354,9 +354,8 @@ impl App {
         // egui frame of the plot takes about 60 ms to show; a fixed 12 ms slice left
         // the sweep a sixth of the time (3 min for the 65 states on WebGPU).
         if resting {
-            let start = web_time::Instant::now();
-            sweep.update(&self.gpu, &self.stage.state, Some(self.sweep_pacer.budget(start)));
-            self.sweep_pacer.worked(start, start.elapsed());
+            sweep.update(&self.gpu, &self.stage.state, Some(self.sweep_pacer.budget(now)));
+            self.sweep_pacer.worked(now, now.elapsed());
             if sweep.busy() {
                 ui.ctx().request_repaint();
             } else {
