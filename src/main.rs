@@ -7,8 +7,8 @@ fn main() {
         .init();
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = shadowlab::edges::cli::parse(&args).and_then(|command| match command {
-        shadowlab::edges::cli::Command::App { lesson, lang } => {
-            shadowlab::ui::app::run_native(lesson.as_deref(), lang)
+        shadowlab::edges::cli::Command::App { lesson, lang, model } => {
+            shadowlab::ui::app::run_native(lesson.as_deref(), lang, model)
         }
         other => shadowlab::edges::cli::run(&other),
     });

@@ -201,6 +201,26 @@ fn bench_at_one_pixel_runs_every_lesson() {
     }
 }
 
+/// A reader that stops early (`shadowlab lessons | head -1`) ends the output
+/// quietly, with success: no panic about a broken pipe. The reader here is gone
+/// before the program writes, so its first write meets the closed pipe.
+#[test]
+fn a_reader_that_stops_early_ends_the_output_quietly() {
+    for args in [&["lessons"][..], &["--help"], &["shader", "--lesson", "shadow-maps", "--with-prelude"]] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_shadowlab"))
+            .args(args)
+            .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("run shadowlab");
+        drop(child.stdout.take());
+        let o = child.wait_with_output().unwrap();
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"), "{args:?}: {}", stderr(&o));
+    }
+}
+
 #[test]
 fn bad_input_is_one_line_and_exit_2() {
     for args in [
@@ -219,6 +239,15 @@ fn bad_input_is_one_line_and_exit_2() {
         vec!["render", "--lesson"],
         vec!["frobnicate"],
         vec!["bench", "--frames", "0"],
+        vec!["bench", "--scaling", "--model", "x.glb"],
+        vec!["bench", "--scaling", "--lesson", "cascades"],
+        vec!["bench", "--scaling", "--lesson", "nope"],
+        vec!["bench", "--compute", "yes"],
+        vec!["bench", "--scaling", "--compute", "maybe"],
+        vec!["render", "--lesson", "shadow-maps", "--out", "x.png", "--model", "/nonexistent/model.glb"],
+        vec!["render", "--lesson", "shadow-maps", "--out", "x.png", "--set", "model=teapot"],
+        vec!["render", "--lesson", "cascades", "--out", "x.png", "--set", "model=bunny"],
+        vec!["render", "--lesson", "shadow-maps", "--out", "x.png", "--set", "model-scale=2"],
         vec!["app", "--lang", "de"],
     ] {
         let o = shadowlab(&args);
@@ -230,6 +259,17 @@ fn bad_input_is_one_line_and_exit_2() {
         assert!(!stderr(&o).contains("panicked"), "{args:?}");
     }
     assert!(!std::path::Path::new("x.png").exists(), "a failed render wrote a file");
+}
+
+/// `bench --scaling`'s exponent: the slope in log-log, 1 for time linear in the
+/// triangles, 0.5 for its square root.
+#[test]
+fn the_growth_exponent_is_the_log_log_slope() {
+    use shadowlab::edges::cli::growth_exponent;
+    let linear = growth_exponent(&[(1e4, 2.0), (1e5, 20.0), (1e6, 200.0)]);
+    assert!((linear - 1.0).abs() < 1e-9, "{linear}");
+    let root = growth_exponent(&[(1e4, 1.0), (1e6, 10.0)]);
+    assert!((root - 0.5).abs() < 1e-9, "{root}");
 }
 
 /// Clamped values are accepted with a note, not an error.

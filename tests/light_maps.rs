@@ -27,8 +27,8 @@ fn bake_matches_the_truth_at_texel_centres() {
     let gpu = gpu();
     let s = state(&gpu, "light-maps", &[("res", "256")]);
     let receiver = ReceiverDesc { plane: s.common.plane(), ..ReceiverDesc::default() };
-    let scene = Scene::demo(receiver);
-    let input = bake_input(&s, receiver);
+    let scene = Scene::demo(receiver.clone());
+    let input = bake_input(&s, receiver.clone());
     let occlusion = Occlusion::new(&scene);
     let mut bake = Bake::new(input.clone(), &scene);
     bake.step(&occlusion, None);
@@ -153,8 +153,8 @@ fn atlas_matches_the_truth_at_its_texels() {
     let gpu = gpu();
     let s = state(&gpu, "light-maps", &[]);
     let receiver = ReceiverDesc { plane: s.common.plane(), ..ReceiverDesc::default() };
-    let scene = Scene::demo(receiver);
-    let input = bake_input(&s, receiver);
+    let scene = Scene::demo(receiver.clone());
+    let input = bake_input(&s, receiver.clone());
     let mut bake = Bake::new(input, &scene);
     bake.step(&Occlusion::new(&scene), None);
     let all: Vec<_> = TruthMesh::from_scene(&scene).into_iter().flat_map(|m| m.triangles).collect();

@@ -121,3 +121,46 @@ fn range(desc: &shadowlab::course::lesson::LessonDesc) -> Option<(i32, i32, i32)
         _ => None,
     }
 }
+
+/// Fifty models loaded one after another into a lesson (each read from its file
+/// bytes again, the bunny and the open bowl in turn), each rendered: the GPU's
+/// live objects are where they were after the first, and every model but the one
+/// loaded last is freed (no state, scene or cache keeps a replaced model).
+#[test]
+fn loading_one_model_after_another_leaks_nothing() {
+    use shadowlab::truth::model::{gltf, samples};
+    use std::sync::{Arc, Weak};
+    let gpu = common::gpu();
+    let target = Target::new(&gpu, 64, 36).unwrap();
+    let bowl = samples::bowl(24, 6).unwrap();
+    let bowl = gltf::glb(&[gltf::Primitive {
+        positions: bowl.positions,
+        indices: Some(bowl.indices),
+        mode: 4,
+        matrix: glam::Mat4::IDENTITY,
+    }]);
+    let files = [samples::BUNNY_GLB.to_vec(), bowl];
+    for lesson in ["shadow-volumes", "light-maps", "vertex-shadows"] {
+        let mut stage = Stage::new(&gpu, shadowlab::course::lessons::find(lesson).unwrap());
+        let load = |i: usize, stage: &mut Stage| {
+            let model = Arc::new(gltf::load("m.glb", &files[i % 2]).unwrap());
+            let weak = Arc::downgrade(&model);
+            stage.state.set_model(Some(model)).unwrap();
+            stage.render(&gpu, &target);
+            weak
+        };
+        // Two of each first: the lesson's buffers and caches at their size.
+        for i in 0..4 {
+            load(i, &mut stage);
+        }
+        settle(&gpu, &target);
+        let before = counts(&gpu);
+        let loaded: Vec<Weak<_>> = (0..50).map(|i| load(i, &mut stage)).collect();
+        settle(&gpu, &target);
+        let after = counts(&gpu);
+        eprintln!("{lesson}: live GPU objects before → after 50 models: {:?} → {:?}", before.0, after.0);
+        assert_eq!(after.0, before.0, "{lesson}: GPU objects left behind by replaced models");
+        let alive = loaded.iter().filter(|w| w.strong_count() > 0).count();
+        assert_eq!(alive, 1, "{lesson}: {alive} of 50 models still held; only the last should be");
+    }
+}

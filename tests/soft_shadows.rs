@@ -170,7 +170,7 @@ fn with_a_point_light_every_method_agrees_with_the_hard_truth() {
 fn the_reference_has_converged() {
     let gpu = gpu();
     let st = state(&gpu, "soft-shadows", &[("light-size", "2")]);
-    let scene = shadowlab::truth::scene::Scene::demo((st.desc().receiver)(&st));
+    let scene = st.desc().scene_of(&st);
     let light = area_light(&st, &scene);
     let clip = st.clip_from_world(SIZE.0, SIZE.1);
     let meshes = TruthMesh::from_scene(&scene);

@@ -279,6 +279,7 @@ pub static DESC: LessonDesc = LessonDesc {
     sun: Some(toward),
     view: Some(view),
     animate: Some(animate),
+    models: false,
     view_only: &["colors", "inset", "heatmap"],
     // `bash .ci/bench`: four cascades of 2048² at 1280×720, GPU time per pass.
     bench_res: &[2048],

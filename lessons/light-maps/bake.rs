@@ -41,7 +41,7 @@ impl BakeInput {
     /// What the atlas's layout depends on (not the lights: a moved light re-bakes
     /// into the same layout).
     pub fn atlas_key(&self) -> AtlasKey {
-        (self.receiver, self.size, self.padding, self.max_side)
+        (self.receiver.clone(), self.size, self.padding, self.max_side)
     }
 }
 

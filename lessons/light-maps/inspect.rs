@@ -24,8 +24,8 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
     if probe.mesh().role != Role::Receiver {
         return occluder(probe, &s);
     }
-    let receiver = probe.scene.receiver;
-    let input = bake_input(probe.state, receiver);
+    let receiver = &probe.scene.receiver;
+    let input = bake_input(probe.state, receiver.clone());
     let n = input.size;
     let (tu, tv) = receiver.plane.tangents();
     let p = point - receiver.plane.point;
@@ -34,7 +34,7 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
     // One texel's baked visibility (the G channel, 0..255), clamped to the edge.
     let texel = |i: i32, j: i32| {
         let (i, j) = (i.clamp(0, n as i32 - 1) as u32, j.clamp(0, n as i32 - 1) as u32);
-        let centre = texel_centre(&receiver, n, i, j);
+        let centre = texel_centre(receiver, n, i, j);
         ((i, j), centre, bake_texel(&occlusion, &receiver.plane, centre, &input.lights)[1])
     };
     let taps: Vec<(Texel, f32)> = lookup(s.filter, glam::Vec2::new(u, v) * n as f32, texel);
@@ -180,7 +180,7 @@ enum Kind {
 /// where the triangle faces it.
 fn occluder(probe: &Probe<'_>, s: &Settings) -> Explanation {
     let mut e = Explanation::default();
-    let input = bake_input(probe.state, probe.scene.receiver);
+    let input = bake_input(probe.state, probe.scene.receiver.clone());
     let atlas = atlas(probe, &input);
     let surface = probe.surface;
     let Some(at) = atlas.texel_position(surface.mesh, surface.triangle, surface.barycentric) else {

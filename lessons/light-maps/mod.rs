@@ -262,8 +262,8 @@ fn follow_lights(before: &State, state: &mut State) {
 pub fn bake_input(state: &State, receiver: crate::truth::scene::ReceiverDesc) -> BakeInput {
     let s: Settings = state.settings();
     let (n, radius) = (s.samples.max(1), s.radius);
-    let light =
-        |on: bool, p: Vec3| if on { light_samples(p, &receiver.plane, n, radius) } else { Vec::new() };
+    let plane = receiver.plane;
+    let light = |on: bool, p: Vec3| if on { light_samples(p, &plane, n, radius) } else { Vec::new() };
     BakeInput {
         receiver,
         lights: vec![light(s.light1_on, s.baked_light), light(s.light2_on, s.baked_light2)],

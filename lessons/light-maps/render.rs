@@ -329,7 +329,7 @@ impl LightMaps {
     /// Start a bake when its input changed, advance it within the budget, upload the
     /// rows it finished.
     fn advance_bake(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
-        let input = bake_input(frame.state, frame.scene.receiver);
+        let input = bake_input(frame.state, frame.scene.receiver.clone());
         let key = input.atlas_key();
         self.update_textures(gpu, frame, input.size, key, &input);
         let Some(atlas) = &self.atlas else { return };
@@ -338,7 +338,7 @@ impl LightMaps {
             self.bake = Some(Bake::with_atlas(input, atlas.atlas.clone()));
         }
         if self.occlusion.as_ref().is_none_or(|(r, _)| *r != frame.scene.receiver) {
-            self.occlusion = Some((frame.scene.receiver, Occlusion::new(frame.scene)));
+            self.occlusion = Some((frame.scene.receiver.clone(), Occlusion::new(frame.scene)));
         }
         let (Some(bake), Some((_, occlusion)), Some(map)) = (&mut self.bake, &self.occlusion, &self.map)
         else {
@@ -435,7 +435,7 @@ fn pinned_texel(frame: &Frame<'_>, atlas: Option<&Atlas>) -> Option<(u32, [u32; 
     let mesh = frame.scene.meshes.get(surface.mesh)?;
     if mesh.role == Role::Receiver {
         let n = frame.state.settings::<Settings>().texels;
-        let r = frame.scene.receiver;
+        let r = &frame.scene.receiver;
         let (tu, tv) = r.plane.tangents();
         let p = surface.point - r.plane.point;
         let texel = |d: f32| ((d / r.size + 0.5) * n as f32).floor().clamp(0.0, n as f32 - 1.0) as u32;

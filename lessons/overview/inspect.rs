@@ -28,7 +28,7 @@ fn scene_of(receiver: ReceiverDesc) -> Rc<(Scene, Rays)> {
         if let Some((_, found)) = kept.iter().find(|(r, _)| *r == receiver) {
             return found.clone();
         }
-        let scene = Scene::demo(receiver);
+        let scene = Scene::demo(receiver.clone());
         let rays = Rays::new(&scene);
         let built = Rc::new((scene, rays));
         // One receiver per technique, and room for a change of one of them.
@@ -76,7 +76,7 @@ pub fn inspect(state: &State, pick: Pick, size: (u32, u32)) -> Inspection {
     let mut any: Option<Inspection> = None;
     for (i, desc) in descs.iter().enumerate() {
         let Some(tile_state) = desc.tile_state(state, state.max_texture) else { continue };
-        let scene = scene_of((desc.receiver)(&tile_state));
+        let scene = scene_of(desc.receiver_of(&tile_state));
         let inspection = inspect_with(&tile_state, &scene.0, &scene.1, spot, tile);
         let visibility = inspection.explanation.as_ref().map(|e| e.visibility);
         views.push(ViewVerdict { area: area_of(i as u32), id: desc.id, verdict: inspection.verdict });

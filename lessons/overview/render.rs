@@ -176,7 +176,7 @@ impl Overview {
             return;
         }
         if self.tracer.as_ref().is_none_or(|(k, _)| *k != key) {
-            let scene = Scene::demo(frame.scene.receiver);
+            let scene = Scene::demo(frame.scene.receiver.clone());
             let clip_from_world = s.clip_from_world(w, h);
             let tracer =
                 Tracer::new(&TruthMesh::from_scene(&scene), clip_from_world, s.truth_light(&scene), w, h);

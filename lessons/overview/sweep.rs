@@ -151,7 +151,7 @@ impl Sweep {
         if self.truth_view != Some(view_key(overview, self.size)) {
             self.truths.clear();
         }
-        let receivers: Vec<ReceiverDesc> = self.plan.iter().map(|p| (p.desc.receiver)(&p.state)).collect();
+        let receivers: Vec<ReceiverDesc> = self.plan.iter().map(|p| p.desc.receiver_of(&p.state)).collect();
         self.truths.retain(|(d, _)| receivers.contains(d));
         self.tracer = None;
         self.truth_view = Some(view_key(overview, self.size));
@@ -326,11 +326,11 @@ impl Sweep {
 
     fn reading(&mut self, _gpu: &Gpu) -> Step {
         let spec = &self.plan[self.next];
-        let receiver = (spec.desc.receiver)(&spec.state);
+        let receiver = spec.desc.receiver_of(&spec.state);
         // The truth of this point's scene: traced once per receiver.
         if !self.truths.iter().any(|(d, _)| *d == receiver) {
             if self.tracer.as_ref().is_none_or(|(d, _)| *d != receiver) {
-                let scene = Scene::demo(receiver);
+                let scene = Scene::demo(receiver.clone());
                 let clip = spec.state.clip_from_world(self.size.0, self.size.1);
                 let tracer = Tracer::new(
                     &TruthMesh::from_scene(&scene),
@@ -339,7 +339,7 @@ impl Sweep {
                     self.size.0,
                     self.size.1,
                 );
-                self.tracer = Some((receiver, tracer));
+                self.tracer = Some((receiver.clone(), tracer));
             }
             if let Some((_, tracer)) = &mut self.tracer {
                 tracer.rows(8);

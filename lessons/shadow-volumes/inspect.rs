@@ -78,9 +78,9 @@ fn crossing(eye: Vec3, dir: Vec3, tri: [Vec4; 3]) -> Option<(f32, bool)> {
 /// A mesh's edge adjacency, kept for the meshes seen last: it depends on the
 /// triangles only, not on the light or the camera, and at 512 segments building it
 /// is most of an explanation's time. The key is a hash of the whole mesh.
-fn adjacency_of(mesh: &crate::truth::scene::Mesh) -> Result<std::rc::Rc<Adjacency>, String> {
+fn adjacency_of(mesh: &crate::truth::scene::Mesh) -> std::rc::Rc<Adjacency> {
     use std::hash::{Hash, Hasher};
-    type Kept = Vec<(u64, Result<std::rc::Rc<Adjacency>, String>)>;
+    type Kept = Vec<(u64, std::rc::Rc<Adjacency>)>;
     thread_local! {
         static KEPT: std::cell::RefCell<Kept> = const { std::cell::RefCell::new(Vec::new()) };
     }
@@ -95,7 +95,7 @@ fn adjacency_of(mesh: &crate::truth::scene::Mesh) -> Result<std::rc::Rc<Adjacenc
         if let Some((_, found)) = kept.iter().find(|(k, _)| *k == key) {
             return found.clone();
         }
-        let built = Adjacency::new(mesh).map(std::rc::Rc::new).map_err(|e| e.to_string());
+        let built = std::rc::Rc::new(Adjacency::new(mesh));
         // The demo scene's three occluders, and room for a change of tessellation.
         if kept.len() >= 6 {
             drop(kept.remove(0));
@@ -117,15 +117,12 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
         crate::truth::camera::NEAR / (probe.state.common.camera.target - eye).normalize().dot(dir).max(1e-6);
     let zfail = s.method == Method::ZFail;
     let mut crossings = Vec::new();
-    let mut skipped = Vec::new();
+    let mut open = Vec::new();
     for mesh in probe.scene.occluders() {
-        let adjacency = match adjacency_of(mesh) {
-            Ok(a) => a,
-            Err(e) => {
-                skipped.push(e);
-                continue;
-            }
-        };
+        let adjacency = adjacency_of(mesh);
+        if !adjacency.topology.is_closed() {
+            open.push(super::not_closed(mesh.name, adjacency.topology));
+        }
         // The caps too: z-fail draws them; z-pass does not, and is counted without.
         let volume = shadow_volume(&adjacency, light, VOLUME_INSET);
         for (k, tri) in volume.sides.iter().chain(&volume.caps).enumerate() {
@@ -273,12 +270,12 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
             )
         });
     }
-    if !skipped.is_empty() {
+    for (k, note) in open.iter().enumerate() {
         e.steps.push(Step::new(
-            "skipped",
-            skipped.join("; "),
-            format!("No volume (not closed): {}", skipped.join("; ")),
-            format!("Без объёма (не замкнут): {}", skipped.join("; ")),
+            if k == 0 { "open-edges" } else { "open-edges-more" },
+            note.en.to_string(),
+            note.en.to_string(),
+            note.ru.to_string(),
         ));
     }
     e.marks.push(Mark { from: eye + dir * near, to: point, colour: [230, 230, 230] });

@@ -12,6 +12,13 @@
 //! 2. the volumes into the stencil buffer, depth test on, depth writes off;
 //! 3. the lit scene where the stencil is zero.
 
+// The GPU's extrusion (compute shaders: WebGPU, Vulkan), left out of the WebGL2
+// wasm, which has none and extrudes on the CPU.
+#[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
+mod extrude;
+#[cfg(all(target_arch = "wasm32", not(feature = "webgpu")))]
+#[path = "no_extrude.rs"]
+mod extrude;
 mod inspect;
 mod render;
 
@@ -27,6 +34,53 @@ use crate::state::settings::Settings as _;
 use crate::truth::scene::{SPHERE_CENTRE, SPHERE_RADIUS};
 use crate::truth::silhouette::{shadow_volume, Adjacency};
 use glam::{Mat4, Vec3, Vec4};
+
+/// What a frame's volumes cost, from either path: their triangles, and the
+/// screens they cover (the overdraw).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Counts {
+    pub sides: u32,
+    pub caps: u32,
+    pub overdraw: f32,
+}
+
+/// A sentence in each language, made at run time (a count in it).
+pub struct Said {
+    pub en: String,
+    pub ru: String,
+}
+
+impl Said {
+    pub fn get(&self, lang: Lang) -> &str {
+        match lang {
+            Lang::En => &self.en,
+            Lang::Ru => &self.ru,
+        }
+    }
+}
+
+/// What the panel and the inspector say of an occluder that is not a closed mesh
+/// (a loaded model with holes, seams or flipped faces): why the count breaks there.
+pub fn not_closed(name: &str, t: crate::truth::silhouette::Topology) -> Said {
+    // A loaded model's mesh is called "model".
+    let (en_name, ru_name) = if name == "model" { ("the model", "модели") } else { (name, name) };
+    Said {
+        en: format!(
+            "Not closed: {en_name} has {} open and {} non-manifold edges. The stencil counts a volume's \
+             front faces in and its back faces out, which adds up only if every volume is closed; \
+             along those edges the volume has no side, so a ray through the gap is counted in and \
+             never out (or out and never in). \"Show the wrong pixels\" paints where that breaks the shadow.",
+            t.open_edges, t.non_manifold_edges
+        ),
+        ru: format!(
+            "Не замкнут: у {ru_name} {} открытых и {} неманифолдных рёбер. Стенсил прибавляет на лицевых \
+             гранях объёма и вычитает на задних, и счёт сходится, только если каждый объём замкнут; \
+             вдоль этих рёбер у объёма нет боковой грани, и луч через щель входит, не выходя \
+             (или выходит, не входя). «Показать неверные пиксели» закрасит, где это ломает тень.",
+            t.open_edges, t.non_manifold_edges
+        ),
+    }
+}
 
 crate::choice! {
     pub enum Method {
@@ -61,6 +115,11 @@ crate::settings! {
 
 pub const SHADER: Shader =
     Shader { file: "shadow-volumes.wgsl", source: include_str!("shadow-volumes.wgsl") };
+
+#[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
+const SHADERS: &[Shader] = &[SHADER, extrude::SHADER];
+#[cfg(all(target_arch = "wasm32", not(feature = "webgpu")))]
+const SHADERS: &[Shader] = &[SHADER];
 
 const CARD: Card = Card {
     thumbnail: "show-stencil=1&show-volumes=1&camera=3.3,4,5.4",
@@ -149,6 +208,7 @@ const EXERCISES: &[Exercise] = &[
 
 pub static DESC: LessonDesc = LessonDesc {
     inspect: Some(Inspector::Surface(inspect::inspect)),
+    demo_only: &["segments", "view"],
     resolution: Some("segments"),
     receiver: |state| crate::truth::scene::ReceiverDesc {
         plane: state.common.plane(),
@@ -157,7 +217,7 @@ pub static DESC: LessonDesc = LessonDesc {
     },
     normalize: apply_view,
     bench_res: &[32, 512],
-    shaders: &[SHADER],
+    shaders: SHADERS,
     // Stencil counts and a mask-only pass over its own picture: into a target only.
     on_screen: false,
     text_en: crate::lesson_text!("en.md"),

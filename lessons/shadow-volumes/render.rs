@@ -2,6 +2,7 @@
 //! and passes); the course part (settings, card, exercises, the registry row) is
 //! `mod.rs` beside it.
 
+use super::extrude::GpuVolumes;
 use super::*;
 use crate::gpu::{
     color_target, scene_depth, scene_targets, Gpu, LineRenderer, LineVertex, Out, PipelineSpec, Recorded,
@@ -46,14 +47,20 @@ pub fn screen_coverage(clip_from_world: Mat4, tri: &[Vec4; 3]) -> f32 {
     twice_area.abs() / 2.0 / 4.0 // NDC spans 2 × 2
 }
 
+/// The light, the sphere's segments, the receiver, and whether the caps are in.
+type VolumesKey = (Vec3, u32, crate::truth::scene::ReceiverDesc, bool);
+
+/// The volumes extruded on the CPU (WebGL2's path, and any scene too large for the
+/// GPU's), for one light.
 struct Volumes {
-    key: (Vec3, u32, crate::truth::scene::ReceiverDesc, bool),
+    key: VolumesKey,
     buffer: Option<wgpu::Buffer>,
     sides: u32,
     caps: u32,
     triangles: Vec<[Vec4; 3]>,
     silhouette: Vec<LineVertex>,
-    skipped: Vec<String>,
+    /// The camera the overdraw was summed for.
+    overdraw_for: Option<Mat4>,
 }
 
 pub struct ShadowVolumes {
@@ -67,9 +74,15 @@ pub struct ShadowVolumes {
     stencil_overlay: wgpu::RenderPipeline,
     lines: LineRenderer,
     /// Edge adjacency depends on the meshes only, not on the light: built once per scene.
-    adjacency: Option<(crate::truth::scene::ReceiverDesc, Vec<Result<Adjacency, String>>)>,
+    adjacency: Option<(crate::truth::scene::ReceiverDesc, Vec<Adjacency>)>,
+    /// The occluders that are not closed meshes, with their edges' counts.
+    open: Vec<(&'static str, crate::truth::silhouette::Topology)>,
+    /// The GPU's extrusion, where the device has compute shaders; this scene's
+    /// volumes are its where it holds the scene (see [`ShadowVolumes::on_gpu`]).
+    on_gpu: Option<GpuVolumes>,
+    /// The CPU's volumes, where they are not.
     volumes: Option<Volumes>,
-    overdraw: f32,
+    counts: Counts,
 }
 
 /// What every pipeline of this lesson shares: its layout and its module. No culling:
@@ -103,7 +116,24 @@ impl<'a> Parts<'a> {
 }
 
 impl ShadowVolumes {
+    /// The lesson, extruding on the GPU where the device can and is not a CPU's
+    /// ([`Gpu::compute`]).
     pub fn new(gpu: &Gpu) -> Self {
+        Self::with_path(gpu, true)
+    }
+
+    /// The lesson extruding on the CPU whatever the device (the tests compare both).
+    pub fn on_cpu(gpu: &Gpu) -> Self {
+        Self::with_path(gpu, false)
+    }
+
+    /// The GPU's extrusion where it holds this scene (the device has compute shaders
+    /// and the scene fits its limits); `None`: the CPU's volumes.
+    fn on_gpu(&self) -> Option<&GpuVolumes> {
+        self.on_gpu.as_ref().filter(|g| g.holds_scene())
+    }
+
+    fn with_path(gpu: &Gpu, compute: bool) -> Self {
         let module = gpu.shader(SHADER);
         let crate::gpu::UniformBinding { buffer: uniforms, bind_group, pipeline_layout } =
             gpu.uniform_binding("shadow-volumes", std::mem::size_of::<Uniforms>());
@@ -195,6 +225,26 @@ impl ShadowVolumes {
             wgpu::DepthStencilState { stencil: stencil(equal, equal), ..scene_depth(false, C::Always) },
             &translucent,
         );
+        let on_gpu = compute
+            .then(|| {
+                GpuVolumes::new(gpu, || {
+                    gpu.pipeline(PipelineSpec {
+                        primitive: wgpu::PrimitiveState {
+                            topology: wgpu::PrimitiveTopology::LineList,
+                            ..Default::default()
+                        },
+                        ..parts.spec(
+                            "volumes: silhouette",
+                            "vs_volume",
+                            "fs_silhouette",
+                            &volume_buffers,
+                            scene_depth(false, C::LessEqual),
+                            &color_target(None),
+                        )
+                    })
+                })
+            })
+            .flatten();
         Self {
             uniforms,
             bind_group,
@@ -205,48 +255,68 @@ impl ShadowVolumes {
             stencil_overlay,
             lines: LineRenderer::new(gpu),
             adjacency: None,
+            open: Vec::new(),
+            on_gpu,
             volumes: None,
-            overdraw: 0.0,
+            counts: Counts::default(),
         }
     }
 
-    fn update_volumes(&mut self, gpu: &Gpu, frame: &Frame<'_>, zfail: bool) {
-        let light = frame.state.common.light;
-        let key = (light, frame.state.settings::<Settings>().segments, frame.scene.receiver, zfail);
-        if self.volumes.as_ref().is_some_and(|v| v.key == key) {
+    /// The scene's edge adjacency, built again when its meshes change (and sent to
+    /// the GPU's extrusion, which takes it if it fits).
+    fn update_adjacency(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
+        if self.adjacency.as_ref().is_some_and(|(r, _)| *r == frame.scene.receiver) {
             return;
         }
-        if self.adjacency.as_ref().is_none_or(|(r, _)| *r != frame.scene.receiver) {
-            let meshes =
-                frame.scene.occluders().map(|m| Adjacency::new(m).map_err(|e| e.to_string())).collect();
-            self.adjacency = Some((frame.scene.receiver, meshes));
+        let meshes: Vec<Adjacency> = frame.scene.occluders().map(Adjacency::new).collect();
+        self.open = meshes.iter().filter(|a| !a.topology.is_closed()).map(|a| (a.name, a.topology)).collect();
+        if let Some(g) = &mut self.on_gpu {
+            g.set_meshes(gpu, &meshes);
         }
+        self.adjacency = Some((frame.scene.receiver.clone(), meshes));
+        self.volumes = None;
+    }
+
+    /// The CPU's volumes for the frame's light, and their overdraw for its camera.
+    fn update_volumes(&mut self, gpu: &Gpu, frame: &Frame<'_>, zfail: bool, clip_from_world: Mat4) {
+        let light = frame.state.common.light;
+        let key = (light, frame.state.settings::<Settings>().segments, frame.scene.receiver.clone(), zfail);
+        if self.volumes.as_ref().is_none_or(|v| v.key != key) {
+            self.volumes = Some(self.extrude_on_cpu(gpu, key, light, zfail));
+        }
+        let Some(v) = &mut self.volumes else { return };
+        // Summed over every volume triangle: once per camera, not every frame.
+        if v.overdraw_for != Some(clip_from_world) {
+            v.overdraw_for = Some(clip_from_world);
+            self.counts.overdraw = v.triangles.iter().map(|t| screen_coverage(clip_from_world, t)).sum();
+        }
+        self.counts.sides = v.sides;
+        self.counts.caps = v.caps;
+    }
+
+    fn extrude_on_cpu(&self, gpu: &Gpu, key: VolumesKey, light: Vec3, zfail: bool) -> Volumes {
         let mut triangles = Vec::new();
         let mut silhouette = Vec::new();
-        let mut skipped = Vec::new();
         let (mut sides, mut caps) = (0, 0);
+        // Every mesh's sides first, then the caps: "show volumes" draws the sides
+        // alone, the buffer's first `sides` triangles.
+        let mut all_caps = Vec::new();
         let adjacencies = self.adjacency.as_ref().map_or(&[][..], |(_, a)| a);
         for adjacency in adjacencies {
-            let adjacency = match adjacency {
-                Ok(a) => a,
-                Err(e) => {
-                    skipped.push(e.clone());
-                    continue;
-                }
-            };
             let volume = shadow_volume(adjacency, light, VOLUME_INSET);
             sides += volume.sides.len() as u32;
             triangles.extend_from_slice(&volume.sides);
             if zfail {
                 caps += volume.caps.len() as u32;
-                triangles.extend_from_slice(&volume.caps);
+                all_caps.extend_from_slice(&volume.caps);
             }
-            for (a, b) in adjacency.silhouette(light) {
+            for &(a, b) in &volume.silhouette {
                 let c = Vec3::new(1.0, 0.9, 0.2);
                 silhouette.push(LineVertex::new(adjacency.positions[a as usize], c));
                 silhouette.push(LineVertex::new(adjacency.positions[b as usize], c));
             }
         }
+        triangles.extend(all_caps);
         let flat: Vec<[f32; 4]> = triangles.iter().flat_map(|t| t.map(|p| p.to_array())).collect();
         let buffer = (!flat.is_empty()).then(|| {
             gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -255,14 +325,18 @@ impl ShadowVolumes {
                 usage: wgpu::BufferUsages::VERTEX,
             })
         });
-        self.volumes = Some(Volumes { key, buffer, sides, caps, triangles, silhouette, skipped });
+        Volumes { key, buffer, sides, caps, triangles, silhouette, overdraw_for: None }
     }
 }
 
 impl Lesson for ShadowVolumes {
-    /// The extruded volumes' vertices and the stencil byte per pixel they count in.
+    /// The extruded volumes' vertices (and, on the GPU, the room for their indices)
+    /// and the stencil byte per pixel they count in.
     fn memory_bytes(&self, (w, h): (u32, u32)) -> u64 {
-        let volumes = self.volumes.as_ref().and_then(|v| v.buffer.as_ref()).map_or(0, wgpu::Buffer::size);
+        let volumes = match self.on_gpu() {
+            Some(g) => g.memory_bytes(),
+            None => self.volumes.as_ref().and_then(|v| v.buffer.as_ref()).map_or(0, wgpu::Buffer::size),
+        };
         volumes + u64::from(w) * u64::from(h)
     }
 
@@ -272,9 +346,17 @@ impl Lesson for ShadowVolumes {
         let (state, s) = (frame.state, frame.state.settings::<Settings>());
         let zfail = s.method == Method::ZFail;
         let clip_from_world = state.common.camera.clip_from_world_infinite(target.aspect());
-        self.update_volumes(gpu, frame, zfail);
-        let Some(volumes) = &self.volumes else { return Recorded::Drawn };
-        self.overdraw = volumes.triangles.iter().map(|t| screen_coverage(clip_from_world, t)).sum();
+        self.update_adjacency(gpu, frame);
+        if let Some(g) = self.on_gpu.as_mut().filter(|g| g.holds_scene()) {
+            let light = state.common.light;
+            g.update(gpu, light, VOLUME_INSET, zfail, clip_from_world, frame.budget.is_none());
+            self.counts = g.counts();
+        } else {
+            self.update_volumes(gpu, frame, zfail, clip_from_world);
+        }
+        // The fields, not `self.on_gpu()`: the line renderer is borrowed beside them.
+        let on_gpu = self.on_gpu.as_ref().filter(|g| g.holds_scene());
+        let volumes = self.volumes.as_ref().filter(|_| on_gpu.is_none());
         let uniforms = Uniforms {
             clip_from_world: clip_from_world.to_cols_array(),
             light_position: state.common.light.extend(1.0).to_array(),
@@ -283,8 +365,8 @@ impl Lesson for ShadowVolumes {
         };
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         let (show_volumes, show_stencil) = (s.show_volumes, s.show_stencil);
-        if show_volumes {
-            self.lines.set(gpu, clip_from_world, &volumes.silhouette);
+        if let (true, Some(v)) = (show_volumes, volumes) {
+            self.lines.set(gpu, clip_from_world, &v.silhouette);
         }
         let mut encoder = gpu
             .device
@@ -299,10 +381,12 @@ impl Lesson for ShadowVolumes {
             pass.set_pipeline(self.ambient.get(target));
             frame.scene_gpu.draw_all(&mut pass);
             // Step 2: the volumes into the stencil buffer.
-            if let Some(buffer) = &volumes.buffer {
-                pass.set_pipeline(self.stencil[(!zfail) as usize].get(target));
+            pass.set_pipeline(self.stencil[(!zfail) as usize].get(target));
+            if let Some(g) = on_gpu {
+                g.draw_volumes(&mut pass, zfail);
+            } else if let Some((v, buffer)) = volumes.and_then(|v| Some((v, v.buffer.as_ref()?))) {
                 pass.set_vertex_buffer(0, buffer.slice(..));
-                pass.draw(0..volumes.triangles.len() as u32 * 3, 0..1);
+                pass.draw(0..v.triangles.len() as u32 * 3, 0..1);
             }
             // Step 3: the lit scene where the count is zero.
             pass.set_pipeline(self.lit.get(target));
@@ -320,48 +404,62 @@ impl Lesson for ShadowVolumes {
                 }
             }
             if show_volumes {
-                if let Some(buffer) = &volumes.buffer {
-                    pass.set_pipeline(&self.volume_overlay);
-                    pass.set_vertex_buffer(0, buffer.slice(..));
-                    pass.draw(0..volumes.sides * 3, 0..1);
+                pass.set_pipeline(&self.volume_overlay);
+                if let Some(g) = on_gpu {
+                    g.draw_sides(&mut pass);
+                    g.draw_lines(&mut pass);
+                } else if let Some(v) = volumes {
+                    if let Some(buffer) = &v.buffer {
+                        pass.set_vertex_buffer(0, buffer.slice(..));
+                        pass.draw(0..v.sides * 3, 0..1);
+                    }
+                    self.lines.draw(&mut pass);
                 }
-                self.lines.draw(&mut pass);
             }
         }
         gpu.queue.submit([encoder.finish()]);
         Recorded::Drawn
     }
 
+    /// The GPU's counts of a frame already drawn, when they come back.
+    fn work(
+        &mut self,
+        _state: &State,
+        _scene: &crate::truth::scene::Scene,
+        _budget: web_time::Duration,
+    ) -> bool {
+        let Some(g) = self.on_gpu.as_mut().filter(|g| g.holds_scene()) else { return false };
+        let pending = g.poll();
+        self.counts = g.counts();
+        pending
+    }
+
     fn status(&self, lang: Lang) -> Vec<String> {
-        let Some(v) = &self.volumes else { return Vec::new() };
+        if self.adjacency.is_none() {
+            return Vec::new();
+        }
+        let c = &self.counts;
         let en = lang == Lang::En;
         let mut lines = vec![if en {
             format!(
                 "Cost: {} volume triangles ({} sides, {} caps), covering the screen {:.1}× over (overdraw)",
-                v.sides + v.caps,
-                v.sides,
-                v.caps,
-                self.overdraw
+                c.sides + c.caps,
+                c.sides,
+                c.caps,
+                c.overdraw
             )
         } else {
-            format!("Цена: {} треугольников объёмов ({} боковых, {} крышек), экран покрыт {:.1} раза (перерисовка)", v.sides + v.caps, v.sides, v.caps, self.overdraw)
+            format!("Цена: {} треугольников объёмов ({} боковых, {} крышек), экран покрыт {:.1} раза (перерисовка)", c.sides + c.caps, c.sides, c.caps, c.overdraw)
         }];
-        for skipped in &v.skipped {
-            lines.push(if en {
-                format!("Skipped (no volume): {skipped}")
-            } else {
-                format!("Пропущен (нет объёма): {skipped}")
-            });
+        for (name, t) in &self.open {
+            lines.push(super::not_closed(name, *t).get(lang).to_string());
         }
         lines
     }
 
     fn timings(&self) -> Vec<(&'static str, f64)> {
-        let v = self.volumes.as_ref();
-        vec![
-            ("volume_triangles", v.map_or(0.0, |v| (v.sides + v.caps) as f64)),
-            ("overdraw", self.overdraw as f64),
-        ]
+        let c = &self.counts;
+        vec![("volume_triangles", (c.sides + c.caps) as f64), ("overdraw", c.overdraw as f64)]
     }
 }
 

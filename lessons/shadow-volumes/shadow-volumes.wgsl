@@ -85,3 +85,10 @@ fn fs_stencil_color(in: CountOut) -> @location(0) vec4<f32> {
     );
     return palette[min(in.count, 5u)];
 }
+
+// "Show volumes" where the GPU extruded them (extrude.wgsl): the silhouette edges
+// it listed, as lines over the image, in the CPU path's colour for them.
+@fragment
+fn fs_silhouette() -> @location(0) vec4<f32> {
+    return vec4<f32>(encode_srgb(vec3<f32>(1.0, 0.9, 0.2)), 1.0);
+}

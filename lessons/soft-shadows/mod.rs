@@ -191,6 +191,7 @@ pub static DESC: LessonDesc = LessonDesc {
     bench_res: &[2048],
     bench_states: &["method=hard", "method=pcf", "method=pcss", "method=vsm", "method=esm"],
     inspect: Some(Inspector::Surface(inspect::inspect)),
+    demo_only: &["stacked"],
     receiver: |state| ReceiverDesc {
         plane: state.common.plane(),
         stacked: state.settings::<Settings>().stacked,

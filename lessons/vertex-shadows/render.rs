@@ -111,13 +111,13 @@ impl VertexShadows {
     /// Recompute the per-vertex visibility when a light or the geometry changed.
     fn update_visibility(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
         let lights = lights(frame.state);
-        let key = (frame.scene.receiver, lights);
-        if self.key == Some(key) {
+        let key = (frame.scene.receiver.clone(), lights);
+        if self.key.as_ref() == Some(&key) {
             return;
         }
         let start = Instant::now();
         if self.occlusion.as_ref().is_none_or(|(r, _)| *r != frame.scene.receiver) {
-            self.occlusion = Some((frame.scene.receiver, Occlusion::new(frame.scene)));
+            self.occlusion = Some((frame.scene.receiver.clone(), Occlusion::new(frame.scene)));
         }
         let Some((_, occlusion)) = &self.occlusion else { return };
         let visibility = vertex_visibility(frame.scene, occlusion, &lights);
@@ -134,8 +134,8 @@ impl VertexShadows {
 
     /// The receiver's grid lines, lifted a hair off the plane.
     fn update_wireframe(&mut self, gpu: &Gpu, frame: &Frame<'_>) {
-        let key = (frame.scene.receiver, frame.clip_from_world);
-        if self.wire_key == Some(key) {
+        let key = (frame.scene.receiver.clone(), frame.clip_from_world);
+        if self.wire_key.as_ref() == Some(&key) {
             return;
         }
         let Some(receiver) = frame.scene.meshes.iter().find(|m| m.role == Role::Receiver) else { return };

@@ -183,6 +183,13 @@ pub struct LessonDesc {
     /// What the lesson moves by itself each frame, given the seconds since the last
     /// (the cascades' walk while it plays); `true`: the state changed, draw again.
     pub animate: Option<fn(&mut State, f32) -> bool>,
+    /// Whether a loaded model may take the occluders' place (`model=`, a dropped
+    /// file); `false`: the lesson's scene is its own (the cascades' field).
+    pub models: bool,
+    /// Settings that shape the demo's own occluders (the sphere's segments, the
+    /// stacked plate, a camera preset aimed at the sphere): with a model in their
+    /// place they do nothing, and the controls show them disabled, saying why.
+    pub demo_only: &'static [&'static str],
 }
 
 /// A lesson on the landing page: its thumbnail, what it teaches, and its row of the
@@ -261,6 +268,8 @@ impl LessonDesc {
             sun: None,
             view: None,
             animate: None,
+            models: true,
+            demo_only: &[],
         }
     }
 
@@ -283,7 +292,13 @@ impl LessonDesc {
 
     /// The scene `state` asks for (its receiver, then the lesson's scene of it).
     pub fn scene_of(&self, state: &State) -> Scene {
-        (self.scene)((self.receiver)(state))
+        (self.scene)(self.receiver_of(state))
+    }
+
+    /// The receiver `state` asks for, with its model where it has one: what its
+    /// scene is built from, and the key of everything kept per scene.
+    pub fn receiver_of(&self, state: &State) -> ReceiverDesc {
+        ReceiverDesc { model: state.model.clone(), ..(self.receiver)(state) }
     }
 
     pub fn specs(&self) -> &'static [Spec] {
@@ -297,6 +312,9 @@ impl LessonDesc {
             self.id,
             format_vec3(crate::state::params::DEFAULT_LIGHT)
         );
+        if self.models {
+            line.push_str(" model=none model-scale=1 model-height=0 model-yaw=0");
+        }
         for spec in self.specs() {
             line.push(' ');
             line.push_str(&spec.describe());
@@ -322,6 +340,7 @@ impl LessonDesc {
         s.common.light = overview.common.light;
         s.common.plane_normal = overview.common.plane_normal;
         s.common.camera = overview.common.camera;
+        s.model = overview.model.clone();
         for (spec, key) in entry.shared {
             if let Some(v) = overview.value(spec.key) {
                 s.set_value(key, v);

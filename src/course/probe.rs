@@ -32,6 +32,22 @@ pub struct Agreement {
     /// each floor pixel sees, and the signed error as an RGBA8 image (red: too
     /// dark, blue: too light).
     pub soft: Option<(SoftStats, Vec<u8>)>,
+    /// The pixels the technique gets wrong, RGBA8 over the view: red where it draws
+    /// shadow on lit ground, blue where it misses a shadow, clear elsewhere.
+    pub wrong: Vec<u8>,
+}
+
+/// The wrong pixels of a comparison as an overlay ([`Agreement::wrong`]).
+pub fn wrong_pixels(verdicts: &[crate::truth::reference::Verdict]) -> Vec<u8> {
+    use crate::truth::reference::Verdict;
+    verdicts
+        .iter()
+        .flat_map(|v| match v {
+            Verdict::FalseShadow => [255, 60, 60, 220],
+            Verdict::MissedShadow => [60, 140, 255, 220],
+            Verdict::Agree | Verdict::Uncovered => [0, 0, 0, 0],
+        })
+        .collect()
 }
 
 type Key = (State, u64, u32, u32);
@@ -103,12 +119,13 @@ impl Probe {
         }
         let Some(Running { key, mask: Some(mask), tracer, .. }) = self.running.take() else { return false };
         let truth = tracer.finish();
-        let (stats, _) = MaskStats::compare(&mask, &truth, None);
+        let (stats, verdicts) = MaskStats::compare(&mask, &truth, None);
         let soft =
             key.0.desc().area_light.is_some().then(|| {
                 (SoftStats::compare(&mask, &truth, Some(Role::Receiver)), soft_heatmap(&mask, &truth))
             });
-        self.last = Some(Agreement { width: key.2, height: key.3, version: key.1, stats, soft });
+        let wrong = wrong_pixels(&verdicts);
+        self.last = Some(Agreement { width: key.2, height: key.3, version: key.1, stats, soft, wrong });
         self.measured = Some(key);
         self.count += 1;
         true

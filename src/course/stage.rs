@@ -98,8 +98,8 @@ impl Stage {
     /// `shader_edit.rs`).
     pub fn with_lesson(gpu: &Gpu, state: State, lesson: Box<dyn Lesson>) -> Self {
         let desc = state.desc();
-        let receiver = (desc.receiver)(&state);
-        let scene = (desc.scene)(receiver);
+        let receiver = desc.receiver_of(&state);
+        let scene = (desc.scene)(receiver.clone());
         Self {
             budget: None,
             redraw: false,
@@ -125,9 +125,9 @@ impl Stage {
 
     /// The scene as the current state asks for it (rebuilt when the receiver changes).
     pub fn scene(&mut self, gpu: &Gpu) -> &Scene {
-        let receiver = (self.desc().receiver)(&self.state);
+        let receiver = self.desc().receiver_of(&self.state);
         if receiver != self.receiver {
-            self.scene = (self.desc().scene)(receiver);
+            self.scene = (self.desc().scene)(receiver.clone());
             self.scene_gpu = SceneGpu::new(gpu, &self.scene);
             self.receiver = receiver;
         }

@@ -6,7 +6,9 @@
 use super::lesson::LessonDesc;
 use crate::state::params::{format_vec3, parse_vec3, Common, InputError, Spec, Value};
 use crate::state::settings::Settings;
+use crate::truth::model::{samples, Model, Placed, HEIGHT_RANGE, SCALE_RANGE, YAW_RANGE};
 use glam::{Mat4, Vec3};
+use std::sync::Arc;
 
 /// One change to a state as the controls, the drags and the keys make it: typed,
 /// with no text in between ([`State::change`]). Text is parsed at the edges (URLs,
@@ -18,6 +20,66 @@ pub enum Change {
     Normal(Vec3),
     /// One of the lesson's own settings, by its key.
     Setting(&'static str, Value),
+    /// The loaded model's placement: which slider, its new value.
+    Place(Place, f32),
+}
+
+/// A model's placement sliders, each with its URL key and range.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Place {
+    Scale,
+    Height,
+    Yaw,
+}
+
+impl Place {
+    pub const ALL: [Place; 3] = [Place::Scale, Place::Height, Place::Yaw];
+
+    /// The slider whose URL key is `key`.
+    pub fn of_key(key: &str) -> Option<Place> {
+        Place::ALL.into_iter().find(|p| p.key() == key)
+    }
+
+    pub fn key(self) -> &'static str {
+        match self {
+            Place::Scale => "model-scale",
+            Place::Height => "model-height",
+            Place::Yaw => "model-yaw",
+        }
+    }
+
+    pub fn range(self) -> (f32, f32) {
+        match self {
+            Place::Scale => SCALE_RANGE,
+            Place::Height => HEIGHT_RANGE,
+            Place::Yaw => YAW_RANGE,
+        }
+    }
+
+    pub fn label(self) -> crate::i18n::Tr {
+        use crate::i18n::Tr;
+        match self {
+            Place::Scale => Tr::new("Model scale", "Масштаб модели"),
+            Place::Height => Tr::new("Model height", "Высота модели"),
+            Place::Yaw => Tr::new("Model turn, °", "Поворот модели, °"),
+        }
+    }
+
+    pub fn of(self, placed: &Placed) -> f32 {
+        match self {
+            Place::Scale => placed.scale,
+            Place::Height => placed.height,
+            Place::Yaw => placed.yaw,
+        }
+    }
+
+    fn slot(self, placed: &mut Placed) -> &mut f32 {
+        match self {
+            Place::Scale => &mut placed.scale,
+            Place::Height => &mut placed.height,
+            Place::Yaw => &mut placed.yaw,
+        }
+    }
 }
 
 /// A state's lesson: compared by id, printed as its id.
@@ -43,6 +105,9 @@ pub struct State {
     lesson: LessonRef,
     pub common: Common,
     pub values: Vec<Value>,
+    /// A loaded model in place of the demo's occluders (`model=`, a dropped file,
+    /// `--model`), where it stands.
+    pub model: Option<Placed>,
     /// The device's largest 2D texture side, which caps texture sizes
     /// ([`Spec::size_cap`]).
     pub max_texture: u32,
@@ -51,6 +116,10 @@ pub struct State {
 /// The keys every lesson accepts, besides its own (`res` where it has a
 /// resolution: [`LessonDesc::resolution`]).
 pub const COMMON_KEYS: [&str; 3] = ["light", "normal", "camera"];
+
+/// The keys of a loaded model, in every lesson that takes one
+/// ([`LessonDesc::models`]).
+pub const MODEL_KEYS: [&str; 4] = ["model", "model-scale", "model-height", "model-yaw"];
 
 impl State {
     pub fn new(desc: &'static LessonDesc, max_texture_dimension_2d: u32) -> Self {
@@ -62,6 +131,7 @@ impl State {
             lesson: LessonRef(desc),
             common: Common::new(),
             values: desc.specs().iter().map(cap).collect(),
+            model: None,
             max_texture: max_texture_dimension_2d,
         }
     }
@@ -107,10 +177,13 @@ impl State {
         }
     }
 
-    /// Back to the defaults (the camera too).
+    /// Back to the defaults (the camera too); a loaded model stays, in its
+    /// fitted place.
     pub fn reset(&mut self) {
         let before = self.clone();
+        let model = self.model.as_ref().map(|p| Placed::new(p.model.0.clone()));
         *self = State::new(self.desc(), self.max_texture);
+        self.model = model;
         (self.desc().normalize)(&before, self);
     }
 
@@ -130,6 +203,7 @@ impl State {
         let note = match change {
             Change::Light(light) => self.set_light(light)?,
             Change::Normal(normal) => self.set_normal(normal)?,
+            Change::Place(place, value) => self.set_place(place, value)?,
             Change::Setting(key, value) => {
                 let i = self.setting_index(key)?;
                 let spec = self.desc().specs()[i];
@@ -184,7 +258,14 @@ impl State {
     /// Every key this state takes (the common ones, then the lesson's).
     fn keys(&self) -> Vec<&'static str> {
         let res = self.desc().resolution.map(|_| "res");
-        COMMON_KEYS.iter().copied().chain(res).chain(self.desc().specs().iter().map(|s| s.key)).collect()
+        let model = self.desc().models.then_some(MODEL_KEYS).into_iter().flatten();
+        COMMON_KEYS
+            .iter()
+            .copied()
+            .chain(res)
+            .chain(model)
+            .chain(self.desc().specs().iter().map(|s| s.key))
+            .collect()
     }
 
     /// The value of the setting that sizes the lesson's work, with its spec.
@@ -213,6 +294,13 @@ impl State {
                         .ok_or(InputError::CameraOnTarget)?;
                 Ok(None)
             }
+            "model" => self.apply_model(value),
+            _ if let Some(place) = Place::of_key(key).filter(|_| self.desc().models) => {
+                let number = value.trim().parse::<f32>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
+                    InputError::BadValue { key: key.into(), value: value.into(), expected: "a number".into() }
+                })?;
+                self.set_place(place, number)
+            }
             // The URL key of every lesson's resolution, whatever it sizes.
             "res" if self.desc().resolution.is_some() => {
                 let key = self.desc().resolution.unwrap_or_default();
@@ -224,6 +312,56 @@ impl State {
                 self.set_setting(i, value, note)
             }
         }
+    }
+
+    /// `model=<bundled sample>` or `model=none`.
+    fn apply_model(&mut self, name: &str) -> Result<Option<String>, InputError> {
+        match name.trim() {
+            "" | "none" => {
+                self.model = None;
+                Ok(None)
+            }
+            name => self.set_model(Some(samples::get(name).map_err(InputError::Model)?)),
+        }
+    }
+
+    /// A loaded model in place of the occluders, fitted where it stands (`None`:
+    /// the lesson's own occluders again). Refused, with why, by a lesson whose
+    /// scene is its own (the cascades' field).
+    pub fn set_model(&mut self, model: Option<Arc<Model>>) -> Result<Option<String>, InputError> {
+        match model {
+            None => self.model = None,
+            Some(_) if !self.desc().models => {
+                return Err(InputError::Model(format!(
+                    "the {} lesson draws its own scene; a model goes into the other lessons",
+                    self.id()
+                )))
+            }
+            Some(model) => self.model = Some(Placed::new(model)),
+        }
+        Ok(None)
+    }
+
+    /// One placement slider, clamped to its range (the note says so).
+    fn set_place(&mut self, place: Place, value: f32) -> Result<Option<String>, InputError> {
+        let Some(placed) = &mut self.model else {
+            return Err(InputError::Model(format!(
+                "{}: no model is loaded (model=bunny loads one)",
+                place.key()
+            )));
+        };
+        if !value.is_finite() {
+            return Err(InputError::BadValue {
+                key: place.key().into(),
+                value: value.to_string(),
+                expected: "a number".into(),
+            });
+        }
+        let (lo, hi) = place.range();
+        let clamped = value.clamp(lo, hi);
+        *place.slot(placed) = clamped;
+        Ok((clamped != value)
+            .then(|| format!("{} = {value} is out of range {lo}..{hi}; using {clamped}", place.key())))
     }
 
     fn set_light(&mut self, light: Vec3) -> Result<Option<String>, InputError> {
@@ -275,6 +413,13 @@ impl State {
         ];
         for (spec, value) in self.desc().specs().iter().zip(&self.values) {
             pairs.push((spec.key, spec.format(*value)));
+        }
+        // A bundled model and its place; a student's own file is not a link's to carry.
+        if let Some((placed, name)) = self.model.as_ref().and_then(|p| Some((p, p.model.sample?))) {
+            pairs.push(("model", name.to_string()));
+            for place in Place::ALL {
+                pairs.push((place.key(), format!("{}", place.of(placed))));
+            }
         }
         pairs
     }

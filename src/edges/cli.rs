@@ -12,6 +12,30 @@ use anyhow::{bail, Context};
 use std::path::PathBuf;
 use std::time::Instant;
 
+/// `println!` (`say!`) and `print!` (`say_raw!`) for the CLI's output, which end the
+/// program quietly when its reader has gone (`shadowlab lessons | head`): Rust's own
+/// macros panic there.
+macro_rules! say {
+    ($($arg:tt)*) => { $crate::edges::cli::write_out(format_args!("{}\n", format_args!($($arg)*))) };
+}
+macro_rules! say_raw {
+    ($($arg:tt)*) => { $crate::edges::cli::write_out(format_args!($($arg)*)) };
+}
+
+/// Write to stdout; a closed pipe ends the program with success (the reader has
+/// what it wanted), any other failure says so.
+pub fn write_out(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_fmt(args).and_then(|()| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: writing to stdout: {e}");
+        std::process::exit(1);
+    }
+}
+
 mod commands;
 
 pub use commands::*;
@@ -21,12 +45,18 @@ pub const USAGE: &str = "\
 shadowlab: an interactive course on real-time shadows
 
 usage:
-  shadowlab [app] [--lesson ID] [--lang en|ru]   open the desktop app
+  shadowlab [app] [--lesson ID] [--lang en|ru] [--model FILE]   open the desktop app
   shadowlab lessons                              one line per lesson: id, then its --set keys
   shadowlab shader --lesson ID [--with-prelude]  print the lesson's WGSL (after the shared prelude)
   shadowlab render --lesson ID --out img.png [--light X,Y,Z] [--plane-normal X,Y,Z]
                    [--res N] [--camera X,Y,Z] [--size WxH] [--set key=value]...
                    [--mask mask.png] [--scene scene.json] [--shader FILE.wgsl]
+                   [--model FILE.glb|FILE.gltf]       a model in place of the occluders (every
+                                                 lesson but cascades; render, compare, exercise,
+                                                 inspect and bench take it); --set model=bunny
+                                                 names a bundled one (bunny, bowl, knot,
+                                                 knot-100k, knot-1m), model-scale, model-height,
+                                                 model-yaw place it
   shadowlab thumbnails --out DIR                  each lesson's landing-page picture, DIR/<id>/thumbnail.png
                                                  (the committed ones: --out lessons)
   shadowlab stills --out DIR                      each live slide's picture for the decks' print view,
@@ -36,8 +66,14 @@ usage:
                                                  the lesson's exercises; --check N: is exercise N met
                                                  in this state (against the ray tracer)? --answer K
                                                  answers question N with option K
-  shadowlab bench [--lesson ID [--shader FILE.wgsl]] [--frames N] [--size WxH]
+  shadowlab bench [--lesson ID [--shader FILE.wgsl]] [--frames N] [--size WxH] [--model FILE]
                                                  median frame times, one line per case
+  shadowlab bench --scaling [--lesson ID] [--frames N] [--size WxH] [--compute yes|no]
+                                                 each technique (or one) with a torus knot of 10k,
+                                                 100k and 1M triangles, and the exponent of its
+                                                 growth; --compute: shadow volumes extruded in
+                                                 compute shaders or on the CPU (default: compute
+                                                 where the GPU is not a CPU's)
   shadowlab compare [--light X,Y,Z] [--plane-normal X,Y,Z] [--res N] [--camera X,Y,Z]
                     [--size WxH] [--set key=value]... [--frames N]
                                                  each technique's time and error against the
@@ -84,6 +120,8 @@ pub enum Command {
     App {
         lesson: Option<String>,
         lang: Lang,
+        /// A glTF model to load into the lesson (`--model FILE`).
+        model: Option<PathBuf>,
     },
     Lessons,
     Shader {
@@ -110,6 +148,18 @@ pub enum Command {
         size: (u32, u32),
         /// A WGSL file drawn in place of the lesson's own shader.
         shader: Option<PathBuf>,
+        /// A glTF model in place of the occluders (`--model FILE`).
+        model: Option<String>,
+    },
+    /// `bench --scaling`: each technique as the scene grows (10k, 100k, 1M triangles).
+    Scaling {
+        frames: usize,
+        size: (u32, u32),
+        /// One technique's id; `None`: every technique.
+        lesson: Option<String>,
+        /// Use the device's compute shaders (`Some(true)`: even a CPU's), or not
+        /// (`Some(false)`: the WebGL2 paths); `None`: as the app would.
+        compute: Option<bool>,
     },
     Tradeoff {
         settings: Vec<(String, String)>,
@@ -166,7 +216,7 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
         if flag == "--help" || flag == "-h" {
             return Ok(Command::Help);
         }
-        if flag == "--with-prelude" || flag == "--states" || flag == "--json" {
+        if ["--with-prelude", "--states", "--json", "--scaling"].contains(&flag.as_str()) {
             flags.push((flag.clone(), String::new()));
             continue;
         }
@@ -243,8 +293,9 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
                 Some(code) => Lang::from_code(&code)
                     .ok_or_else(|| usage(format!("--lang: expected en or ru, got `{code}`")))?,
             };
+            let model = take_flag(&mut flags, "--model").map(PathBuf::from);
             done(&flags)?;
-            Command::App { lesson, lang }
+            Command::App { lesson, lang, model }
         }
         "tradeoff" => {
             let out = PathBuf::from(
@@ -324,8 +375,26 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
             if shader.is_some() && lesson.is_none() {
                 return Err(usage("bench --shader needs --lesson ID (the shader is one lesson's)"));
             }
+            let model = take_flag(&mut flags, "--model");
+            let compute = take_flag(&mut flags, "--compute")
+                .map(|v| match v.as_str() {
+                    "yes" => Ok(true),
+                    "no" => Ok(false),
+                    _ => Err(usage(format!("--compute {v}: yes or no"))),
+                })
+                .transpose()?;
+            if take_flag(&mut flags, "--scaling").is_some() {
+                if shader.is_some() || model.is_some() {
+                    return Err(usage("bench --scaling times the techniques with its own models; it takes --lesson, --frames, --size and --compute only"));
+                }
+                done(&flags)?;
+                return Ok(Command::Scaling { frames, size, lesson, compute });
+            }
+            if compute.is_some() {
+                return Err(usage("--compute goes with bench --scaling"));
+            }
             done(&flags)?;
-            Command::Bench { lesson, frames, size, shader }
+            Command::Bench { lesson, frames, size, shader, model }
         }
         other => return Err(usage(format!("unknown command `{other}`; try `shadowlab --help`"))),
     };
@@ -348,7 +417,8 @@ fn take_frames(flags: &mut Vec<(String, String)>) -> anyhow::Result<usize> {
     }
 }
 
-/// The state flags (`--light`, `--plane-normal`, `--res`, `--camera`, `--set k=v`) as key=value pairs.
+/// The state flags (`--light`, `--plane-normal`, `--res`, `--camera`, `--model FILE`,
+/// `--set k=v`) as key=value pairs.
 fn take_settings(flags: &mut Vec<(String, String)>) -> anyhow::Result<Vec<(String, String)>> {
     let mut settings = Vec::new();
     for (flag, key) in
@@ -357,6 +427,9 @@ fn take_settings(flags: &mut Vec<(String, String)>) -> anyhow::Result<Vec<(Strin
         if let Some(v) = take_flag(flags, flag) {
             settings.push((key.to_string(), v));
         }
+    }
+    if let Some(path) = take_flag(flags, "--model") {
+        settings.push((commands::MODEL_FILE.to_string(), path));
     }
     while let Some(kv) = take_flag(flags, "--set") {
         let (k, v) =
@@ -369,7 +442,7 @@ fn take_settings(flags: &mut Vec<(String, String)>) -> anyhow::Result<Vec<(Strin
 /// Run a parsed non-app command.
 pub fn run(command: &Command) -> anyhow::Result<()> {
     match command {
-        Command::Help => print!("{USAGE}"),
+        Command::Help => say_raw!("{USAGE}"),
         Command::Lessons => lessons(),
         Command::Shader { lesson, with_prelude } => shader(lesson, *with_prelude)?,
         Command::Thumbnails { out } => thumbnails(out)?,
@@ -393,16 +466,19 @@ pub fn run(command: &Command) -> anyhow::Result<()> {
                     .collect();
                 all.insert(desc.id.to_string(), list.into());
             }
-            println!("{}", serde_json::Value::Object(all));
+            say!("{}", serde_json::Value::Object(all));
         }
         Command::Exercise { lesson, check, answer, settings } => {
             exercise(lesson, *check, *answer, settings, lang_of_env())?
         }
         Command::Render(args) => render(args)?,
-        Command::Bench { lesson, frames, size, shader } => {
-            bench(lesson.as_deref(), *frames, *size, shader.as_deref())?
+        Command::Bench { lesson, frames, size, shader, model } => {
+            bench(lesson.as_deref(), *frames, *size, shader.as_deref(), model.as_deref())?
         }
         Command::Compare { settings, frames, size } => compare(settings, *frames, *size)?,
+        Command::Scaling { frames, size, lesson, compute } => {
+            scaling(*frames, *size, lesson.as_deref(), *compute)?
+        }
         Command::Tradeoff { settings, size, out } => tradeoff(settings, *size, out)?,
         Command::Inspect { lesson, pixel, size, settings, json } => {
             inspect(lesson, *pixel, *size, settings, *json)?

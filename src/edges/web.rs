@@ -2,7 +2,8 @@
 //! from `web/static/shadowlab-page.js`. The page's URL carries the state (`?light=2,4,1&res=512`);
 //! the canvas element reports `data-backend`, `data-frame`, `data-state`, where things
 //! are (`data-view`, `data-controls`, `data-layout`, `data-toggle`, `data-slider`,
-//! `data-light`, `data-render-size`) and, after `?bench=N` or `?bench-moving=N`, `data-bench-ms`; the element
+//! `data-light`, `data-render-size`), `data-compute` (whether compute shaders are used:
+//! `?compute=yes|no` decides where the device allows) and, after `?bench=N` or `?bench-moving=N`, `data-bench-ms`; the element
 //! `<canvas id>-description` holds the state in words for screen readers.
 
 use crate::course::lesson::State;
@@ -12,7 +13,8 @@ use crate::ui::app::{backend_name, App, Host, Layout, Mode, Shortcut, Tab};
 use wasm_bindgen::prelude::*;
 
 /// Keys of the URL that are about the page, not the lesson's state.
-const PAGE_KEYS: [&str; 8] = ["lesson", "lang", "embed", "bench", "bench-moving", "scale", "controls", "tab"];
+const PAGE_KEYS: [&str; 9] =
+    ["lesson", "lang", "embed", "bench", "bench-moving", "scale", "controls", "tab", "compute"];
 
 /// A link carries an edited shader in its fragment (`#shader=…`, percent-encoded)
 /// up to this many characters; longer edits stay in the browser that made them.
@@ -85,6 +87,21 @@ fn set_attribute(element: &web_sys::Element, name: &str, value: &str) {
 impl PageHost {
     fn canvas(&self) -> Option<web_sys::Element> {
         element(&self.canvas_id)
+    }
+}
+
+/// Call the page's `window[name](arg)` (the model loader's, `shadowlab-models.js`);
+/// `false` where the page has no such function.
+fn call_page(name: &str, arg: &str) -> bool {
+    let Some(window) = web_sys::window() else { return false };
+    let Ok(f) = js_sys::Reflect::get(&window, &JsValue::from_str(name)) else { return false };
+    let Some(f) = f.dyn_ref::<js_sys::Function>() else { return false };
+    match f.call1(&JsValue::NULL, &JsValue::from_str(arg)) {
+        Ok(_) => true,
+        Err(e) => {
+            warn(&format!("shadowlab: {name}: {e:?}"));
+            false
+        }
     }
 }
 
@@ -190,6 +207,14 @@ impl Host for PageHost {
 
     fn share_label(&self) -> Tr {
         tr("Copy link to this view", "Копировать ссылку на этот вид")
+    }
+
+    fn open_model_picker(&mut self) {
+        call_page("shadowlabOpenModel", "");
+    }
+
+    fn load_model_file(&mut self, name: &str) -> bool {
+        call_page("shadowlabLoadModel", name)
     }
 
     /// `data-gpu-ms="shadow map=0.41;camera, map lookup=1.20"` where passes are timed,
@@ -420,6 +445,16 @@ impl WebHandle {
             Some("exercises") => Some(Tab::Exercises),
             _ => None,
         };
+        // `compute=yes`: compute shaders wherever the device has them, even a CPU's
+        // (the browser tests' SwiftShader); `compute=no`: never, as on WebGL2.
+        let compute = page_value("compute").and_then(|v| match v.as_str() {
+            "yes" => Some(true),
+            "no" => Some(false),
+            _ => {
+                warn(&format!("shadowlab: compute={v} ignored: yes or no"));
+                None
+            }
+        });
         let touch = media_matches("(pointer: coarse)");
         let reduced_motion = media_matches("(prefers-reduced-motion: reduce)");
         let canvas_id = canvas.id();
@@ -453,6 +488,9 @@ impl WebHandle {
                         .all_styles_mut(|style| crate::ui::app::page_style(style, touch, reduced_motion));
                     let host = PageHost { canvas_id: canvas_id.clone() };
                     let mut app = App::with(cc, Some(desc.id), lang, mode, Box::new(host))?;
+                    if let Some(compute) = compute {
+                        app.use_compute(compute);
+                    }
                     if desc.on_screen {
                         app.draw_on_screen();
                     }
@@ -465,6 +503,8 @@ impl WebHandle {
                         other => other,
                     };
                     set_attribute(&element, "data-backend", backend);
+                    // Whether the lesson uses compute shaders (the shadow volumes' extrusion).
+                    set_attribute(&element, "data-compute", if app.gpu().compute { "yes" } else { "no" });
                     if let Some(show) = show_controls {
                         app.set_show_controls(show);
                     }
@@ -547,6 +587,44 @@ impl WebHandle {
     /// Answer question `n` with option `k` (both from 1) and reveal it.
     pub fn answer_exercise(&self, n: usize, k: usize) -> bool {
         self.runner.app_mut::<App>().is_some_and(|mut app| app.answer_exercise(n, k))
+    }
+
+    /// The page's model loader began parsing `name` (`shadowlab-models.js`).
+    pub fn model_loading(&self, name: String) {
+        if let Some(mut app) = self.runner.app_mut::<App>() {
+            app.model_loading(&name);
+        }
+    }
+
+    /// The loader's worker parsed `name`: its vertices (x, y, z each), triangles,
+    /// the file's hash (16 hex digits) and what it left out. The triangles are
+    /// checked again here, as any model's are.
+    /// `false`: no lesson is running yet (the page tries again shortly).
+    pub fn set_model(
+        &self,
+        name: String,
+        positions: Vec<f32>,
+        indices: Vec<u32>,
+        hash: String,
+        note: Option<String>,
+    ) -> bool {
+        let triangles = shadowlab_model_loader::Triangles {
+            positions: positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect(),
+            indices,
+            note,
+            hash: u64::from_str_radix(&hash, 16).unwrap_or(0),
+        };
+        let Some(mut app) = self.runner.app_mut::<App>() else { return false };
+        let model = crate::truth::model::Model::from_triangles(&name, triangles);
+        app.model_loaded(&name, model);
+        true
+    }
+
+    /// The loader refused `name`: `why` is its sentence, shown in the controls.
+    pub fn model_failed(&self, name: String, why: String) -> bool {
+        let Some(mut app) = self.runner.app_mut::<App>() else { return false };
+        app.model_loaded(&name, Err(crate::truth::model::ModelError::Malformed(why)));
+        true
     }
 
     /// The embed API's `shadowlab:reset`: the lesson's defaults.

@@ -30,6 +30,15 @@ pub struct Gpu {
     pub queue: wgpu::Queue,
     pub limits: wgpu::Limits,
     pub adapter_info: wgpu::AdapterInfo,
+    /// Whether the device runs compute shaders and indirect draws with the storage
+    /// buffers the shadow volumes' extrusion binds (WebGPU, Vulkan): never on the
+    /// GL backend, WebGL2's (which has none) and natively its stand-in.
+    pub can_compute: bool,
+    /// Whether the lessons use them: where the device can, unless it is a CPU's
+    /// (lavapipe, SwiftShader), which runs the compute shader on the cores the CPU
+    /// path would use, and slower (docs/PERFORMANCE.md). The tests and `bench
+    /// --scaling --compute yes` set it to `can_compute`.
+    pub compute: bool,
     /// A WGSL file's replacement text (an edited lesson shader, see
     /// `shader_edit.rs`): [`Gpu::shader`] compiles it in place of the file.
     shader_override: Option<std::sync::Arc<(&'static str, String)>>,
@@ -57,8 +66,15 @@ pub enum GpuError {
 
 impl Gpu {
     pub fn new(adapter: &wgpu::Adapter, device: wgpu::Device, queue: wgpu::Queue) -> Self {
+        let flags = wgpu::DownlevelFlags::COMPUTE_SHADERS | wgpu::DownlevelFlags::INDIRECT_EXECUTION;
+        let info = adapter.get_info();
+        let can_compute = info.backend != wgpu::Backend::Gl
+            && adapter.get_downlevel_capabilities().flags.contains(flags)
+            && device.limits().max_storage_buffers_per_shader_stage >= 6;
         Self {
             limits: device.limits(),
+            can_compute,
+            compute: can_compute && info.device_type != wgpu::DeviceType::Cpu,
             device,
             queue,
             adapter_info: adapter.get_info(),

@@ -1,6 +1,7 @@
-//! RGBA8 textures back to the CPU. One [`Readback`] does it in steps, so the
-//! browser (which cannot block) polls it over frames; [`read_texture_rgba8`] does
-//! the same steps at once, blocking (native only: the CLI and the tests).
+//! RGBA8 textures (and buffers' bytes) back to the CPU. One [`Readback`] does it
+//! in steps, so the browser (which cannot block) polls it over frames;
+//! [`read_texture_rgba8`] and [`Readback::wait`] do the same steps at once,
+//! blocking (native only: the CLI and the tests).
 
 use super::{Gpu, GpuError};
 use std::sync::atomic::{AtomicU8, Ordering};
@@ -47,6 +48,37 @@ impl Readback {
         Self { buffer, status: Arc::new(AtomicU8::new(PENDING)), padded_row, width, height, requested: false }
     }
 
+    /// Record the copy of the first bytes of each of `sources` (a multiple of 4
+    /// each), one after another, into one buffer: its bytes, concatenated.
+    pub fn copy_buffers(
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        sources: &[(&wgpu::Buffer, u64)],
+    ) -> Self {
+        let size: u64 = sources.iter().map(|(_, bytes)| bytes).sum();
+        let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("read-back"),
+            size: size.max(4),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut at = 0;
+        for (source, bytes) in sources {
+            encoder.copy_buffer_to_buffer(source, 0, &buffer, at, *bytes);
+            at += bytes;
+        }
+        // One row of `size` bytes.
+        let row = size as u32;
+        Self {
+            buffer,
+            status: Arc::new(AtomicU8::new(PENDING)),
+            padded_row: row,
+            width: row / 4,
+            height: 1,
+            requested: false,
+        }
+    }
+
     /// Ask for the mapping, once the encoder with the copy has been submitted.
     pub fn request(&mut self) {
         if self.requested {
@@ -77,6 +109,25 @@ impl Readback {
         }
         Ok(out)
     }
+
+    /// Ask for the mapping (the copy's encoder submitted) and wait for the bytes.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn wait(&mut self, gpu: &Gpu) -> Result<Vec<u8>, GpuError> {
+        self.request();
+        // On a device shared by threads (the text figures' test measures on several),
+        // another thread's poll may be the one running this buffer's callback, a moment
+        // after ours returned: poll again until it has run (the GPU itself is done).
+        for _ in 0..2_000 {
+            gpu.device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .map_err(|e| GpuError::Readback(e.to_string()))?;
+            if let Some(result) = self.try_take() {
+                return result;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        Err(GpuError::Readback("the GPU did not finish the copy".into()))
+    }
 }
 
 /// Copy an RGBA8 texture to the CPU and wait for it.
@@ -85,7 +136,5 @@ pub fn read_texture_rgba8(gpu: &Gpu, texture: &wgpu::Texture) -> Result<Vec<u8>,
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     let mut readback = Readback::copy(gpu, &mut encoder, texture);
     gpu.queue.submit([encoder.finish()]);
-    readback.request();
-    gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| GpuError::Readback(e.to_string()))?;
-    readback.try_take().unwrap_or_else(|| Err(GpuError::Readback("the GPU did not finish the copy".into())))
+    readback.wait(gpu)
 }

@@ -21,6 +21,9 @@ pub enum InputError {
     LightBelowPlane { distance: f32 },
     #[error("the camera cannot sit on the point it looks at")]
     CameraOnTarget,
+    /// A model that cannot be loaded or placed here: the sentence says why.
+    #[error("{0}")]
+    Model(String),
 }
 
 /// Closest the light may come to the receiver plane. On the plane, every receiver

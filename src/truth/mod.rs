@@ -9,6 +9,7 @@ pub mod clip;
 pub mod depth_map;
 pub mod large_scene;
 pub mod lights;
+pub mod model;
 pub mod projection;
 pub mod raycast;
 pub mod reference;

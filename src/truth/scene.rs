@@ -85,7 +85,7 @@ impl Plane {
 }
 
 /// How the receiver is built.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ReceiverDesc {
     pub plane: Plane,
     /// Side length of the square receiver.
@@ -99,6 +99,9 @@ pub struct ReceiverDesc {
     /// two occluders at different depths over one receiver point, where variance
     /// shadow maps bleed light). Not the receiver's either.
     pub stacked: bool,
+    /// A loaded model in place of the demo's occluders (`model=`, a dropped file).
+    /// Not the receiver's either: the scene's key holds all it is built from.
+    pub model: Option<crate::truth::model::Placed>,
 }
 
 impl Default for ReceiverDesc {
@@ -109,6 +112,7 @@ impl Default for ReceiverDesc {
             cells: 1,
             sphere_segments: 32,
             stacked: false,
+            model: None,
         }
     }
 }
@@ -135,7 +139,12 @@ impl Scene {
     /// peter-panning), a sphere (curved: self-shadowing terminator) and a torus
     /// (non-convex: it shadows itself through its hole and overlaps the sphere's
     /// shadow).
+    /// A model in the receiver's description takes all the occluders' place.
     pub fn demo(receiver: ReceiverDesc) -> Self {
+        if let Some(placed) = &receiver.model {
+            let meshes = vec![receiver_mesh(&receiver), placed.mesh(&receiver.plane)];
+            return Self { receiver: receiver.clone(), meshes };
+        }
         let meshes = vec![
             receiver_mesh(&receiver),
             box_mesh(Vec3::splat(0.6)).transformed(Mat4::from_rotation_translation(

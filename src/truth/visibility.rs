@@ -46,7 +46,7 @@ impl Occlusion {
     /// Everything that can block light: the occluders, and the receiver as its two
     /// triangles (however finely it is tessellated for drawing, it is one plane).
     pub fn new(scene: &Scene) -> Self {
-        let proxy = receiver_mesh(&ReceiverDesc { cells: 1, ..scene.receiver });
+        let proxy = receiver_mesh(&ReceiverDesc { cells: 1, model: None, ..scene.receiver.clone() });
         let triangles: Vec<[Vec3; 3]> = scene
             .meshes
             .iter()
@@ -115,7 +115,7 @@ mod tests {
             }
             scene.meshes.push(soup);
             let occlusion = Occlusion::new(&scene);
-            let proxy = receiver_mesh(&ReceiverDesc { cells: 1, ..scene.receiver });
+            let proxy = receiver_mesh(&ReceiverDesc { cells: 1, model: None, ..scene.receiver.clone() });
             let all: Vec<[Vec3; 3]> = scene.meshes[1].triangles().chain(proxy.triangles()).collect();
             let mut disagree = 0;
             for _ in 0..500 {

@@ -23,6 +23,16 @@ pub const TILT: Tr = tr("tilt from +Y, °", "наклон от +Y, °");
 pub const AZIMUTH: Tr = tr("azimuth, °", "азимут, °");
 pub const RESET: Tr = tr("Reset", "Сбросить");
 pub const LIMITED: Tr = tr("limited by this device to", "ограничено устройством до");
+pub const DEMO_ONLY: Tr = tr(
+    "Shapes the lesson's own occluders; the model stands in their place.",
+    "Задаёт собственные объекты урока; на их месте сейчас модель.",
+);
+
+/// Whether `key` does nothing in this state: it shapes the demo's occluders, and a
+/// model stands in their place.
+fn idle(state: &State, key: &str) -> bool {
+    state.model.is_some() && state.desc().demo_only.contains(&key)
+}
 
 /// Draw all controls; returns true when the state changed.
 pub fn controls_ui(ui: &mut egui::Ui, state: &mut State, lang: Lang, message: &mut Message) -> bool {
@@ -43,7 +53,10 @@ pub fn controls_ui(ui: &mut egui::Ui, state: &mut State, lang: Lang, message: &m
         if Some(spec.key) == resolution {
             continue;
         }
-        if let Some(v) = spec_ui(ui, spec, *value, lang, state.max_texture) {
+        let shown = ui
+            .add_enabled_ui(!idle(state, spec.key), |ui| spec_ui(ui, spec, *value, lang, state.max_texture));
+        shown.response.on_disabled_hover_text(DEMO_ONLY.get(lang));
+        if let Some(v) = shown.inner {
             changes.push(Change::Setting(spec.key, v));
         }
     }
@@ -121,7 +134,13 @@ fn res_ui(ui: &mut egui::Ui, state: &State, lang: Lang, changes: &mut Vec<Change
     let Some((spec, res)) = state.resolution() else { return };
     let heading = ui.strong(spec.label.get(lang));
     let mut res = res as i32;
-    if let Some(v) = size_ui(ui, spec, &mut res, (Err(heading.id), lang), state.max_texture) {
+    let shown = ui.add_enabled_ui(!idle(state, spec.key), |ui| {
+        size_ui(ui, spec, &mut res, (Err(heading.id), lang), state.max_texture)
+    });
+    if idle(state, spec.key) {
+        ui.weak(DEMO_ONLY.get(lang));
+    }
+    if let Some(v) = shown.inner {
         changes.push(Change::Setting(spec.key, v));
     }
 }

@@ -15,6 +15,11 @@ use crate::i18n::{tr, Lang, Tr};
 use crate::state::exercise::{Figures, CHECK_SIZE};
 
 const CHECK: Tr = tr("Check", "Проверить");
+const OWN_SCENE: Tr = tr(
+    "These exercises are about the lesson's own scene (its sphere, box and torus): with a model in their place they wait until the scene is back.",
+    "Эти упражнения — про собственную сцену урока (его сферу, куб и тор): пока на их месте модель, они ждут возвращения сцены.",
+);
+const BACK: Tr = tr("Back to the lesson's scene", "Вернуть сцену урока");
 const SHOW: Tr = tr("Show me", "Показать");
 const TRY: Tr = tr("Try it", "Попробовать");
 const REVEAL: Tr = tr("Reveal the answer", "Открыть ответ");
@@ -191,112 +196,180 @@ impl ExercisesPanel {
     ) -> Option<&'static str> {
         let mut apply = None;
         ui.add(egui::Label::new(egui::RichText::new(INTRO.get(lang)).weak()).wrap());
-        egui::ScrollArea::vertical().show(ui, |ui| {
-            for (i, ex) in exercises.iter().enumerate() {
-                ui.separator();
-                ui.add(
-                    egui::Label::new(
-                        egui::RichText::new(format!("{}. {}", i + 1, ex.goal.get(lang))).strong(),
-                    )
-                    .wrap(),
-                );
-                // A goal the ray tracer or the pin decides: Check it, or be shown it.
-                if !ex.is_question() {
-                    ui.horizontal(|ui| {
-                        if ui.button(CHECK.get(lang)).clicked() {
-                            self.check(exercises, i);
-                        }
-                        if ui.button(SHOW.get(lang)).clicked() {
-                            apply = Some(ex.solution);
-                        }
-                    });
-                }
-                match ex.check {
-                    Check::Truth(_) => {
-                        let progress = &self.progress[i];
-                        if self.pending == Some(i) {
-                            ui.add(egui::Spinner::new());
-                            ui.weak(MEASURING.get(lang));
-                        } else if let Some((_, met, f)) =
-                            progress.verdict.as_ref().filter(|(at, ..)| at == state)
-                        {
-                            let figures = format!("{:.1}%", f.agreement * 100.0);
-                            if *met {
-                                ui.colored_label(
-                                    egui::Color32::LIGHT_GREEN,
-                                    format!("\u{2714} {} ({figures})", crate::state::exercise::MET.get(lang)),
-                                );
-                            } else {
-                                ui.add(
-                                    egui::Label::new(
-                                        egui::RichText::new(format!(
-                                            "\u{2718} {figures}. {}",
-                                            ex.hint.get(lang)
-                                        ))
-                                        .color(egui::Color32::from_rgb(240, 170, 90)),
-                                    )
-                                    .wrap(),
-                                );
-                            }
-                        }
-                    }
-                    Check::Pixel(_) => {
-                        let pin = self.pin;
-                        let current = |((at, p), _): &&(PinnedAt, Option<bool>)| at == state && *p == pin;
-                        match self.progress[i].pixel.as_ref().filter(current) {
-                            Some((_, Some(true))) => {
-                                ui.colored_label(
-                                    egui::Color32::LIGHT_GREEN,
-                                    format!("\u{2714} {}", PIXEL_MET.get(lang)),
-                                );
-                            }
-                            Some((_, met)) => {
-                                let why = if met.is_none() { NO_PIN.get(lang) } else { ex.hint.get(lang) };
-                                ui.add(
-                                    egui::Label::new(
-                                        egui::RichText::new(format!("\u{2718} {why}"))
-                                            .color(egui::Color32::from_rgb(240, 170, 90)),
-                                    )
-                                    .wrap(),
-                                );
-                            }
-                            None => {}
-                        }
-                    }
-                    Check::Predict { options, answer } => {
-                        let progress = &mut self.progress[i];
-                        for (k, option) in options.iter().enumerate() {
-                            if ui.radio(progress.answer == Some(k), option.get(lang)).clicked()
-                                && !progress.revealed
-                            {
-                                progress.answer = Some(k);
-                            }
-                        }
+        // A loaded model: the goals' sphere and columns of shadow are not there, and a
+        // solution would be shown on the wrong scene.
+        let own_scene = state.model.is_none();
+        if !own_scene {
+            ui.add(
+                egui::Label::new(
+                    egui::RichText::new(OWN_SCENE.get(lang)).color(egui::Color32::from_rgb(240, 170, 90)),
+                )
+                .wrap(),
+            );
+            if ui.button(BACK.get(lang)).clicked() {
+                apply = Some("model=none");
+            }
+        }
+        ui.add_enabled_ui(own_scene, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                for (i, ex) in exercises.iter().enumerate() {
+                    ui.separator();
+                    ui.add(
+                        egui::Label::new(
+                            egui::RichText::new(format!("{}. {}", i + 1, ex.goal.get(lang))).strong(),
+                        )
+                        .wrap(),
+                    );
+                    // A goal the ray tracer or the pin decides: Check it, or be shown it.
+                    if !ex.is_question() {
                         ui.horizontal(|ui| {
-                            if ui.button(TRY.get(lang)).clicked() {
+                            if ui.button(CHECK.get(lang)).clicked() {
+                                self.check(exercises, i);
+                            }
+                            if ui.button(SHOW.get(lang)).clicked() {
                                 apply = Some(ex.solution);
                             }
-                            let can_reveal = progress.answer.is_some() && !progress.revealed;
-                            if ui.add_enabled(can_reveal, egui::Button::new(REVEAL.get(lang))).clicked() {
-                                progress.revealed = true;
-                            }
                         });
-                        if progress.revealed {
-                            let verdict = if progress.answer == Some(answer) { RIGHT } else { WRONG };
-                            ui.add(
-                                egui::Label::new(format!(
-                                    "{} {} {}",
-                                    verdict.get(lang),
-                                    options[answer].get(lang),
-                                    ex.hint.get(lang)
-                                ))
-                                .wrap(),
-                            );
+                    }
+                    match ex.check {
+                        Check::Truth(_) => {
+                            let progress = &self.progress[i];
+                            if self.pending == Some(i) {
+                                ui.add(egui::Spinner::new());
+                                ui.weak(MEASURING.get(lang));
+                            } else if let Some((_, met, f)) =
+                                progress.verdict.as_ref().filter(|(at, ..)| at == state)
+                            {
+                                let figures = format!("{:.1}%", f.agreement * 100.0);
+                                if *met {
+                                    ui.colored_label(
+                                        egui::Color32::LIGHT_GREEN,
+                                        format!(
+                                            "\u{2714} {} ({figures})",
+                                            crate::state::exercise::MET.get(lang)
+                                        ),
+                                    );
+                                } else {
+                                    ui.add(
+                                        egui::Label::new(
+                                            egui::RichText::new(format!(
+                                                "\u{2718} {figures}. {}",
+                                                ex.hint.get(lang)
+                                            ))
+                                            .color(egui::Color32::from_rgb(240, 170, 90)),
+                                        )
+                                        .wrap(),
+                                    );
+                                }
+                            }
+                        }
+                        Check::Pixel(_) => {
+                            let pin = self.pin;
+                            let current = |((at, p), _): &&(PinnedAt, Option<bool>)| at == state && *p == pin;
+                            match self.progress[i].pixel.as_ref().filter(current) {
+                                Some((_, Some(true))) => {
+                                    ui.colored_label(
+                                        egui::Color32::LIGHT_GREEN,
+                                        format!("\u{2714} {}", PIXEL_MET.get(lang)),
+                                    );
+                                }
+                                Some((_, met)) => {
+                                    let why =
+                                        if met.is_none() { NO_PIN.get(lang) } else { ex.hint.get(lang) };
+                                    ui.add(
+                                        egui::Label::new(
+                                            egui::RichText::new(format!("\u{2718} {why}"))
+                                                .color(egui::Color32::from_rgb(240, 170, 90)),
+                                        )
+                                        .wrap(),
+                                    );
+                                }
+                                None => {}
+                            }
+                        }
+                        Check::Predict { options, answer } => {
+                            let progress = &mut self.progress[i];
+                            for (k, option) in options.iter().enumerate() {
+                                if ui.radio(progress.answer == Some(k), option.get(lang)).clicked()
+                                    && !progress.revealed
+                                {
+                                    progress.answer = Some(k);
+                                }
+                            }
+                            ui.horizontal(|ui| {
+                                if ui.button(TRY.get(lang)).clicked() {
+                                    apply = Some(ex.solution);
+                                }
+                                let can_reveal = progress.answer.is_some() && !progress.revealed;
+                                if ui.add_enabled(can_reveal, egui::Button::new(REVEAL.get(lang))).clicked() {
+                                    progress.revealed = true;
+                                }
+                            });
+                            if progress.revealed {
+                                let verdict = if progress.answer == Some(answer) { RIGHT } else { WRONG };
+                                ui.add(
+                                    egui::Label::new(format!(
+                                        "{} {} {}",
+                                        verdict.get(lang),
+                                        options[answer].get(lang),
+                                        ex.hint.get(lang)
+                                    ))
+                                    .wrap(),
+                                );
+                            }
                         }
                     }
                 }
-            }
+            })
         });
         apply
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::course::lessons::find;
+    use egui_kittest::kittest::{NodeT, Queryable};
+    use egui_kittest::Harness;
+
+    /// The tab on the lesson's scene, and with the bunny in its place: the exercises
+    /// say they wait, their buttons are off, and the one button there brings the
+    /// scene back (the query it returns unloads the model).
+    #[test]
+    fn exercises_wait_while_a_model_stands_in_the_scene() {
+        let desc = find("shadow-volumes").unwrap();
+        let run = |state: State| {
+            let mut harness = Harness::builder()
+                .with_size(egui::vec2(360.0, 900.0))
+                .with_context_setup(|ctx| ctx.set_fonts(crate::ui::fonts::embedded()))
+                .build_ui_state(
+                    |ui, (panel, state, applied): &mut (ExercisesPanel, State, Option<&'static str>)| {
+                        if let Some(query) = panel.ui(ui, state, state.desc().exercises, Lang::En) {
+                            *applied = Some(query);
+                        }
+                    },
+                    (ExercisesPanel::new(desc.exercises), state, None),
+                );
+            harness.run();
+            harness
+        };
+        let own = run(State::new(desc, 8192));
+        assert!(own.query_by_label_contains(OWN_SCENE.en).is_none());
+        assert!(!own.get_all_by_label(SHOW.en).next().unwrap().accesskit_node().is_disabled());
+
+        let mut state = State::new(desc, 8192);
+        state.set_model(Some(crate::truth::model::samples::get("bunny").unwrap())).unwrap();
+        let mut with = run(state);
+        assert!(with.query_by_label_contains(OWN_SCENE.en).is_some());
+        let shows: Vec<_> = with.get_all_by_label(SHOW.en).collect();
+        assert!(
+            shows.len() >= 3 && shows.iter().all(|b| b.accesskit_node().is_disabled()),
+            "{}",
+            shows.len()
+        );
+        with.get_by_label(BACK.en).click();
+        with.run();
+        assert_eq!(with.state().2, Some("model=none"));
     }
 }

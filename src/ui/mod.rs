@@ -11,6 +11,7 @@ pub mod figures;
 pub mod fonts;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod markdown;
+pub mod model_ui;
 pub mod schedule;
 pub mod shader_editor;
 #[cfg(not(target_arch = "wasm32"))]

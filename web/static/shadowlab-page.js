@@ -4,7 +4,8 @@
 // of the canvas and data-backend="none". Never an uncaught error.
 //
 // In parts: the embed API (shadowlab-embed.js, loaded by the embed page alone), the
-// text's preset links (shadowlab-links.js) and the tests' hooks (shadowlab-hooks.js).
+// text's preset links (shadowlab-links.js), the model loader (shadowlab-models.js,
+// fetched when a model comes) and the tests' hooks (shadowlab-hooks.js).
 
 import { installPresetLinks } from './shadowlab-links.js';
 import { installTestHooks } from './shadowlab-hooks.js';
@@ -267,6 +268,42 @@ async function main() {
   await fail(lastError);
 }
 
+// Models: the drop, the picker and a link's bundled model are caught here; the
+// loader (shadowlab-models.js, its worker and wasm) is fetched when one comes.
+function installModels() {
+  let loader = null;
+  const models = () => (loader ??= import('./shadowlab-models.js').then((m) => m.modelLoader(page)));
+  // Called by the lesson's wasm while it applies a link: later, not inside that call.
+  window.shadowlabLoadModel = (name) => {
+    setTimeout(() => models().then((m) => m.loadSample(name)), 0);
+    return true;
+  };
+  // The input is clicked at once, while the click that asked for it still counts.
+  window.shadowlabOpenModel = () => {
+    const input = document.createElement('input');
+    input.type = 'file';
+    input.accept = '.glb,.gltf,model/gltf-binary,model/gltf+json';
+    input.addEventListener('change', () => {
+      const file = input.files && input.files[0];
+      if (file) models().then((m) => m.loadFile(file));
+    });
+    input.click();
+  };
+  // A file dropped anywhere on the page, caught before the canvas's own handler.
+  window.addEventListener('dragover', (e) => {
+    if (e.dataTransfer && [...e.dataTransfer.types].includes('Files')) e.preventDefault();
+  }, true);
+  window.addEventListener('drop', (e) => {
+    const file = e.dataTransfer && e.dataTransfer.files && e.dataTransfer.files[0];
+    if (!file) return;
+    // Not opened by the browser in place of the page, lesson or not.
+    e.preventDefault();
+    e.stopPropagation();
+    if (page.handle) models().then((m) => m.loadFile(file));
+  }, true);
+}
+
 installPresetLinks(page);
+installModels();
 installTestHooks(page);
 main().catch((e) => fail(String(e)));

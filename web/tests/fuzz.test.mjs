@@ -24,7 +24,8 @@ const registry = execFileSync(bin, ['lessons'], { encoding: 'utf8' }).trim().spl
 });
 const VALUES = ['', '0', '1', '-1', '2', '7', '64', '1024', '8192', '4294967296', '1e308', '-1e308', 'NaN', 'inf', '-inf',
   '1,2', '1,2,3', '0,0,0', '0,1,0', '2.5,7,3', 'nan,1,2', ',,', 'pcf', 'zpass', 'inside', 'nearest', 'matrix', 'shader',
-  '%C3%A9', '%D1%82%D0%B5%D0%BD%D1%8C', '%F0%9F%98%80', '%00', '%zz', '%', '..%2F..', '%2e%2e', 'a%3Db', '%26', '+', '1x1'];
+  '%C3%A9', '%D1%82%D0%B5%D0%BD%D1%8C', '%F0%9F%98%80', '%00', '%zz', '%', '..%2F..', '%2e%2e', 'a%3Db', '%26', '+', '1x1',
+  'bunny', 'bowl', 'knot', 'none', '..%2Fbunny'];
 // Sizes stay small for the knobs that size work (a map, a bake, a mesh): the largest
 // ones take seconds a frame on a CPU rasteriser, and are tested on their own.
 const SIZE_KEYS = new Set(['res', 'map-size', 'cells', 'segments', 'texels', 'samples', 'vs-cells', 'ps-samples', 'sv-segments', 'sm-map-size', 'lm-texels']);

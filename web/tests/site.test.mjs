@@ -121,6 +121,38 @@ for (const backend of ['webgpu', 'webgl2']) {
     });
   }
 
+  // Shadow volumes extruded in compute shaders, which the app leaves to hardware
+  // GPUs (this SwiftShader is the browser's software fallback): `compute=yes` makes
+  // the page use them all the same. The picture is the native render's (the CPU's
+  // extrusion there), and so is the Shader tab's figure against the ray tracer.
+  if (backend === 'webgpu') {
+    test('webgpu: shadow volumes from compute shaders match the native render and the ray tracer', async () => {
+      const { page, problems } = await open(backend, '/en/shadow-volumes.html?controls=0&inset=0&light=2.5,7,3&compute=yes', { width: 1000, height: 900 });
+      await firstFrame(page);
+      assert.equal(await attr(page, 'data-compute'), 'yes');
+      await page.waitForTimeout(500);
+      const shot = decodePng(await page.locator('#lesson-canvas').screenshot({ path: path.join(out, 'webgpu-shadow-volumes-compute.png') }));
+      const state = stateOf(await attr(page, 'data-state'));
+      await page.close();
+      assert.deepEqual(problems, []);
+      compareWithNative(backend, 'shadow-volumes', shot, state);
+      // The Shader tab's figure (the view measured small against the ray tracer)
+      // is the CPU path's within 0.1 point, and at least 99%.
+      const figure = async (compute) => {
+        const tab = await open(backend, `/en/shadow-volumes.html?tab=shader&show-volumes=1&compute=${compute}`);
+        await firstFrame(tab.page);
+        await tab.page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.agreement, null, { timeout: 60_000 });
+        const agreement = Number(await attr(tab.page, 'data-agreement'));
+        await tab.page.screenshot({ path: path.join(out, `webgpu-shadow-volumes-compute-${compute}.png`) });
+        await tab.page.close();
+        assert.deepEqual(tab.problems, []);
+        return agreement;
+      };
+      const [gpu, cpu] = [await figure('yes'), await figure('no')];
+      assert.ok(Math.abs(gpu - cpu) <= 0.001 && gpu >= 0.99, `agreement with the ray tracer: compute ${gpu}, CPU ${cpu}`);
+    });
+  }
+
   // The pixel inspector as a student meets it: I, then a click in the view, pins a
   // pixel and explains it; at bias 0 some lit receiver pixel is acne and says so;
   // with the default bias the same pixel agrees with the ray tracer.
@@ -266,6 +298,55 @@ for (const backend of ['webgpu', 'webgl2']) {
       assert.deepEqual(problems, []);
     });
   }
+
+  // A student's own model: the bunny's file dropped on the page (a synthetic drop
+  // with its bytes) is parsed by the loader's worker, stands in the lesson, gets the
+  // Shader tab's agreement figure, and its link says model=bunny; that link then
+  // draws what the native renderer draws. A file that is not glTF is refused with
+  // its sentence and changes nothing.
+  test(`${backend}: a dropped model stands in the lesson, with its figure and its link`, async () => {
+    const { page, problems } = await open(backend, '/en/shadow-maps.html?tab=shader&inset=0');
+    await firstFrame(page);
+    const drop = (name, bytes) => page.evaluate(([name, b64]) => {
+      const data = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+      const dt = new DataTransfer();
+      dt.items.add(new File([data], name));
+      const canvas = document.getElementById('lesson-canvas');
+      canvas.dispatchEvent(new DragEvent('dragover', { dataTransfer: dt, bubbles: true, cancelable: true }));
+      canvas.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, [name, Buffer.from(bytes).toString('base64')]);
+    const modelIs = (re) => page.waitForFunction((src) => new RegExp(src).test(document.getElementById('lesson-canvas').dataset.model || ''), re.source, { timeout: 60_000 });
+    await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.agreement, null, { timeout: 60_000 });
+    const before = await attr(page, 'data-state');
+
+    await drop('notes.glb', Buffer.from('these are not the triangles you are looking for'));
+    await modelIs(/^refused notes\.glb: the file is not glTF/);
+    assert.equal(await attr(page, 'data-state'), before, 'a refused file changes nothing');
+
+    await page.evaluate(() => { delete document.getElementById('lesson-canvas').dataset.agreement; });
+    await drop('bunny.glb', fs.readFileSync(path.join(root, 'lessons/models/bunny.glb')));
+    await modelIs(/^loaded bunny\.glb$/);
+    await page.waitForFunction(() => /(^|&)model=bunny(&|$)/.test(document.getElementById('lesson-canvas').dataset.state || ''), null, { timeout: 30_000 });
+    await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.agreement, null, { timeout: 120_000 });
+    const agreement = Number(await attr(page, 'data-agreement'));
+    assert.ok(agreement > 0.99, `the bunny's agreement figure: ${agreement}`);
+    const state = await attr(page, 'data-state');
+    await page.screenshot({ path: path.join(out, `${backend}-model-dropped.png`) });
+    await page.close();
+    assert.deepEqual(problems, []);
+
+    // The link: the page fetches models/bunny.glb itself.
+    const linked = await open(backend, `/en/shadow-maps.html?controls=0&${state}`, { width: 1000, height: 900 });
+    await firstFrame(linked.page);
+    await linked.page.waitForFunction(() => /^loaded bunny\.glb$/.test(document.getElementById('lesson-canvas').dataset.model || ''), null, { timeout: 60_000 });
+    await linked.page.waitForFunction(() => /(^|&)model=bunny(&|$)/.test(document.getElementById('lesson-canvas').dataset.state || ''), null, { timeout: 30_000 });
+    await linked.page.waitForTimeout(500);
+    const shot = decodePng(await linked.page.locator('#lesson-canvas').screenshot({ path: path.join(out, `${backend}-model-linked.png`) }));
+    const linkedState = stateOf(await attr(linked.page, 'data-state'));
+    await linked.page.close();
+    assert.deepEqual(linked.problems, []);
+    compareWithNative(backend, 'shadow-maps', shot, linkedState, 'shadow-maps-bunny');
+  });
 
   test(`${backend}: state in the URL is reproduced`, async () => {
     const { page, problems } = await open(backend, '/en/shadow-maps.html?light=2,4,1&normal=0,1,0&res=512&pcf=3&filter=pcf');

@@ -10,9 +10,10 @@ pub fn compare(settings: &[(String, String)], frames: usize, (w, h): (u32, u32))
     let gpu = headless_gpu()?;
     let overview = state_from(&gpu, "overview", settings)?;
     let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
-    println!(
+    say!(
         "# adapter: {} ({:?}); size {w}x{h}; frame_ms = median of {frames} frames, render + GPU wait",
-        gpu.adapter_info.name, gpu.adapter_info.backend
+        gpu.adapter_info.name,
+        gpu.adapter_info.backend
     );
     for desc in lessons::techniques() {
         let id = desc.id;
@@ -21,7 +22,7 @@ pub fn compare(settings: &[(String, String)], frames: usize, (w, h): (u32, u32))
         let mut stage = Stage::with_state(&gpu, state);
         let frame_ms = time_frames(&gpu, &mut stage, &target, frames, false);
         let pct = |n: usize| 100.0 * n as f64 / m.stats.covered.max(1) as f64;
-        println!(
+        say!(
             "compare technique={id} res={} frame_ms={frame_ms:.2} error_pct={:.3} false_shadow_pct={:.3} missed_shadow_pct={:.3} covered={}",
             stage.state.resolution().map_or(0, |(_, res)| res),
             pct(m.stats.covered - m.stats.agree),
@@ -112,15 +113,49 @@ pub fn headless_gpu() -> anyhow::Result<Gpu> {
     Ok(gpu)
 }
 
+/// The pair `--model FILE` becomes among a command's settings.
+pub const MODEL_FILE: &str = "model-file";
+
+/// A model file's triangles, or the loader's sentence as a usage error.
+pub fn load_model_file(path: &str) -> anyhow::Result<std::sync::Arc<crate::truth::model::Model>> {
+    let bytes = std::fs::read(path).map_err(|e| usage(format!("--model {path}: cannot read it: {e}")))?;
+    let name =
+        std::path::Path::new(path).file_name().map_or(path.into(), |n| n.to_string_lossy().into_owned());
+    let model =
+        crate::truth::model::gltf::load(&name, &bytes).map_err(|e| usage(format!("--model {path}: {e}")))?;
+    if let Some(note) = &model.note {
+        eprintln!("note: {name}: {note}");
+    }
+    Ok(std::sync::Arc::new(model))
+}
+
+/// Key=value settings onto a state, all or nothing: `--model FILE` first (so its
+/// placement keys find it), then the rest. The notes say what was adjusted.
+pub fn apply_settings(state: &mut State, settings: &[(String, String)]) -> anyhow::Result<Vec<String>> {
+    let mut next = state.clone();
+    let mut notes = Vec::new();
+    if let Some((_, path)) = settings.iter().rev().find(|(k, _)| k == MODEL_FILE) {
+        notes.extend(next.set_model(Some(load_model_file(path)?)).map_err(|e| usage(e.to_string()))?);
+    }
+    let rest = settings.iter().filter(|(k, _)| k != MODEL_FILE).map(|(k, v)| (k.as_str(), v.as_str()));
+    notes.extend(next.apply_all(rest).map_err(|e| usage(e.to_string()))?);
+    *state = next;
+    Ok(notes)
+}
+
 /// Build a state from key=value settings; print notes about adjusted values.
 pub fn state_from(gpu: &Gpu, lesson: &str, settings: &[(String, String)]) -> anyhow::Result<State> {
     let desc = lessons::find(lesson).ok_or_else(|| usage(format!("unknown lesson `{lesson}`")))?;
     let mut state = State::new(desc, gpu.max_texture_size());
-    let notes = state
-        .apply_all(settings.iter().map(|(k, v)| (k.as_str(), v.as_str())))
-        .map_err(|e| usage(e.to_string()))?;
+    let notes = apply_settings(&mut state, settings)?;
     for note in notes {
         eprintln!("note: {note}");
+    }
+    if let Some(placed) = &state.model {
+        placed
+            .model
+            .check_device(gpu.device.limits().max_buffer_size)
+            .map_err(|e| usage(format!("--model: {e}")))?;
     }
     Ok(state)
 }
@@ -227,16 +262,16 @@ pub(super) fn exercise(
     let desc = lessons::find(lesson).expect("checked by the parser");
     let Some(n) = check else {
         if desc.exercises.is_empty() {
-            println!("{lesson} has no exercises");
+            say!("{lesson} has no exercises");
         }
         for (i, ex) in desc.exercises.iter().enumerate() {
-            println!("{}. {}", i + 1, ex.goal.get(lang));
+            say!("{}. {}", i + 1, ex.goal.get(lang));
             if let crate::state::exercise::Check::Predict { options, .. } = ex.check {
                 for (k, option) in options.iter().enumerate() {
-                    println!("   {}) {}", k + 1, option.get(lang));
+                    say!("   {}) {}", k + 1, option.get(lang));
                 }
             }
-            println!("   (try: --set {})", ex.solution.replace('&', " --set "));
+            say!("   (try: --set {})", ex.solution.replace('&', " --set "));
         }
         return Ok(());
     };
@@ -253,12 +288,12 @@ pub(super) fn exercise(
         };
         let option = options.get(k - 1).ok_or_else(|| usage(format!("--answer: 1..{}", options.len())))?;
         let right_option = options[right].get(lang);
-        println!(
+        say!(
             "exercise lesson={lesson} n={n} answer={k} right={} answer_is={}",
             if k - 1 == right { "yes" } else { "no" },
             right + 1
         );
-        println!("{}: {right_option}. {}", option.get(lang), ex.hint.get(lang));
+        say!("{}: {right_option}. {}", option.get(lang), ex.hint.get(lang));
         return Ok(());
     }
     // A pixel exercise is decided at the pinned pixel (`--set inspect=X,Y`,
@@ -274,27 +309,27 @@ pub(super) fn exercise(
         };
         let pick = crate::course::inspect::Pick::parse(text).map_err(usage)?;
         let mut state = State::new(desc, u32::MAX);
-        for note in state.apply_all(settings.iter().map(|(k, v)| (k.as_str(), v.as_str())))? {
+        for note in apply_settings(&mut state, settings)? {
             eprintln!("note: {note}");
         }
         let scene = desc.scene_of(&state);
         let inspection = crate::course::inspect::inspect(&state, &scene, pick, EXERCISE_VIEW);
         let met = ex.met_at(&state, &inspection);
-        println!(
+        say!(
             "exercise lesson={lesson} n={n} met={} pixel={},{} verdict={}",
             if met { "yes" } else { "no" },
             inspection.pixel.0,
             inspection.pixel.1,
             inspection.verdict.key()
         );
-        println!("{}", if met { crate::state::exercise::MET.get(lang) } else { ex.hint.get(lang) });
+        say!("{}", if met { crate::state::exercise::MET.get(lang) } else { ex.hint.get(lang) });
         return Ok(());
     }
     let gpu = headless_gpu()?;
     let state = state_from(&gpu, lesson, settings)?;
     let figures = exercise_figures(&gpu, state.clone())?;
     let met = ex.met(&state, &figures);
-    println!(
+    say!(
         "exercise lesson={lesson} n={n} met={} agreement_pct={:.2} false_shadow_pct={:.2} missed_shadow_pct={:.2} coverage_mismatch_pct={:.2}",
         if met { "yes" } else { "no" },
         figures.agreement * 100.0,
@@ -302,7 +337,7 @@ pub(super) fn exercise(
         figures.missed_shadow * 100.0,
         figures.coverage_mismatch * 100.0,
     );
-    println!("{}", if met { crate::state::exercise::MET.get(lang) } else { ex.hint.get(lang) });
+    say!("{}", if met { crate::state::exercise::MET.get(lang) } else { ex.hint.get(lang) });
     Ok(())
 }
 
@@ -332,7 +367,7 @@ pub fn stills(out: &std::path::Path) -> anyhow::Result<()> {
         let Some(live) = &slide.live else { continue };
         let path = out.join(crate::edges::deck::still_name(i + 1));
         save_png(&path, &render_still(&gpu, live)?, w, h)?;
-        println!("{} {} bytes", path.display(), std::fs::metadata(&path)?.len());
+        say!("{} {} bytes", path.display(), std::fs::metadata(&path)?.len());
     }
     Ok(())
 }
@@ -347,7 +382,7 @@ pub fn thumbnails(out: &std::path::Path) -> anyhow::Result<()> {
         std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
         let path = dir.join("thumbnail.png");
         save_png(&path, &pixels, w, h)?;
-        println!("{} {} bytes", path.display(), std::fs::metadata(&path)?.len());
+        say!("{} {} bytes", path.display(), std::fs::metadata(&path)?.len());
     }
     Ok(())
 }
@@ -370,16 +405,16 @@ pub fn shader(lesson: &str, with_prelude: bool) -> anyhow::Result<()> {
         usage(format!("the lesson `{lesson}` has no shader of its own (it shows the others')"))
     })?;
     if with_prelude {
-        print!("{}", shader.full_source());
+        say_raw!("{}", shader.full_source());
     } else {
-        print!("{}", shader.source);
+        say_raw!("{}", shader.source);
     }
     Ok(())
 }
 
 pub fn lessons() {
     for desc in LESSONS {
-        println!("{}", desc.describe());
+        say!("{}", desc.describe());
     }
 }
 
@@ -429,15 +464,26 @@ pub fn bench(
     frames: usize,
     (w, h): (u32, u32),
     shader: Option<&std::path::Path>,
+    model: Option<&str>,
 ) -> anyhow::Result<()> {
+    let model = model.map(load_model_file).transpose()?;
     let gpu = headless_gpu()?;
     let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
-    println!(
+    say!(
         "# adapter: {} ({:?}, {})",
-        gpu.adapter_info.name, gpu.adapter_info.backend, gpu.adapter_info.driver
+        gpu.adapter_info.name,
+        gpu.adapter_info.backend,
+        gpu.adapter_info.driver
     );
     for desc in LESSONS.iter().filter(|d| lesson.is_none_or(|l| l == d.id)) {
         let mut stage = Stage::new(&gpu, desc);
+        if let Some(model) = &model {
+            if !desc.models {
+                say!("# {}: draws its own scene, not the model", desc.id);
+                continue;
+            }
+            stage.state.set_model(Some(model.clone())).map_err(|e| usage(e.to_string()))?;
+        }
         if let Some(path) = shader {
             stage.set_lesson(edited_lesson(&gpu, desc, path)?);
         }
@@ -453,7 +499,9 @@ pub fn bench(
             if desc.bench_states.is_empty() { vec![""] } else { desc.bench_states.to_vec() };
         for (res, variant) in resolutions.iter().flat_map(|r| variants.iter().map(move |v| (*r, *v))) {
             if !variant.is_empty() {
+                let model = stage.state.model.take();
                 stage.state = crate::course::lesson::State::new(desc, gpu.max_texture_size());
+                stage.state.model = model;
                 stage.state.apply_all(crate::course::lesson::query_pairs(variant))?;
             }
             if let Some((spec, _)) = default {
@@ -500,10 +548,102 @@ pub fn bench(
                 times.sort_by(f64::total_cmp);
                 extra.push_str(&format!(" inspect_ms={:.2}", times[times.len() / 2]));
             }
-            println!("bench lesson={} res={res} size={w}x{h} median_ms={median_ms:.2} moving_light_ms={moving_ms:.2} frames={frames}{extra}", desc.id);
+            say!("bench lesson={} res={res} size={w}x{h} median_ms={median_ms:.2} moving_light_ms={moving_ms:.2} frames={frames}{extra}", desc.id);
         }
     }
     Ok(())
+}
+
+/// The models `bench --scaling` grows the scene with: the torus knot at about 10k,
+/// 100k and 1M triangles.
+pub const SCALING_MODELS: [&str; 3] = ["knot", "knot-100k", "knot-1m"];
+
+/// `shadowlab bench --scaling`: each technique's frame with the knot in place of
+/// the occluders at each size of [`SCALING_MODELS`] (the light still, and moving,
+/// which re-does what follows the light: silhouettes and volumes, per-vertex
+/// visibility, a re-bake), then the exponent of its growth, k in time ∝ n^k, fitted
+/// over the three sizes in log-log (1: linear in the triangles; near 0: the cost is
+/// elsewhere, in the pixels).
+pub fn scaling(
+    frames: usize,
+    (w, h): (u32, u32),
+    lesson: Option<&str>,
+    compute: Option<bool>,
+) -> anyhow::Result<()> {
+    if let Some(id) = lesson.filter(|id| !lessons::techniques().any(|d| d.id == *id)) {
+        let ids: Vec<&str> = lessons::techniques().map(|d| d.id).collect();
+        return Err(usage(format!(
+            "bench --scaling --lesson {id}: not a technique; techniques: {}",
+            ids.join(", ")
+        )));
+    }
+    let mut gpu = headless_gpu()?;
+    // Compute shaders where the device has them (even a CPU's), or not (as on WebGL2).
+    if let Some(compute) = compute {
+        gpu.compute = compute && gpu.can_compute;
+    }
+    let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
+    say!(
+        "# adapter: {} ({:?}, {}); compute shaders {}; the torus knot at each size in place of the occluders",
+        gpu.adapter_info.name,
+        gpu.adapter_info.backend,
+        gpu.adapter_info.driver,
+        if gpu.compute { "used" } else { "not used" }
+    );
+    let models: Vec<_> = SCALING_MODELS
+        .iter()
+        .map(|name| crate::truth::model::samples::get(name).map_err(|e| anyhow::anyhow!(e)))
+        .collect::<anyhow::Result<_>>()?;
+    for desc in lessons::techniques().filter(|d| lesson.is_none_or(|id| d.id == id)) {
+        let mut points = Vec::new();
+        for model in &models {
+            let mut stage = Stage::new(&gpu, desc);
+            stage.state.set_model(Some(model.clone())).map_err(|e| usage(e.to_string()))?;
+            stage.redraw = true;
+            let start = Instant::now();
+            stage.render(&gpu, &target);
+            let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+            let first_ms = start.elapsed().as_secs_f64() * 1e3;
+            let still_ms = time_frames(&gpu, &mut stage, &target, frames, false);
+            let moving_ms = time_frames(&gpu, &mut stage, &target, frames, true);
+            let mut gpu_ms =
+                stage.frame_times(&target).gpu_total().map_or(String::new(), |g| format!(" gpu_ms={g:.2}"));
+            // The lesson's own figures (the light map's bake and atlas times and bytes).
+            gpu_ms.extend(stage.timings().iter().map(|(k, v)| format!(" {k}={v:.2}")));
+            let n = model.triangle_count();
+            say!(
+                "scaling technique={} triangles={n} size={w}x{h} first_frame_ms={first_ms:.1} median_ms={still_ms:.2} moving_light_ms={moving_ms:.2}{gpu_ms} frames={frames}",
+                desc.id
+            );
+            points.push((n as f64, still_ms, moving_ms));
+        }
+        let k = |pick: fn(&(f64, f64, f64)) -> f64| {
+            growth_exponent(&points.iter().map(|p| (p.0, pick(p))).collect::<Vec<_>>())
+        };
+        say!(
+            "scaling technique={} exponent_still={:.2} exponent_moving={:.2} (time ∝ triangles^k, 10k to 1M)",
+            desc.id,
+            k(|p| p.1),
+            k(|p| p.2)
+        );
+    }
+    Ok(())
+}
+
+/// The least-squares slope of ln(time) against ln(n).
+pub fn growth_exponent(points: &[(f64, f64)]) -> f64 {
+    let logs: Vec<(f64, f64)> =
+        points.iter().filter(|p| p.0 > 0.0 && p.1 > 0.0).map(|p| (p.0.ln(), p.1.ln())).collect();
+    let count = logs.len() as f64;
+    let (mx, my) =
+        (logs.iter().map(|p| p.0).sum::<f64>() / count, logs.iter().map(|p| p.1).sum::<f64>() / count);
+    let sxx: f64 = logs.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = logs.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    if sxx > 0.0 {
+        sxy / sxx
+    } else {
+        f64::NAN
+    }
 }
 
 /// A pass's label as one token of a bench line: lowercase words joined by `-`
@@ -532,7 +672,7 @@ pub fn inspect(
 ) -> anyhow::Result<()> {
     let desc = lessons::find(lesson).context("a lesson checked by parse")?;
     let mut state = State::new(desc, u32::MAX);
-    for note in state.apply_all(settings.iter().map(|(k, v)| (k.as_str(), v.as_str())))? {
+    for note in apply_settings(&mut state, settings)? {
         eprintln!("note: {note}");
     }
     let scene = desc.scene_of(&state);
@@ -551,10 +691,10 @@ pub fn inspect(
                 }
             }
         }
-        println!("{}", serde_json::Value::Object(object));
+        say!("{}", serde_json::Value::Object(object));
     } else {
         for (key, value) in pairs {
-            println!("{key}={value}");
+            say!("{key}={value}");
         }
     }
     Ok(())

@@ -64,6 +64,15 @@ pub trait Host {
     /// (`technique variant knob=value@x,y`, CSS px from the canvas's top left), and
     /// how far its sweep is (`measured/planned`, `done`, `cancelled`).
     fn plot(&mut self, _positions: &[String], _progress: &str) {}
+    /// "Open model…": open the host's own file picker (the page's); the desktop
+    /// draws its dialog itself.
+    fn open_model_picker(&mut self) {}
+    /// Fetch and parse the bundled model `name`'s file where the host loads models
+    /// itself (the page: `models/<name>.glb` in its loader's worker), answering
+    /// through [`App::model_loaded`]; `false`: the app builds it.
+    fn load_model_file(&mut self, _name: &str) -> bool {
+        false
+    }
 }
 
 /// Where the app put things, in CSS px (egui points) from the canvas's top left.

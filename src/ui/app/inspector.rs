@@ -80,7 +80,7 @@ impl Inspector {
         let state = stage.state.clone();
         let scene = stage.scene(gpu);
         if self.rays.as_ref().is_none_or(|(r, _)| *r != scene.receiver) {
-            self.rays = Some((scene.receiver, Rays::new(scene)));
+            self.rays = Some((scene.receiver.clone(), Rays::new(scene)));
         }
         let rays = &self.rays.as_ref()?.1;
         let inspection = explain(&state, scene, rays, pin, (w, h));

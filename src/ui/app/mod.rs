@@ -70,6 +70,10 @@ const SIGNED: Tr = tr("signed, + too light:", "со знаком, + светле
 const UMBRA_LIT: Tr = tr("umbra drawn lit", "тень нарисована светом");
 const UMBRA_BRIGHT: Tr = tr("brighter than 0.2", "светлее 0,2");
 const LIT_DARK: Tr = tr("lit drawn dark", "свет нарисован тенью");
+const SHOW_WRONG: Tr = tr(
+    "Show the wrong pixels (against the ray tracer: red false shadow, blue missed)",
+    "Показать неверные пиксели (против трассировки: красный — лишняя тень, синий — пропущенная)",
+);
 const MEASURING: Tr = tr("Measuring against the ray-traced truth…", "Сравнение с трассировкой лучей…");
 const CAPPED: Tr = tr("px per CSS px; the screen has", "пикс. на CSS-пиксель; у экрана");
 const TOO_SMALL: Tr =
@@ -135,6 +139,9 @@ pub struct App {
     probe: crate::course::probe::Probe,
     /// The soft-shadows heatmap's texture, made of the probe's figure number `.0`.
     heat_texture: Option<(u64, egui::TextureHandle)>,
+    /// "Show the wrong pixels": the probe's comparison of the view painted over it.
+    pub(super) show_wrong: bool,
+    wrong_texture: Option<(u64, egui::TextureHandle)>,
     /// The overview's trade-off plot: its measurements, while it is shown.
     sweep: Option<crate::course::lessons::overview::sweep::Sweep>,
     /// When the pointer last moved over the app (or a button or wheel was used)
@@ -151,6 +158,11 @@ pub struct App {
     toggle: Option<egui::Rect>,
     light_dot: Option<egui::Pos2>,
     bench: Bench,
+    /// The controls' Model section: a load under way, the open dialog.
+    models: crate::ui::model_ui::ModelPanel,
+    /// A bundled model's placement from a link (`model-scale=…`), kept while the
+    /// page's loader fetches the model's file.
+    pending_placement: Vec<(String, String)>,
     /// The screen's format (the benchmark copies its picture into one).
     screen_format: wgpu::TextureFormat,
     ctx: egui::Context,
@@ -190,6 +202,7 @@ impl App {
         let desc = lesson.and_then(crate::course::lessons::find).unwrap_or(LESSONS[0]);
         let mut stage = Stage::new(&gpu, desc);
         stage.budget = Some(FRAME_BUDGET);
+        let max_buffer_size = gpu.device.limits().max_buffer_size;
         let mut app = Self {
             renderer: rs.renderer.clone(),
             gpu,
@@ -214,6 +227,8 @@ impl App {
             editor_rect: None,
             probe: Default::default(),
             heat_texture: None,
+            show_wrong: false,
+            wrong_texture: None,
             sweep: None,
             reported_plot: Default::default(),
             plot_input: None,
@@ -223,6 +238,8 @@ impl App {
             toggle: None,
             light_dot: None,
             bench: Bench::Idle,
+            models: crate::ui::model_ui::ModelPanel::for_device(max_buffer_size),
+            pending_placement: Vec::new(),
             screen_format: rs.target_format,
             ctx: cc.egui_ctx.clone(),
         };
@@ -244,6 +261,14 @@ impl App {
         }
         self.probe = Default::default();
         self.exercises = crate::ui::exercises_ui::ExercisesPanel::new(desc.exercises);
+    }
+
+    /// Use the device's compute shaders (where it has them, even a CPU's), or not:
+    /// the page's `?compute=yes|no`; the lesson is built again with the choice.
+    pub fn use_compute(&mut self, yes: bool) {
+        self.gpu.compute = yes && self.gpu.can_compute;
+        let lesson = (self.stage.desc().create)(&self.gpu);
+        self.stage.set_lesson(lesson);
     }
 
     /// Open a tab of the controls panel (the page's `?tab=shader`).
@@ -287,9 +312,32 @@ impl App {
     }
 
     /// Apply settings (from a URL); refused ones are returned with their reason.
+    /// A bundled model that is a file (`model=bunny`) is fetched by the host where
+    /// it has a loader of its own (the page), with its placement kept until it comes.
     pub fn apply_settings(&mut self, pairs: &[(String, String)]) -> Vec<String> {
         let mut problems = Vec::new();
-        for (k, v) in pairs {
+        let is_file =
+            |v: &str| crate::truth::model::samples::SAMPLES.iter().any(|s| s.name == v && s.hash.is_some());
+        let mut pairs = pairs.to_vec();
+        if let Some((_, name)) = pairs.iter().find(|(k, v)| k == "model" && is_file(v)).cloned() {
+            if !self.stage.desc().models {
+                problems.push(format!(
+                    "model={name} ignored: the {} lesson draws its own scene",
+                    self.stage.desc().id
+                ));
+                pairs.retain(|(k, _)| !crate::course::state::MODEL_KEYS.contains(&k.as_str()));
+            } else if self.host.load_model_file(&name) {
+                #[cfg(target_arch = "wasm32")]
+                self.models.begin(&name);
+                let (placement, rest) = pairs
+                    .into_iter()
+                    .partition(|(k, _)| crate::course::state::MODEL_KEYS.contains(&k.as_str()));
+                self.pending_placement = placement;
+                self.pending_placement.retain(|(k, _)| k != "model");
+                pairs = rest;
+            }
+        }
+        for (k, v) in &pairs {
             match self.stage.state.apply(k, v) {
                 Ok(Some(note)) => problems.push(note),
                 Ok(None) => {}
@@ -415,15 +463,47 @@ impl App {
         true
     }
 
+    /// The page's loader began parsing `name` (a dropped or picked file, a linked
+    /// sample): the Model section shows it loading.
+    #[cfg(target_arch = "wasm32")]
+    pub fn model_loading(&mut self, name: &str) {
+        self.models.begin(name);
+        self.request_frame();
+    }
+
+    /// A load of `name` ended: its triangles into the lesson (with a linked
+    /// sample's placement), or the sentence that refuses it, shown in the controls.
+    pub fn model_loaded(
+        &mut self,
+        name: &str,
+        loaded: Result<crate::truth::model::Model, crate::truth::model::ModelError>,
+    ) {
+        self.models.finish(name, loaded, &mut self.stage.state, &mut self.message);
+        let placement = std::mem::take(&mut self.pending_placement);
+        if self.stage.state.model.is_some() {
+            for problem in self.apply_settings(&placement) {
+                self.message = Message::Error(problem);
+            }
+        }
+        self.schedule.invalidate();
+        self.request_frame();
+    }
+
     /// Another lesson in the same window (the desktop's lesson list, the embed API).
-    /// The light, the plane and the camera stay where they were.
+    /// The light, the plane and the camera stay where they were, and the model in a
+    /// lesson that takes one.
     pub fn switch_lesson(&mut self, id: &str) {
         if let Some(desc) = crate::course::lessons::find(id).filter(|d| d.id != self.stage.desc().id) {
             let common = self.stage.state.common;
+            let model = self.stage.state.model.take();
             self.stage = Stage::new(&self.gpu, desc);
             self.stage.budget = Some(FRAME_BUDGET);
-            // Keep where the learner put the light, plane and camera across lessons.
+            // Keep where the learner put the light, plane and camera across lessons,
+            // and their model, in every lesson that takes one.
             self.stage.state.common = common;
+            if desc.models {
+                self.stage.state.model = model;
+            }
             if desc.inspect.is_none() {
                 self.inspector.leave();
             }
@@ -471,6 +551,13 @@ impl eframe::App for App {
         let mut panels = Vec::new();
         self.poll_editor();
         self.poll_timings();
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            // A dropped file starts loading, and a finished load lands, whichever
+            // tab the controls show.
+            self.models.take_dropped(ui.ctx());
+            self.models.poll(ui.ctx(), &mut self.stage.state, &mut self.message);
+        }
         // The Shader tab has its own, wider panel (code lines are long).
         let (panel_id, panel_share) =
             if self.tab == Tab::Shader { ("shader", 0.6) } else { ("controls", 0.42) };
@@ -588,7 +675,7 @@ pub fn request_pass_timing(config: &mut egui_wgpu::WgpuConfiguration) {
 
 /// Open the desktop window.
 #[cfg(not(target_arch = "wasm32"))]
-pub fn run_native(lesson: Option<&str>, lang: Lang) -> anyhow::Result<()> {
+pub fn run_native(lesson: Option<&str>, lang: Lang, model: Option<std::path::PathBuf>) -> anyhow::Result<()> {
     let mut options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default().with_inner_size([1440.0, 860.0]).with_title("shadowlab"),
         renderer: eframe::Renderer::Wgpu,
@@ -600,7 +687,10 @@ pub fn run_native(lesson: Option<&str>, lang: Lang) -> anyhow::Result<()> {
         "shadowlab",
         options,
         Box::new(move |cc| {
-            let app = App::new(cc, lesson.as_deref(), lang)?;
+            let mut app = App::new(cc, lesson.as_deref(), lang)?;
+            if let Some(path) = &model {
+                app.models.load_path(path);
+            }
             // A lost device (a driver reset) cannot be recreated under eframe's
             // renderer: say so and end, rather than draw nothing or crash.
             app.gpu().device.set_device_lost_callback(|reason, message| {

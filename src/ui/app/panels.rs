@@ -139,6 +139,16 @@ impl App {
         }
         egui::ScrollArea::vertical().show(ui, |ui| {
             controls_ui(ui, &mut self.stage.state, self.lang, &mut self.message);
+            if self.stage.desc().models {
+                ui.separator();
+                let asked = self.models.ui(ui, &mut self.stage.state, self.lang, &mut self.message);
+                if asked.open {
+                    self.host.open_model_picker();
+                }
+            }
+            if self.stage.desc().overview.is_some() && self.stage.desc().models {
+                ui.checkbox(&mut self.show_wrong, SHOW_WRONG.get(self.lang));
+            }
             ui.separator();
             // After the controls, so that Tab reaches the light's slider first.
             if self.stage.desc().inspect.is_some() {

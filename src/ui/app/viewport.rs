@@ -111,7 +111,7 @@ impl App {
         let soft = self.stage.desc().area_light.is_some()
             && (self.show_controls
                 || crate::course::lessons::soft_shadows::Settings::heatmap_of(&self.stage.state));
-        soft || (self.tab == Tab::Shader && self.show_controls && self.editor.is_some())
+        soft || self.show_wrong || (self.tab == Tab::Shader && self.show_controls && self.editor.is_some())
     }
 
     /// The version of the shader the view is drawn with (0: the lesson's own).
@@ -288,6 +288,7 @@ impl App {
             )),
         };
         self.heatmap_ui(ui, rect);
+        self.wrong_ui(ui, rect);
         let response = response.on_hover_text(DRAG_HINT.get(self.lang));
         // Captions the lesson asks for (the overview's tile names), over the image.
         for ([x, y], text) in self.stage.labels(self.lang) {
@@ -486,6 +487,29 @@ impl App {
                 camera.zoom((-scroll * 0.002).exp());
             }
         }
+    }
+
+    /// The wrong pixels over the view, where asked for: the probe's comparison of
+    /// this view with the ray tracer (a note while it is measured).
+    fn wrong_ui(&mut self, ui: &egui::Ui, rect: egui::Rect) {
+        if !self.show_wrong {
+            return;
+        }
+        let Some(a) = self.probe.current(&self.stage.state, self.shader_version()) else {
+            let at = rect.left_bottom() + egui::vec2(8.0, -8.0);
+            let (font, white) = (egui::FontId::proportional(14.0), egui::Color32::WHITE);
+            ui.painter().text(at, egui::Align2::LEFT_BOTTOM, MEASURING.get(self.lang), font, white);
+            return;
+        };
+        if self.wrong_texture.as_ref().is_none_or(|(n, _)| *n != self.probe.count) {
+            let picture =
+                egui::ColorImage::from_rgba_unmultiplied([a.width as usize, a.height as usize], &a.wrong);
+            let texture = ui.ctx().load_texture("wrong-pixels", picture, egui::TextureOptions::NEAREST);
+            self.wrong_texture = Some((self.probe.count, texture));
+        }
+        let Some((_, texture)) = &self.wrong_texture else { return };
+        let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+        ui.painter().image(texture.id(), rect, uv, egui::Color32::WHITE);
     }
 
     /// The signed error against the area light's truth over the view, where the

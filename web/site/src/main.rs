@@ -101,7 +101,7 @@ fn build(root: &Path, dist: &Path, base_url: Option<&str>, clippy: bool) -> Resu
         std::fs::remove_dir_all(dist).with_context(|| format!("clearing {}", dist.display()))?;
     }
     let mut toolchain = wasm::Toolchain::pick(clippy);
-    for build in wasm::Build::ALL {
+    for build in wasm::Build::ALL.into_iter().chain([wasm::Build::Model]) {
         let wasm = match wasm::compile(root, build, toolchain, clippy) {
             // A lint that fails the nightly build fails the gate: the active
             // toolchain's build would hide it behind a 5% larger wasm.
@@ -112,7 +112,7 @@ fn build(root: &Path, dist: &Path, base_url: Option<&str>, clippy: bool) -> Resu
             }
             result => result?,
         };
-        wasm::bindgen(&wasm, &dist.join(build.dir()))?;
+        wasm::bindgen(&wasm, &dist.join(build.dir()), build.name())?;
     }
     write::write_all(root, dist, base_url)?;
     deck::write(root, dist, base_url)?;

@@ -345,6 +345,7 @@ pub fn compress_assets(dist: &Path) -> Result<Vec<Sizes>> {
         "shadowlab-embed.js",
         "shadowlab-links.js",
         "shadowlab-hooks.js",
+        "shadowlab-models.js",
         "style.css",
         "fonts/text.ttf",
         "messages.json",

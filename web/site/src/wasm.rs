@@ -117,20 +117,40 @@ fn ensure_target() -> Result<()> {
 /// The site's two builds of the wasm: WebGPU, for the browsers that have it (the
 /// page asks for an adapter first), and WebGL2 for the others: the WebGL2 backend
 /// brings wgpu-core and naga (WGSL to GLSL), 40% of its module.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Build {
     WebGpu,
     WebGl2,
+    /// The glTF loader (web/model-loader), a wasm of its own: the page fetches it
+    /// into a worker when a student loads a model, never on a first visit.
+    Model,
 }
 
 impl Build {
+    /// The lessons' two builds (the model loader is built beside them).
     pub const ALL: [Build; 2] = [Build::WebGpu, Build::WebGl2];
 
-    /// Its folder under `dist/` (the page loads `<dir>/shadowlab.js`).
+    /// Its folder under `dist/` (the page loads `<dir>/<name>.js`).
     pub fn dir(self) -> &'static str {
         match self {
             Build::WebGpu => "pkg",
             Build::WebGl2 => "pkg-webgl2",
+            Build::Model => "pkg-model",
+        }
+    }
+
+    /// The JS glue's and the wasm's name in its folder.
+    pub fn name(self) -> &'static str {
+        match self {
+            Build::Model => "shadowlab_model",
+            _ => "shadowlab",
+        }
+    }
+
+    fn package(self) -> &'static str {
+        match self {
+            Build::Model => "shadowlab-model-loader",
+            _ => "shadowlab",
         }
     }
 
@@ -138,6 +158,7 @@ impl Build {
         match self {
             Build::WebGpu => &["--no-default-features", "--features", "webgpu"],
             Build::WebGl2 => &["--no-default-features", "--features", "webgl"],
+            Build::Model => &["--features", "parse"],
         }
     }
 }
@@ -164,7 +185,7 @@ pub fn compile(root: &Path, build: Build, toolchain: Toolchain, clippy: bool) ->
     );
     command
         .current_dir(root)
-        .args(["rustc", "--lib", "--crate-type", "cdylib", "--locked", "-p", "shadowlab"])
+        .args(["rustc", "--lib", "--crate-type", "cdylib", "--locked", "-p", build.package()])
         .args(["--target", TARGET, "--profile", "web"])
         .args(build.features())
         // A clippy-driver that lints the native build (`.ci/test` sets it for the
@@ -201,7 +222,8 @@ pub fn compile(root: &Path, build: Build, toolchain: Toolchain, clippy: bool) ->
     }
     let target_dir =
         std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
-    let wasm = target_dir.join(TARGET).join("web").join("shadowlab.wasm");
+    let wasm =
+        target_dir.join(TARGET).join("web").join(format!("{}.wasm", build.package().replace('-', "_")));
     if !wasm.exists() {
         bail!("the wasm build did not produce {}", wasm.display());
     }
@@ -209,7 +231,7 @@ pub fn compile(root: &Path, build: Build, toolchain: Toolchain, clippy: bool) ->
 }
 
 /// JS bindings for the browser (`--target web`: an ES module with `init()`).
-pub fn bindgen(wasm: &Path, out: &Path) -> Result<()> {
+pub fn bindgen(wasm: &Path, out: &Path, name: &str) -> Result<()> {
     let mut b = wasm_bindgen_cli_support::Bindgen::new();
     // Names and producers are for debuggers; on the wire they are dead weight.
     b.input_path(wasm)
@@ -217,7 +239,7 @@ pub fn bindgen(wasm: &Path, out: &Path) -> Result<()> {
         .typescript(false)
         .remove_name_section(true)
         .remove_producers_section(true)
-        .out_name("shadowlab");
+        .out_name(name);
     b.generate(out).map_err(|e| anyhow::anyhow!("wasm-bindgen: {e:#}"))?;
     Ok(())
 }

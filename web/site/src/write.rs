@@ -42,6 +42,16 @@ pub fn write_all(root: &Path, dist: &Path, base_url: Option<&str>) -> Result<()>
             }
         }
     }
+    // The bundled models that are files (`model=bunny`), fetched by the page's
+    // model loader when a link names one.
+    std::fs::create_dir_all(dist.join("models"))?;
+    let models = root.join("lessons/models");
+    for entry in std::fs::read_dir(&models).with_context(|| format!("reading {}", models.display()))? {
+        let path = entry?.path();
+        if let (Some(name), Some("glb")) = (path.file_name(), path.extension().and_then(|e| e.to_str())) {
+            std::fs::copy(&path, dist.join("models").join(name))?;
+        }
+    }
     let statics = root.join("web/static");
     for entry in std::fs::read_dir(&statics).with_context(|| format!("reading {}", statics.display()))? {
         let entry = entry?;
