@@ -434,3 +434,56 @@ fn scene_json_gives_the_sun_as_a_directional_light() {
     assert!(stats.covered > 320 * 180 / 2, "the ground fills the view: {stats:?}");
     assert!(stats.agreement() > 0.99, "{stats:?}");
 }
+
+/// `render --glb` writes the scene of `--scene` as glTF: read back by the course's
+/// own loader it is every triangle of scene.json (the receiver and the placed
+/// model, in world space); its camera is scene.json's, at the image's aspect; its
+/// light is a spot light at the light whose cone holds every point of the scene.
+#[test]
+fn render_glb_is_the_scene_json_as_gltf() {
+    let dir = std::env::temp_dir().join(format!("shadowlab-glb-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let glb = dir.join("scene.glb");
+    let args = ["render", "--lesson", "shadow-maps", "--size", "320x180", "--set", "model=knot", "--glb"];
+    let (_, scene, o) = render_files("glb", &[&args[..], &[glb.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let json: shadowlab::edges::export::SceneJson =
+        serde_json::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
+    let bytes = std::fs::read(&glb).unwrap();
+    let read = shadowlab::truth::model::gltf::load("scene.glb", &bytes).unwrap();
+
+    let expected: Vec<[glam::Vec3; 3]> = json.truth_meshes().into_iter().flat_map(|m| m.triangles).collect();
+    assert!(expected.len() > 9_000, "the knot and the receiver: {}", expected.len());
+    let got: Vec<[glam::Vec3; 3]> =
+        read.indices.chunks_exact(3).map(|t| [0, 1, 2].map(|k| read.positions[t[k] as usize])).collect();
+    assert_eq!(got.len(), expected.len());
+    assert!(got.iter().zip(&expected).all(|(a, b)| a.iter().zip(b).all(|(p, q)| (*p - *q).length() < 1e-5)));
+
+    // The JSON chunk: the camera and the light, as a glTF reader (three.js's) takes them.
+    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    let gltf: serde_json::Value = serde_json::from_slice(&bytes[20..20 + len]).unwrap();
+    let node = |name: &str| gltf["nodes"].as_array().unwrap().iter().find(|n| n["name"] == name).unwrap().clone();
+    let matrix = |n: &serde_json::Value| {
+        let m: Vec<f32> = n["matrix"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap() as f32).collect();
+        glam::Mat4::from_cols_slice(&m)
+    };
+    let camera = json.camera.as_ref().unwrap();
+    let perspective = &gltf["cameras"][0]["perspective"];
+    assert!((perspective["aspectRatio"].as_f64().unwrap() - 320.0 / 180.0).abs() < 1e-4);
+    assert!((perspective["yfov"].as_f64().unwrap() as f32 - camera.fov_y_degrees.to_radians()).abs() < 1e-4);
+    let at = matrix(&node("camera"));
+    let eye = glam::Vec3::from_array(camera.eye);
+    let forward = (glam::Vec3::from_array(camera.target) - eye).normalize();
+    assert!((at.transform_point3(glam::Vec3::ZERO) - eye).length() < 1e-4);
+    let looks = at.transform_vector3(-glam::Vec3::Z);
+    assert!((looks - forward).length() < 1e-4, "a glTF camera looks down its -Z: {looks} {forward}");
+
+    let light = &gltf["extensions"]["KHR_lights_punctual"]["lights"][0];
+    assert_eq!(light["type"], "spot");
+    let outer = light["spot"]["outerConeAngle"].as_f64().unwrap() as f32;
+    let at = matrix(&node("light"));
+    let (position, axis) = (at.transform_point3(glam::Vec3::ZERO), at.transform_vector3(-glam::Vec3::Z));
+    assert!((position - glam::Vec3::from_array(json.light_position)).length() < 1e-4);
+    let widest = expected.iter().flatten().map(|p| (*p - position).normalize().dot(axis).acos()).fold(0.0, f32::max);
+    assert!(widest < outer && outer < widest * 1.05, "the cone holds the scene: {widest} < {outer}");
+}

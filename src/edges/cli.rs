@@ -50,7 +50,10 @@ usage:
   shadowlab shader --lesson ID [--with-prelude]  print the lesson's WGSL (after the shared prelude)
   shadowlab render --lesson ID --out img.png [--light X,Y,Z] [--plane-normal X,Y,Z]
                    [--res N] [--camera X,Y,Z] [--size WxH] [--set key=value]...
-                   [--mask mask.png] [--scene scene.json] [--shader FILE.wgsl]
+                   [--mask mask.png] [--scene scene.json] [--glb scene.glb] [--shader FILE.wgsl]
+                                                 --scene: every triangle, the camera and the lights
+                                                 as JSON; --glb: the same as glTF (a camera node, the
+                                                 light as a KHR_lights_punctual spot or sun)
                    [--model FILE.glb|FILE.gltf]       a model in place of the occluders (every
                                                  lesson but cascades; render, compare, exercise,
                                                  inspect and bench take it); --set model=bunny
@@ -187,6 +190,8 @@ pub struct RenderArgs {
     pub out: PathBuf,
     pub mask: Option<PathBuf>,
     pub scene: Option<PathBuf>,
+    /// The same scene as a GLB (`render --glb`).
+    pub glb: Option<PathBuf>,
     pub size: (u32, u32),
     /// Settings in the state's key=value form (light, normal, res, camera, lesson keys).
     pub settings: Vec<(String, String)>,
@@ -330,12 +335,13 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
             );
             let mask = take_flag(&mut flags, "--mask").map(PathBuf::from);
             let scene = take_flag(&mut flags, "--scene").map(PathBuf::from);
+            let glb = take_flag(&mut flags, "--glb").map(PathBuf::from);
             let shader = take_flag(&mut flags, "--shader").map(PathBuf::from);
             let size =
                 take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or((1280, 720));
             let settings = take_settings(&mut flags)?;
             done(&flags)?;
-            Command::Render(RenderArgs { lesson, out, mask, scene, size, settings, shader })
+            Command::Render(RenderArgs { lesson, out, mask, scene, glb, size, settings, shader })
         }
         "inspect" => {
             let lesson = check_lesson(

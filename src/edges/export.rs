@@ -220,3 +220,79 @@ impl SceneJson {
             .collect()
     }
 }
+
+/// `shadowlab render --glb FILE`: the scene of a `scene.json` as one GLB (glTF 2.0),
+/// for a viewer or another renderer (the three.js models peer, `web/peers/models/`):
+/// every mesh in world space under its own node, named as in `scene.json` with its
+/// role in the mesh's `extras`; the camera as a perspective camera node at the
+/// image's aspect; the first light as a `KHR_lights_punctual` light. glTF has no
+/// area lights, and a point light's shadow in other renderers is a spot light's
+/// (one shadow map, as here): a point light or an area light's centre becomes a
+/// spot light along its `facing` whose cone holds every point of the scene, as the
+/// shadow-maps lesson's frustum does; a sun stays a directional light.
+pub fn scene_glb(scene: &SceneJson) -> Vec<u8> {
+    use crate::truth::model::gltf::{document, pack, Primitive};
+    let primitives: Vec<Primitive> = scene
+        .meshes
+        .iter()
+        .map(|m| Primitive {
+            positions: m.positions.iter().map(|p| Vec3::from_array(*p)).collect(),
+            indices: Some(m.indices.clone()),
+            mode: 4,
+            matrix: Mat4::IDENTITY,
+        })
+        .collect();
+    let (mut json, bin) = document(&primitives);
+    for (i, m) in scene.meshes.iter().enumerate() {
+        json["meshes"][i]["name"] = m.name.clone().into();
+        json["meshes"][i]["extras"] = serde_json::json!({ "role": m.role });
+        json["nodes"][i]["name"] = m.name.clone().into();
+    }
+    // glTF's cameras and lights look down their node's -Z, +Y up.
+    let node_looking = |from: Vec3, along: Vec3| {
+        let along = along.try_normalize().unwrap_or(-Vec3::Z);
+        let up = if along.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
+        Mat4::look_to_rh(from, along, up).inverse().to_cols_array()
+    };
+    let mut extra_nodes = Vec::new();
+    if let Some(camera) = &scene.camera {
+        let eye = Vec3::from_array(camera.eye);
+        json["cameras"] = serde_json::json!([{ "type": "perspective", "perspective": {
+            "yfov": camera.fov_y_degrees.to_radians(), "znear": camera.near, "zfar": camera.far,
+            "aspectRatio": scene.width as f32 / scene.height.max(1) as f32 } }]);
+        extra_nodes.push(serde_json::json!({ "name": "camera", "camera": 0,
+            "matrix": node_looking(eye, Vec3::from_array(camera.target) - eye) }));
+    }
+    if let Some(light) = scene.lights.first() {
+        let position = Vec3::from_array(light.position);
+        let (kind, along) = match light.direction {
+            Some(d) => ("directional", Vec3::from_array(d)),
+            None => ("spot", Vec3::from_array(light.facing)),
+        };
+        let mut gltf_light = serde_json::json!({ "type": kind, "name": light.kind });
+        if kind == "spot" {
+            let axis = along.normalize_or_zero();
+            let cone = scene
+                .meshes
+                .iter()
+                .flat_map(|m| &m.positions)
+                .filter_map(|p| (Vec3::from_array(*p) - position).try_normalize())
+                .map(|d| d.dot(axis).clamp(-1.0, 1.0).acos())
+                .fold(0.0f32, f32::max);
+            // A sliver of margin at the rim, as the lesson's frustum has; glTF's
+            // cone stops short of a half space.
+            let outer = (cone * 1.02).clamp(1e-3, std::f32::consts::FRAC_PI_2 - 1e-3);
+            gltf_light["spot"] = serde_json::json!({ "innerConeAngle": 0.0, "outerConeAngle": outer });
+        }
+        json["extensionsUsed"] = serde_json::json!(["KHR_lights_punctual"]);
+        json["extensions"] = serde_json::json!({ "KHR_lights_punctual": { "lights": [gltf_light] } });
+        extra_nodes.push(serde_json::json!({ "name": "light", "matrix": node_looking(position, along),
+            "extensions": { "KHR_lights_punctual": { "light": 0 } } }));
+    }
+    let first = scene.meshes.len();
+    for (k, node) in extra_nodes.into_iter().enumerate() {
+        json["nodes"].as_array_mut().map(|nodes| nodes.push(node));
+        json["scenes"][0]["nodes"].as_array_mut().map(|nodes| nodes.push((first + k).into()));
+    }
+    pack(&json, &bin)
+}

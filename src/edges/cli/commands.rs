@@ -187,7 +187,7 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
         image::save_buffer(path, &la, w, h, image::ColorType::La8)
             .with_context(|| format!("writing {}", path.display()))?;
     }
-    if let Some(path) = &args.scene {
+    if args.scene.is_some() || args.glb.is_some() {
         let clip = stage.state.clip_from_world(w, h);
         let state = stage.state.clone();
         let scene = stage.scene(&gpu);
@@ -195,8 +195,14 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
         // The first light's position: a sun's is its stand-in far away.
         let light = lights.first().map_or(state.common.light, |l| glam::Vec3::from_array(l.position));
         let json = SceneJson::new(&args.lesson, scene, clip, light, lights, (w, h));
-        std::fs::write(path, serde_json::to_string(&json)?)
-            .with_context(|| format!("writing {}", path.display()))?;
+        if let Some(path) = &args.scene {
+            std::fs::write(path, serde_json::to_string(&json)?)
+                .with_context(|| format!("writing {}", path.display()))?;
+        }
+        if let Some(path) = &args.glb {
+            std::fs::write(path, crate::edges::export::scene_glb(&json))
+                .with_context(|| format!("writing {}", path.display()))?;
+        }
     }
     Ok(())
 }

@@ -1,6 +1,6 @@
 //! glTF files natively: the loader (the `shadowlab-model-loader` crate, which the
 //! page runs as a wasm of its own) into a [`Model`], and a small GLB writer for the
-//! tests' files and the fuzz test's seeds.
+//! tests' files, the fuzz test's seeds and `shadowlab render --glb`.
 
 use super::{Model, ModelError};
 use glam::{Mat4, Vec3};
@@ -23,6 +23,13 @@ pub struct Primitive {
 /// A GLB of these primitives, each its own mesh under its own node (32-bit
 /// indices): the tests' files, and the fuzz test's seeds.
 pub fn glb(primitives: &[Primitive]) -> Vec<u8> {
+    let (json, bin) = document(primitives);
+    pack(&json, &bin)
+}
+
+/// The glTF JSON of [`glb`]'s file and its binary buffer, for a writer that adds to
+/// the document (names, a camera, lights) before [`pack`]ing it.
+pub fn document(primitives: &[Primitive]) -> (serde_json::Value, Vec<u8>) {
     let mut bin: Vec<u8> = Vec::new();
     let (mut accessors, mut views, mut meshes, mut nodes) = (vec![], vec![], vec![], vec![]);
     let mut view = |bin: &mut Vec<u8>, bytes: &[u8]| {
@@ -61,7 +68,12 @@ pub fn glb(primitives: &[Primitive]) -> Vec<u8> {
         "nodes": nodes, "meshes": meshes, "accessors": accessors, "bufferViews": views,
         "buffers": [{ "byteLength": bin.len() }],
     });
-    let mut text = serde_json::to_vec(&json).unwrap_or_default();
+    (json, bin)
+}
+
+/// A GLB: the JSON chunk (padded with spaces), then the binary one.
+pub fn pack(json: &serde_json::Value, bin: &[u8]) -> Vec<u8> {
+    let mut text = serde_json::to_vec(json).unwrap_or_default();
     while !text.len().is_multiple_of(4) {
         text.push(b' ');
     }
@@ -75,6 +87,6 @@ pub fn glb(primitives: &[Primitive]) -> Vec<u8> {
     out.extend_from_slice(&text);
     out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
     out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
+    out.extend_from_slice(bin);
     out
 }
