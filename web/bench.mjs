@@ -38,6 +38,17 @@
 //               $CSM_PEER_DIR) with the same cascades, map size, split and camera, in
 //               the same browser, taken in turns: each page's bench frame median, the
 //               ratio, and our GPU time per pass where the backend times passes;
+//   scaling ...  each technique as the scene grows, as `shadowlab bench --scaling` times it
+//               natively: the torus knot of about 10k, 100k and 1M triangles
+//               (`model=knot`, `knot-100k`, `knot-1m`) in place of the occluders, each
+//               lesson's bench frame with the light still and moving (SCALING_FRAMES
+//               frames each, default 5), and the exponent k of time ∝ triangles^k over
+//               the three sizes (SCALING=0 skips it, SCALING_LESSONS picks lessons);
+//   models ...  the shadow-maps lesson with the knot at each size against three.js
+//               drawing the same scene from its GLB with its GLTFLoader
+//               (web/peers/models/, laid out by .ci/bench in $MODELS_PEER_DIR with the
+//               GLBs `shadowlab render --glb` writes): both pages' bench frames at map
+//               2048, 1280×720, controls and inset off, taken in turns, and the ratio;
 //   bake ...    the light-maps lesson's bake (the receiver's map and the occluders'
 //               atlas) at each density: its CPU time (bake_ms, the page's own count,
 //               spread over frames), the wall time from the first frame to the baked
@@ -65,9 +76,14 @@ const tradeoff = process.env.TRADEOFF !== '0';
 const frames = Number(process.env.FRAMES || 30);
 const presses = Number(process.env.PRESSES || 15);
 const rounds = Number(process.env.ROUNDS || 3);
-const lessons = (process.env.LESSONS || 'vertex-shadows,projected-shadows,shadow-volumes,shadow-maps,light-maps,overview,soft-shadows,cascades').split(',');
+const lessons = (process.env.LESSONS ?? 'vertex-shadows,projected-shadows,shadow-volumes,shadow-maps,light-maps,overview,soft-shadows,cascades').split(',').filter(Boolean);
 const peerDir = process.env.PEER_DIR;
 const csmDir = process.env.CSM_PEER_DIR;
+const modelsDir = process.env.MODELS_PEER_DIR;
+const scaling = process.env.SCALING !== '0';
+const scalingFrames = Number(process.env.SCALING_FRAMES || 5);
+const scalingLessons = (process.env.SCALING_LESSONS || 'vertex-shadows,projected-shadows,shadow-volumes,shadow-maps,light-maps').split(',').filter(Boolean);
+const SCALING_MODELS = ['knot', 'knot-100k', 'knot-1m'];
 const median = (xs) => { const s = [...xs].sort((a, b) => a - b); const n = s.length; return n % 2 ? s[(n - 1) / 2] : (s[n / 2 - 1] + s[n / 2]) / 2; };
 const fmt = (x) => x.toFixed(1);
 const VIEWPORT = { width: 1280, height: 720 };
@@ -115,6 +131,23 @@ if (peer) {
   } else console.log(`soft peer skipped: the peer page no longer sets \`${PEER_TYPE_LINE}\``);
 }
 const csm = csmDir && fs.existsSync(path.join(csmDir, 'scene.json')) && fs.existsSync(path.join(csmDir, 'csm')) ? await serve(csmDir) : null;
+// The models peer, where its page and one GLB per knot are laid out; the triangles
+// each knot has (the GLB's occluder, its accessor's count; 10^4, 10^5, 10^6 where
+// there is no GLB to read).
+const glbJson = (file) => {
+  const bytes = fs.readFileSync(file);
+  return JSON.parse(bytes.subarray(20, 20 + bytes.readUInt32LE(12)).toString('utf8'));
+};
+const knotFiles = SCALING_MODELS.map((m) => modelsDir && path.join(modelsDir, `${m}.glb`));
+const modelsPeer = modelsDir && fs.existsSync(path.join(modelsDir, 'jsm/loaders/GLTFLoader.js')) && knotFiles.every((f) => fs.existsSync(f))
+  ? await serve(modelsDir) : null;
+const knotTriangles = knotFiles.map((f, i) => {
+  if (!f || !fs.existsSync(f)) return 10 ** (4 + i);
+  const json = glbJson(f);
+  const mesh = json.meshes.findIndex((m) => m.extras?.role !== 'receiver');
+  return json.accessors[json.meshes[mesh].primitives[0].indices].count / 3;
+});
+if (!modelsPeer) console.log(`models peer skipped: no models peer page with ${SCALING_MODELS.map((m) => `${m}.glb`).join(', ')} in MODELS_PEER_DIR=${modelsDir || '(unset)'} (.ci/bench lays it out)`);
 if (!csm) console.log(`cascades peer skipped: no CSM peer page with a scene.json in CSM_PEER_DIR=${csmDir || '(unset)'} (.ci/bench lays it out)`);
 if (!peer) console.log(`peer skipped: no three.js peer page in PEER_DIR=${peerDir || '(unset)'} (.ci/bench lays it out from ../shared/peers/three-shadows/)`);
 
@@ -133,10 +166,10 @@ const THREE = {
   live: (backend) => `${peer.base}/index.html?renderer=${backend === 'webgpu' ? 'webgpu' : 'webgl'}&res=2048&interactive=1`,
 };
 
-async function pageBench(context, url, counter) {
+async function pageBench(context, url, counter, timeout = 300_000) {
   const page = await context.newPage();
   await page.goto(url);
-  await page.waitForFunction((sel) => document.querySelector(sel)?.dataset.benchMs, counter, { timeout: 300_000 });
+  await page.waitForFunction((sel) => document.querySelector(sel)?.dataset.benchMs, counter, { timeout });
   const ms = Number(await page.evaluate((sel) => document.querySelector(sel).dataset.benchMs, counter));
   await page.close();
   return ms;
@@ -332,6 +365,39 @@ for (const backend of ['webgpu', 'webgl2']) {
     const shell = Math.max(keys - blank, 0) / moving;
     console.log(`lesson backend=${backend} lesson=${lesson} bench_ms=${fmt(bench)} moving_ms=${fmt(moving)} key_ms=${fmt(keys)} key_to_bench=${(keys / bench).toFixed(2)} key_to_moving=${(keys / moving).toFixed(2)} shell_to_moving=${shell.toFixed(2)} pinned_key_ms=${fmt(pinned)} pinned_to_key=${(pinned / keys).toFixed(2)} size=1280x720`);
   }
+  // Each technique as the scene grows; the shadow-maps lesson against three.js
+  // loading the same scene's GLB at each size.
+  if (scaling) {
+    const growth = (points) => {
+      const xs = points.map(([n]) => Math.log(n)), ys = points.map(([, t]) => Math.log(t));
+      const mx = xs.reduce((a, b) => a + b) / xs.length, my = ys.reduce((a, b) => a + b) / ys.length;
+      return xs.reduce((a, x, i) => a + (x - mx) * (ys[i] - my), 0) / xs.reduce((a, x) => a + (x - mx) ** 2, 0);
+    };
+    for (const lesson of scalingLessons) {
+      const points = [];
+      for (const [i, model] of SCALING_MODELS.entries()) {
+        const q = `model=${model}&controls=0`;
+        const bench = await pageBench(context, OURS.bench(lesson, q).replace(`bench=${frames}`, `bench=${scalingFrames}`), OURS.counter, 900_000);
+        const moving = await pageBench(context, OURS.moving(lesson, q).replace(`bench-moving=${frames}`, `bench-moving=${scalingFrames}`), OURS.counter, 900_000);
+        console.log(`scaling backend=${backend} technique=${lesson} model=${model} triangles=${knotTriangles[i]} median_ms=${fmt(bench)} moving_light_ms=${fmt(moving)} frames=${scalingFrames} size=1280x720`);
+        points.push([knotTriangles[i], bench, moving]);
+      }
+      const k = (j) => growth(points.map((p) => [p[0], p[j]])).toFixed(2);
+      console.log(`scaling backend=${backend} technique=${lesson} exponent_still=${k(1)} exponent_moving=${k(2)} (time ∝ triangles^k, 10k to 1M)`);
+    }
+    if (modelsPeer) {
+      const renderer = backend === 'webgpu' ? 'webgpu' : 'webgl';
+      for (const [i, model] of SCALING_MODELS.entries()) {
+        const xs = [[], []];
+        for (let r = 0; r < rounds; r++) {
+          xs[0].push(await pageBench(context, OURS.bench('shadow-maps', `model=${model}&res=2048&controls=0&inset=0`).replace(`bench=${frames}`, `bench=${scalingFrames}`), OURS.counter, 900_000));
+          xs[1].push(await pageBench(context, `${modelsPeer.base}/index.html?renderer=${renderer}&res=2048&model=${model}.glb&bench=${scalingFrames}`, THREE.counter, 900_000));
+        }
+        const [a, b] = xs.map(median);
+        console.log(`models backend=${backend} model=${model} triangles=${knotTriangles[i]} ours_ms=${fmt(a)} three_ms=${fmt(b)} ratio=${(a / b).toFixed(2)} frames=${scalingFrames} rounds=${rounds} size=1280x720 map=2048`);
+      }
+    }
+  }
   // The soft-shadows lesson's methods, and three.js's PCF and VSM at the same size.
   if (lessons.includes('soft-shadows')) {
     for (const method of ['hard', 'pcf', 'pcss', 'vsm', 'esm']) {
@@ -435,3 +501,4 @@ for (const backend of ['webgpu', 'webgl2']) {
 ours.server.close();
 peer?.server.close();
 csm?.server.close();
+modelsPeer?.server.close();

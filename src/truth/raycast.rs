@@ -84,13 +84,7 @@ const LEAF_SIZE: usize = 4;
 
 impl Bvh {
     pub fn new(triangles: Vec<[Vec3; 3]>) -> Self {
-        let mut order: Vec<u32> = (0..triangles.len() as u32).collect();
-        let centroids: Vec<Vec3> = triangles.iter().map(|t| (t[0] + t[1] + t[2]) / 3.0).collect();
-        let mut nodes = vec![Node { bounds: Aabb::EMPTY, start: 0, count: 0 }];
-        if !triangles.is_empty() {
-            build(&triangles, &centroids, &mut order, &mut nodes, 0, 0, triangles.len());
-        }
-        Self { triangles, order, nodes }
+        BvhBuild::new(triangles).finish()
     }
 
     pub fn triangles(&self) -> &[[Vec3; 3]] {
@@ -164,47 +158,94 @@ enum Step {
     Stop,
 }
 
-fn build(
-    tris: &[[Vec3; 3]],
-    centroids: &[Vec3],
-    order: &mut [u32],
-    nodes: &mut Vec<Node>,
-    node: usize,
-    start: usize,
-    end: usize,
-) {
-    let slice = &mut order[start..end];
-    let bounds = slice.iter().fold(Aabb::EMPTY, |b, &i| {
-        let t = &tris[i as usize];
-        b.grow(t[0]).grow(t[1]).grow(t[2])
-    });
-    if slice.len() <= LEAF_SIZE {
-        nodes[node] = Node { bounds, start: start as u32, count: slice.len() as u32 };
-        return;
+/// A [`Bvh`] built a slice at a time ([`BvhBuild::step`]), so that a page keeps
+/// drawing while a million triangles' hierarchy is built; [`Bvh::new`] runs one to
+/// its end. Nodes are split depth first, left before right, from a stack of the
+/// nodes still to split.
+pub struct BvhBuild {
+    triangles: Vec<[Vec3; 3]>,
+    centroids: Vec<Vec3>,
+    order: Vec<u32>,
+    nodes: Vec<Node>,
+    /// Nodes still to split or make leaves of: (node, start, end) in `order`.
+    pending: Vec<(usize, usize, usize)>,
+    /// Triangles in finished leaves.
+    placed: usize,
+}
+
+impl BvhBuild {
+    pub fn new(triangles: Vec<[Vec3; 3]>) -> Self {
+        let order: Vec<u32> = (0..triangles.len() as u32).collect();
+        let centroids: Vec<Vec3> = triangles.iter().map(|t| (t[0] + t[1] + t[2]) / 3.0).collect();
+        let nodes = vec![Node { bounds: Aabb::EMPTY, start: 0, count: 0 }];
+        let pending = if triangles.is_empty() { Vec::new() } else { vec![(0, 0, triangles.len())] };
+        Self { triangles, centroids, order, nodes, pending, placed: 0 }
     }
-    let cb = slice.iter().fold(Aabb::EMPTY, |b, &i| b.grow(centroids[i as usize]));
-    let extent = cb.hi - cb.lo;
-    let axis = if extent.x >= extent.y && extent.x >= extent.z {
-        0
-    } else if extent.y >= extent.z {
-        1
-    } else {
-        2
-    };
-    let mid = slice.len() / 2;
-    slice.select_nth_unstable_by(mid, |&a, &b| {
-        centroids[a as usize][axis].total_cmp(&centroids[b as usize][axis])
-    });
-    let left = nodes.len();
-    nodes.push(Node { bounds: Aabb::EMPTY, start: 0, count: 0 });
-    nodes.push(Node { bounds: Aabb::EMPTY, start: 0, count: 0 });
-    nodes[node] = Node { bounds, start: left as u32, count: 0 };
-    build(tris, centroids, order, nodes, left, start, start + mid);
-    build(tris, centroids, order, nodes, left + 1, start + mid, end);
-    debug_assert!({
-        let b = nodes[left].bounds.union(nodes[left + 1].bounds);
-        (b.lo - bounds.lo).abs().max_element() < 1e-3
-    });
+
+    pub fn done(&self) -> bool {
+        self.pending.is_empty()
+    }
+
+    /// The share of the triangles in finished leaves, 0 to 1.
+    pub fn progress(&self) -> f32 {
+        if self.triangles.is_empty() {
+            return 1.0;
+        }
+        self.placed as f32 / self.triangles.len() as f32
+    }
+
+    /// Split nodes until about `work` triangles have been gone over (a node's
+    /// triangles are gone over twice when it is split: its bounds, its median), or
+    /// the hierarchy is done; whether it is.
+    pub fn step(&mut self, work: usize) -> bool {
+        let mut spent = 0;
+        while spent < work {
+            let Some((node, start, end)) = self.pending.pop() else { break };
+            spent += end - start;
+            self.split(node, start, end);
+        }
+        self.done()
+    }
+
+    /// The hierarchy, built to its end first.
+    pub fn finish(mut self) -> Bvh {
+        self.step(usize::MAX);
+        Bvh { triangles: self.triangles, order: self.order, nodes: self.nodes }
+    }
+
+    fn split(&mut self, node: usize, start: usize, end: usize) {
+        let (tris, centroids) = (&self.triangles, &self.centroids);
+        let slice = &mut self.order[start..end];
+        let bounds = slice.iter().fold(Aabb::EMPTY, |b, &i| {
+            let t = &tris[i as usize];
+            b.grow(t[0]).grow(t[1]).grow(t[2])
+        });
+        if slice.len() <= LEAF_SIZE {
+            self.nodes[node] = Node { bounds, start: start as u32, count: slice.len() as u32 };
+            self.placed += slice.len();
+            return;
+        }
+        let cb = slice.iter().fold(Aabb::EMPTY, |b, &i| b.grow(centroids[i as usize]));
+        let extent = cb.hi - cb.lo;
+        let axis = if extent.x >= extent.y && extent.x >= extent.z {
+            0
+        } else if extent.y >= extent.z {
+            1
+        } else {
+            2
+        };
+        let mid = slice.len() / 2;
+        slice.select_nth_unstable_by(mid, |&a, &b| {
+            centroids[a as usize][axis].total_cmp(&centroids[b as usize][axis])
+        });
+        let left = self.nodes.len();
+        self.nodes.push(Node { bounds: Aabb::EMPTY, start: 0, count: 0 });
+        self.nodes.push(Node { bounds: Aabb::EMPTY, start: 0, count: 0 });
+        self.nodes[node] = Node { bounds, start: left as u32, count: 0 };
+        // The left child is popped first.
+        self.pending.push((left + 1, start + mid, end));
+        self.pending.push((left, start, start + mid));
+    }
 }
 
 #[cfg(test)]
@@ -239,6 +280,41 @@ mod tests {
                 assert!((e - g).abs() < 1e-4);
             }
             assert_eq!(bvh.any_hit(o, d, 1e-4, 1.0), expected.is_some_and(|t| t < 1.0));
+        }
+    }
+
+    /// Built in small steps, the hierarchy is the one built at once (the same
+    /// nodes and order, so the same hits), and its progress only grows, to 1.
+    #[test]
+    fn a_stepped_build_is_the_whole_build() {
+        let mut rng = TestRng(0x5eed_0011);
+        let tris: Vec<[Vec3; 3]> = (0..3000)
+            .map(|_| {
+                let c = rng.v(5.0);
+                [c + rng.v(0.4), c + rng.v(0.4), c + rng.v(0.4)]
+            })
+            .collect();
+        let whole = Bvh::new(tris.clone());
+        let mut build = BvhBuild::new(tris);
+        let (mut steps, mut last) = (0, 0.0);
+        while !build.step(500) {
+            steps += 1;
+            assert!(build.progress() >= last && build.progress() < 1.0);
+            last = build.progress();
+        }
+        assert!(steps > 20, "{steps} steps");
+        assert_eq!(build.progress(), 1.0);
+        let stepped = build.finish();
+        assert_eq!(stepped.order, whole.order);
+        assert_eq!(stepped.nodes.len(), whole.nodes.len());
+        for (a, b) in stepped.nodes.iter().zip(&whole.nodes) {
+            assert_eq!((a.start, a.count, a.bounds.lo, a.bounds.hi), (b.start, b.count, b.bounds.lo, b.bounds.hi));
+        }
+        // Every node's box holds its children's.
+        for n in stepped.nodes.iter().filter(|n| n.count == 0) {
+            let kids = stepped.nodes[n.start as usize].bounds.union(stepped.nodes[n.start as usize + 1].bounds);
+            assert!((kids.lo - n.bounds.lo).abs().max_element() < 1e-5);
+            assert!((kids.hi - n.bounds.hi).abs().max_element() < 1e-5);
         }
     }
 

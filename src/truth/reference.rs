@@ -3,7 +3,7 @@
 //! centres the GPU uses. Every technique's test compares its mask with this.
 
 use crate::truth::area::{SampledLight, LIT_AT};
-use crate::truth::raycast::Bvh;
+use crate::truth::raycast::{Bvh, BvhBuild};
 use crate::truth::scene::{Role, Scene};
 use glam::{Mat4, Vec3, Vec4};
 
@@ -51,7 +51,9 @@ pub fn light_visible(bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3, light: 
 impl Truth {
     /// [`Truth::compute`] through a tracer made already (an area light's).
     pub fn trace(mut tracer: Tracer) -> Truth {
-        tracer.rows(u32::MAX);
+        while !tracer.done() {
+            tracer.rows(u32::MAX);
+        }
         tracer.finish()
     }
 
@@ -70,10 +72,14 @@ impl Truth {
 }
 
 /// The same ray tracing a few rows at a time (the overview's reference image and
-/// the Shader tab's probe, on the web, without threads). `Truth::compute` is this
-/// run to the end, so the two give identical pixels.
+/// the Shader tab's probe, on the web, without threads), its BVH built a slice at a
+/// time first (a million-triangle model's takes a second or so in a page).
+/// `Truth::compute` is this run to the end, so the two give identical pixels.
 pub struct Tracer {
-    meshes: MeshBvh,
+    /// The BVH while it is built (with each triangle's mesh and each mesh's role);
+    /// then `meshes`.
+    building: Option<(BvhBuild, Vec<u16>, Vec<Role>)>,
+    meshes: Option<MeshBvh>,
     world_from_clip: Mat4,
     light: SampledLight,
     width: u32,
@@ -91,13 +97,19 @@ pub struct MeshBvh {
 
 impl MeshBvh {
     pub fn new(meshes: &[TruthMesh]) -> Self {
+        let (build, owner, roles) = Self::parts(meshes);
+        Self { bvh: build.finish(), owner, roles }
+    }
+
+    /// The BVH's build, not yet begun, and each triangle's mesh and each mesh's role.
+    fn parts(meshes: &[TruthMesh]) -> (BvhBuild, Vec<u16>, Vec<Role>) {
         let mut triangles = Vec::new();
         let mut owner = Vec::new();
         for (k, mesh) in meshes.iter().enumerate() {
             triangles.extend_from_slice(&mesh.triangles);
             owner.extend(std::iter::repeat_n(k as u16, mesh.triangles.len()));
         }
-        Self { bvh: Bvh::new(triangles), owner, roles: meshes.iter().map(|m| m.role).collect() }
+        (BvhBuild::new(triangles), owner, meshes.iter().map(|m| m.role).collect())
     }
 
     /// The mesh a triangle of the BVH belongs to, and its role.
@@ -106,6 +118,13 @@ impl MeshBvh {
         (mesh, self.roles[mesh as usize])
     }
 }
+
+/// The triangles a step of the tracer's BVH build goes over per row asked for
+/// ([`Tracer::rows`]): about as long as tracing a row of a 1280-pixel image.
+const BUILD_WORK_PER_ROW: usize = 16_384;
+
+/// The share of [`Tracer::progress`] the BVH's build takes.
+const BUILD_SHARE: f32 = 0.1;
 
 impl Tracer {
     /// Trace `meshes` seen through `clip_from_world` under `light`: a point light
@@ -120,7 +139,8 @@ impl Tracer {
     ) -> Self {
         let n = (width * height) as usize;
         Self {
-            meshes: MeshBvh::new(meshes),
+            building: Some(MeshBvh::parts(meshes)),
+            meshes: None,
             world_from_clip: clip_from_world.inverse(),
             light,
             width,
@@ -131,24 +151,42 @@ impl Tracer {
     }
 
     pub fn done(&self) -> bool {
-        self.pixels.len() >= (self.width * self.height) as usize
+        self.meshes.is_some() && self.pixels.len() >= (self.width * self.height) as usize
     }
 
+    /// The share done, 0 to 1: the BVH's build its first tenth, the rows the rest.
     pub fn progress(&self) -> f32 {
-        self.pixels.len() as f32 / (self.width * self.height).max(1) as f32
+        match &self.building {
+            Some((build, ..)) => BUILD_SHARE * build.progress(),
+            None => {
+                BUILD_SHARE
+                    + (1.0 - BUILD_SHARE) * self.pixels.len() as f32 / (self.width * self.height).max(1) as f32
+            }
+        }
     }
 
-    /// Trace up to `count` more rows.
+    /// Trace up to `count` more rows; while the BVH is being built, build about as
+    /// much of it instead.
     pub fn rows(&mut self, count: u32) {
+        if let Some((build, ..)) = &mut self.building {
+            if !build.step(BUILD_WORK_PER_ROW.saturating_mul(count as usize)) {
+                return;
+            }
+            if let Some((build, owner, roles)) = self.building.take() {
+                self.meshes = Some(MeshBvh { bvh: build.finish(), owner, roles });
+            }
+            return;
+        }
+        let Some(meshes) = &self.meshes else { return };
         let first = self.pixels.len() as u32 / self.width.max(1);
         for j in first..first.saturating_add(count).min(self.height) {
             for i in 0..self.width {
-                let bvh = &self.meshes.bvh;
+                let bvh = &meshes.bvh;
                 let (pixel, visibility) =
                     match first_hit(bvh, self.world_from_clip, i, j, self.width, self.height) {
                         None => (PixelTruth { mesh: None, role: None, lit: false }, 0.0),
                         Some(hit) => {
-                            let (mesh, role) = self.meshes.mesh_of(hit.triangle);
+                            let (mesh, role) = meshes.mesh_of(hit.triangle);
                             let v = self.light.visibility(bvh, hit.point, hit.normal, hit.viewer);
                             (PixelTruth { mesh: Some(mesh), role: Some(role), lit: v >= LIT_AT }, v)
                         }
