@@ -462,9 +462,11 @@ fn render_glb_is_the_scene_json_as_gltf() {
     // The JSON chunk: the camera and the light, as a glTF reader (three.js's) takes them.
     let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
     let gltf: serde_json::Value = serde_json::from_slice(&bytes[20..20 + len]).unwrap();
-    let node = |name: &str| gltf["nodes"].as_array().unwrap().iter().find(|n| n["name"] == name).unwrap().clone();
+    let node =
+        |name: &str| gltf["nodes"].as_array().unwrap().iter().find(|n| n["name"] == name).unwrap().clone();
     let matrix = |n: &serde_json::Value| {
-        let m: Vec<f32> = n["matrix"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap() as f32).collect();
+        let m: Vec<f32> =
+            n["matrix"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap() as f32).collect();
         glam::Mat4::from_cols_slice(&m)
     };
     let camera = json.camera.as_ref().unwrap();
@@ -484,6 +486,7 @@ fn render_glb_is_the_scene_json_as_gltf() {
     let at = matrix(&node("light"));
     let (position, axis) = (at.transform_point3(glam::Vec3::ZERO), at.transform_vector3(-glam::Vec3::Z));
     assert!((position - glam::Vec3::from_array(json.light_position)).length() < 1e-4);
-    let widest = expected.iter().flatten().map(|p| (*p - position).normalize().dot(axis).acos()).fold(0.0, f32::max);
+    let widest =
+        expected.iter().flatten().map(|p| (*p - position).normalize().dot(axis).acos()).fold(0.0, f32::max);
     assert!(widest < outer && outer < widest * 1.05, "the cone holds the scene: {widest} < {outer}");
 }

@@ -290,9 +290,12 @@ pub fn scene_glb(scene: &SceneJson) -> Vec<u8> {
             "extensions": { "KHR_lights_punctual": { "light": 0 } } }));
     }
     let first = scene.meshes.len();
-    for (k, node) in extra_nodes.into_iter().enumerate() {
-        json["nodes"].as_array_mut().map(|nodes| nodes.push(node));
-        json["scenes"][0]["nodes"].as_array_mut().map(|nodes| nodes.push((first + k).into()));
+    let roots: Vec<serde_json::Value> = (first..first + extra_nodes.len()).map(Into::into).collect();
+    if let Some(nodes) = json["nodes"].as_array_mut() {
+        nodes.extend(extra_nodes);
+    }
+    if let Some(nodes) = json["scenes"][0]["nodes"].as_array_mut() {
+        nodes.extend(roots);
     }
     pack(&json, &bin)
 }

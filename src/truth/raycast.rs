@@ -50,6 +50,7 @@ impl Aabb {
         Aabb { lo: self.lo.min(p), hi: self.hi.max(p) }
     }
 
+    #[cfg(test)]
     fn union(self, o: Aabb) -> Aabb {
         Aabb { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi) }
     }
@@ -308,11 +309,15 @@ mod tests {
         assert_eq!(stepped.order, whole.order);
         assert_eq!(stepped.nodes.len(), whole.nodes.len());
         for (a, b) in stepped.nodes.iter().zip(&whole.nodes) {
-            assert_eq!((a.start, a.count, a.bounds.lo, a.bounds.hi), (b.start, b.count, b.bounds.lo, b.bounds.hi));
+            assert_eq!(
+                (a.start, a.count, a.bounds.lo, a.bounds.hi),
+                (b.start, b.count, b.bounds.lo, b.bounds.hi)
+            );
         }
         // Every node's box holds its children's.
         for n in stepped.nodes.iter().filter(|n| n.count == 0) {
-            let kids = stepped.nodes[n.start as usize].bounds.union(stepped.nodes[n.start as usize + 1].bounds);
+            let kids =
+                stepped.nodes[n.start as usize].bounds.union(stepped.nodes[n.start as usize + 1].bounds);
             assert!((kids.lo - n.bounds.lo).abs().max_element() < 1e-5);
             assert!((kids.hi - n.bounds.hi).abs().max_element() < 1e-5);
         }

@@ -160,7 +160,8 @@ impl Tracer {
             Some((build, ..)) => BUILD_SHARE * build.progress(),
             None => {
                 BUILD_SHARE
-                    + (1.0 - BUILD_SHARE) * self.pixels.len() as f32 / (self.width * self.height).max(1) as f32
+                    + (1.0 - BUILD_SHARE) * self.pixels.len() as f32
+                        / (self.width * self.height).max(1) as f32
             }
         }
     }

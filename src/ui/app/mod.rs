@@ -514,16 +514,12 @@ impl App {
     }
 }
 
-impl App {}
-
 const BACKEND: Tr = tr("Backend", "Бэкенд");
 const SHORTCUTS: Tr = tr(
     "Keys: arrows / PgUp / PgDn move the light, [ ] resolution, H controls, R reset.",
     "Клавиши: стрелки / PgUp / PgDn — свет, [ ] — разрешение, H — панель, R — сброс.",
 );
 const SHOW_CONTROLS: Tr = tr("Show controls (H)", "Показать панель (H)");
-
-impl App {}
 
 impl eframe::App for App {
     /// The page reaches the app through this (its key listener, `web.rs`).
