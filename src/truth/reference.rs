@@ -73,7 +73,7 @@ impl Truth {
 
 /// The same ray tracing a few rows at a time (the overview's reference image and
 /// the Shader tab's probe, on the web, without threads), its BVH built a slice at a
-/// time first (a million-triangle model's takes a second or so in a page).
+/// time first, so that a large model's build is spread over frames as the rows are.
 /// `Truth::compute` is this run to the end, so the two give identical pixels.
 pub struct Tracer {
     /// The BVH while it is built (with each triangle's mesh and each mesh's role);
@@ -120,8 +120,8 @@ impl MeshBvh {
 }
 
 /// The triangles a step of the tracer's BVH build goes over per row asked for
-/// ([`Tracer::rows`]): about as long as tracing a row of a 1280-pixel image.
-const BUILD_WORK_PER_ROW: usize = 16_384;
+/// ([`Tracer::rows`]; the probe asks for 4 rows a call, between its budget checks).
+pub const BUILD_WORK_PER_ROW: usize = 16_384;
 
 /// The share of [`Tracer::progress`] the BVH's build takes.
 const BUILD_SHARE: f32 = 0.1;

@@ -600,6 +600,35 @@ pub fn scaling(
         .iter()
         .map(|name| crate::truth::model::samples::get(name).map_err(|e| anyhow::anyhow!(e)))
         .collect::<anyhow::Result<_>>()?;
+    // The ray tracer's BVH of each model (the truth the lessons are checked against),
+    // built in the steps the probe's `Tracer::rows(4)` takes: the whole build, and
+    // the longest step, which is what a page's frame waits for.
+    if lesson.is_none() {
+        let step = 4 * crate::truth::reference::BUILD_WORK_PER_ROW;
+        for model in &models {
+            let triangles: Vec<[glam::Vec3; 3]> = model
+                .indices
+                .chunks_exact(3)
+                .map(|t| [0, 1, 2].map(|k| model.positions[t[k] as usize]))
+                .collect();
+            let n = triangles.len();
+            let start = Instant::now();
+            let mut build = crate::truth::raycast::BvhBuild::new(triangles);
+            let (mut steps, mut longest) = (0, 0.0f64);
+            loop {
+                let t = Instant::now();
+                let done = build.step(step);
+                longest = longest.max(t.elapsed().as_secs_f64() * 1e3);
+                steps += 1;
+                if done {
+                    break;
+                }
+            }
+            let _bvh = build.finish();
+            let build_ms = start.elapsed().as_secs_f64() * 1e3;
+            say!("scaling bvh triangles={n} build_ms={build_ms:.1} steps={steps} longest_step_ms={longest:.2} step_triangles={step}");
+        }
+    }
     for desc in lessons::techniques().filter(|d| lesson.is_none_or(|id| d.id == id)) {
         let mut points = Vec::new();
         for model in &models {
