@@ -162,6 +162,12 @@ impl Probe {
         self.running.is_some()
     }
 
+    /// How far the measurement under way is, 0 to 1: its ray tracer's BVH (a large
+    /// model's takes a while), then its rows.
+    pub fn progress(&self) -> Option<f32> {
+        self.running.as_ref().map(|r| r.tracer.progress())
+    }
+
     fn start(&mut self, gpu: &Gpu, stage: &mut Stage, key: Key) {
         let (w, h) = (key.2, key.3);
         if self.target.as_ref().is_none_or(|t| (t.width, t.height) != (w, h)) {

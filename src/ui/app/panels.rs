@@ -201,7 +201,7 @@ impl App {
         let version = self.shader_version();
         let current = self.probe.current(&self.stage.state, version).is_some();
         let Some((a, s)) = self.probe.figure(version).and_then(|a| Some((a, &a.soft.as_ref()?.0))) else {
-            ui.weak(MEASURING.get(self.lang));
+            ui.weak(self.measuring());
             return;
         };
         let l = self.lang;
@@ -233,7 +233,15 @@ impl App {
             }
         }
         if !current {
-            ui.weak(MEASURING.get(l));
+            ui.weak(self.measuring());
+        }
+    }
+
+    /// "Measuring…", with how far the measurement under way is.
+    fn measuring(&self) -> String {
+        match self.probe.progress() {
+            Some(p) => format!("{} {:.0}%", MEASURING.get(self.lang), 100.0 * p),
+            None => MEASURING.get(self.lang).to_string(),
         }
     }
 
@@ -256,7 +264,7 @@ impl App {
                 ));
             }
             None => {
-                ui.weak(MEASURING.get(self.lang));
+                ui.weak(self.measuring());
             }
         }
         if let Some(editor) = &mut self.editor {
