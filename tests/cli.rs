@@ -454,8 +454,7 @@ fn render_glb_is_the_scene_json_as_gltf() {
 
     let expected: Vec<[glam::Vec3; 3]> = json.truth_meshes().into_iter().flat_map(|m| m.triangles).collect();
     assert!(expected.len() > 9_000, "the knot and the receiver: {}", expected.len());
-    let got: Vec<[glam::Vec3; 3]> =
-        read.indices.chunks_exact(3).map(|t| [0, 1, 2].map(|k| read.positions[t[k] as usize])).collect();
+    let got: Vec<[glam::Vec3; 3]> = read.triangles().collect();
     assert_eq!(got.len(), expected.len());
     assert!(got.iter().zip(&expected).all(|(a, b)| a.iter().zip(b).all(|(p, q)| (*p - *q).length() < 1e-5)));
 

@@ -17,7 +17,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 fn triangles_of(model: &Model) -> Vec<[Vec3; 3]> {
-    model.indices.chunks_exact(3).map(|t| [0, 1, 2].map(|k| model.positions[t[k] as usize])).collect()
+    model.triangles().collect()
 }
 
 fn close(a: &[[Vec3; 3]], b: &[[Vec3; 3]]) -> bool {

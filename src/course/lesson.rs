@@ -70,8 +70,9 @@ pub trait Lesson {
         None
     }
 
-    /// CPU work that draws nothing, done between frames while the controls are
-    /// shown (the cascades lesson's figures against the ray tracer): for the
+    /// Work that draws nothing, done between frames while the controls are shown
+    /// (the cascades lesson's figures against the ray tracer; the shadow-volumes
+    /// lesson's counts read back from the GPU): for the
     /// current `state` and `scene`, for about `budget` of CPU time. True while more
     /// remains: the app asks again the next frame, without drawing the view again.
     fn work(

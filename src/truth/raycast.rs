@@ -261,15 +261,20 @@ mod tests {
             .fold(None, |a: Option<f32>, t| Some(a.map_or(t, |a| a.min(t))))
     }
 
+    /// `n` random triangles in a 10-unit box, each corner within `size` of its centre.
+    fn soup(rng: &mut TestRng, n: usize, size: f32) -> Vec<[Vec3; 3]> {
+        (0..n)
+            .map(|_| {
+                let c = rng.v(5.0);
+                [c + rng.v(size), c + rng.v(size), c + rng.v(size)]
+            })
+            .collect()
+    }
+
     #[test]
     fn bvh_matches_brute_force_on_random_soup() {
         let mut rng = TestRng(0x5eed_0007);
-        let tris: Vec<[Vec3; 3]> = (0..500)
-            .map(|_| {
-                let c = rng.v(5.0);
-                [c + rng.v(0.6), c + rng.v(0.6), c + rng.v(0.6)]
-            })
-            .collect();
+        let tris = soup(&mut rng, 500, 0.6);
         let bvh = Bvh::new(tris.clone());
         for _ in 0..2000 {
             let o = rng.v(8.0);
@@ -288,13 +293,7 @@ mod tests {
     /// nodes and order, so the same hits), and its progress only grows, to 1.
     #[test]
     fn a_stepped_build_is_the_whole_build() {
-        let mut rng = TestRng(0x5eed_0011);
-        let tris: Vec<[Vec3; 3]> = (0..3000)
-            .map(|_| {
-                let c = rng.v(5.0);
-                [c + rng.v(0.4), c + rng.v(0.4), c + rng.v(0.4)]
-            })
-            .collect();
+        let tris = soup(&mut TestRng(0x5eed_0011), 3000, 0.4);
         let whole = Bvh::new(tris.clone());
         let mut build = BvhBuild::new(tris);
         let (mut steps, mut last) = (0, 0.0);

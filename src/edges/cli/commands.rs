@@ -606,11 +606,7 @@ pub fn scaling(
     if lesson.is_none() {
         let step = 4 * crate::truth::reference::BUILD_WORK_PER_ROW;
         for model in &models {
-            let triangles: Vec<[glam::Vec3; 3]> = model
-                .indices
-                .chunks_exact(3)
-                .map(|t| [0, 1, 2].map(|k| model.positions[t[k] as usize]))
-                .collect();
+            let triangles: Vec<[glam::Vec3; 3]> = model.triangles().collect();
             let n = triangles.len();
             let start = Instant::now();
             let mut build = crate::truth::raycast::BvhBuild::new(triangles);

@@ -95,6 +95,11 @@ impl Model {
         self.indices.len() / 3
     }
 
+    /// The triangles as corner triples, in the model's own space.
+    pub fn triangles(&self) -> impl Iterator<Item = [Vec3; 3]> + '_ {
+        self.indices.chunks_exact(3).map(|t| [0, 1, 2].map(|k| self.positions[t[k] as usize]))
+    }
+
     /// The corners of its axis-aligned box.
     pub fn bounds(&self) -> (Vec3, Vec3) {
         let used = self.indices.iter().map(|&i| self.positions[i as usize]);
