@@ -25,6 +25,17 @@ fn scene_varyings(v: SceneVertex, clip_from_world: mat4x4<f32>) -> SceneVaryings
     return out;
 }
 
+// One view of a shadow map's light pass (crate::gpu::shadow_map::LightView): where
+// a vertex lands in the map, and the depth range along the light's axis. The lessons
+// that render maps bind it at group 0, binding 3, as `light_view`, one per layer.
+struct LightView {
+    clip_from_world: mat4x4<f32>,
+    near: f32,
+    far: f32,
+    _pad0: f32,
+    _pad1: f32,
+};
+
 // Every scene pipeline writes the image and the mask (R = light visibility, A = covered).
 struct SceneOut {
     @location(0) color: vec4<f32>,

@@ -47,15 +47,13 @@ struct Uniforms {
 
 // ---- Step 3: depth from the sun, one cascade at a time ----------------------------
 
-struct DepthUniforms {
-    light_clip_from_world: mat4x4<f32>,
-};
-
-@group(0) @binding(3) var<uniform> d: DepthUniforms;
+// Each cascade's view (the prelude's LightView), bound alone in its depth pass at
+// that cascade's offset.
+@group(0) @binding(3) var<uniform> light_view: LightView;
 
 @vertex
 fn vs_depth(v: SceneVertex) -> @builtin(position) @invariant vec4<f32> {
-    return d.light_clip_from_world * vec4<f32>(v.position, 1.0);
+    return light_view.clip_from_world * vec4<f32>(v.position, 1.0);
 }
 
 // ---- Step 4: the camera pass --------------------------------------------------------

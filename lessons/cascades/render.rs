@@ -5,6 +5,7 @@
 
 use super::*;
 use crate::course::lesson::{Frame, Lesson};
+use crate::gpu::shadow_map::{self, light_pass, LightTarget, LightView, LightViews, MapTexture, Shape};
 use crate::gpu::{
     draws, scene_depth, scene_targets, Gpu, ImagePipeline, LineRenderer, LineVertex, Out, Passes,
     PipelineSpec, Recorded, ScenePipeline, SceneVertex, Target, COLOR_FORMAT,
@@ -12,36 +13,32 @@ use crate::gpu::{
 use crate::i18n::{Lang, Tr};
 use crate::truth::scene::Role;
 
-const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// The inset from above, pixels a side (drawn into its own small target).
 const INSET_SIZE: u32 = 256;
-/// Each depth pass's uniforms sit this far apart in one buffer (WebGPU's largest
-/// minimum uniform offset alignment).
-const DEPTH_STRIDE: u64 = 256;
 
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Uniforms {
-    clip_from_world: [f32; 16],
-    sun_view: [f32; 16],
-    cascade_scale: [[f32; 4]; 4],
-    cascade_offset: [[f32; 4]; 4],
-    eye: [f32; 4],
-    walker_eye: [f32; 4],
-    walker_forward: [f32; 4],
-    toward: [f32; 4],
-    splits: [f32; 4],
-    texel: [f32; 4],
-    near: f32,
-    blend: f32,
-    count: u32,
-    flags: u32,
-    resolution: f32,
-    _pad: [f32; 3],
+crate::gpu_struct! {
+    /// The camera pass's uniforms, as the WGSL struct (checked by naga in the tests).
+    struct Uniforms {
+        clip_from_world: [f32; 16],
+        sun_view: [f32; 16],
+        cascade_scale: [[f32; 4]; 4],
+        cascade_offset: [[f32; 4]; 4],
+        eye: [f32; 4],
+        walker_eye: [f32; 4],
+        walker_forward: [f32; 4],
+        toward: [f32; 4],
+        splits: [f32; 4],
+        texel: [f32; 4],
+        near: f32,
+        blend: f32,
+        count: u32,
+        flags: u32,
+        resolution: f32,
+        _pad: [f32; 3],
+    }
 }
 
-// 384 bytes, as the WGSL struct: two matrices, fourteen vec4s, eight scalars.
-const _: () = assert!(std::mem::size_of::<Uniforms>() == 384);
+const _: () = assert!(MAX_CASCADES as usize <= shadow_map::MAX_LIGHT_VIEWS);
 
 const TINT: u32 = 1;
 const HEATMAP: u32 = 2;
@@ -65,10 +62,7 @@ const COLORS: [Vec3; 4] = [
 ];
 
 struct Maps {
-    size: u32,
-    layers: u32,
-    /// One view per layer, to render into.
-    layer_views: Vec<wgpu::TextureView>,
+    maps: MapTexture,
     bind_group: wgpu::BindGroup,
     inset_bind_group: wgpu::BindGroup,
 }
@@ -82,9 +76,8 @@ struct Bounds {
 pub struct CascadedShadows {
     uniforms: wgpu::Buffer,
     inset_uniforms: wgpu::Buffer,
-    depth_uniforms: wgpu::Buffer,
+    light_views: LightViews,
     layout: wgpu::BindGroupLayout,
-    depth_bind_group: wgpu::BindGroup,
     sampler: wgpu::Sampler,
     depth_pipeline: wgpu::RenderPipeline,
     camera: ScenePipeline,
@@ -122,58 +115,15 @@ impl CascadedShadows {
         let size = std::mem::size_of::<Uniforms>();
         let uniforms = gpu.uniform_buffer("cascades uniforms", size);
         let inset_uniforms = gpu.uniform_buffer("cascades inset uniforms", size);
-        let depth_uniforms =
-            gpu.uniform_buffer("cascades depth uniforms", (DEPTH_STRIDE * u64::from(MAX_CASCADES)) as usize);
-        let depth_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("cascades depth"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 3,
-                visibility: wgpu::ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: true,
-                    min_binding_size: wgpu::BufferSize::new(64),
-                },
-                count: None,
-            }],
+        let light_views = LightViews::new(gpu, "cascades light views");
+        let layout = shadow_map::camera_layout(device, "cascades", Shape::Layers(2));
+        let sampler = shadow_map::compare_sampler(device, "cascades compare", wgpu::FilterMode::Nearest);
+        let depth_pipeline = light_views.pipeline(gpu, "cascades depth", &module, "vs_depth", None);
+        let main_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("cascades"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
         });
-        let depth_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("cascades depth"),
-            layout: &depth_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 3,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: &depth_uniforms,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(64),
-                }),
-            }],
-        });
-        let layout = crate::gpu::depth_map_layout(device, "cascades", wgpu::TextureViewDimension::D2Array);
-        let sampler = crate::gpu::compare_sampler(device, "cascades compare", wgpu::FilterMode::Nearest);
-        let pipeline_layout = |label, bgl: &wgpu::BindGroupLayout| {
-            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some(label),
-                bind_group_layouts: &[Some(bgl)],
-                immediate_size: 0,
-            })
-        };
-        let depth_layout = pipeline_layout("cascades depth", &depth_layout);
-        let depth_pipeline = gpu.pipeline(PipelineSpec {
-            label: "cascades depth",
-            layout: &depth_layout,
-            module: &module,
-            vertex: "vs_depth",
-            buffers: &[Some(SceneVertex::LAYOUT)],
-            fragment: None,
-            depth: wgpu::DepthStencilState {
-                format: SHADOW_FORMAT,
-                ..scene_depth(true, wgpu::CompareFunction::LessEqual)
-            },
-            // Both faces: a wall seen edge-on by the sun still casts.
-            primitive: Default::default(),
-        });
-        let main_layout = pipeline_layout("cascades", &layout);
         let camera = gpu.scene_pipeline(PipelineSpec {
             label: "cascades camera",
             layout: &main_layout,
@@ -193,9 +143,8 @@ impl CascadedShadows {
         Self {
             uniforms,
             inset_uniforms,
-            depth_uniforms,
+            light_views,
             layout,
-            depth_bind_group,
             sampler,
             depth_pipeline,
             camera,
@@ -212,48 +161,19 @@ impl CascadedShadows {
         }
     }
 
-    /// (Re)create the array when the map size or the layers needed change. At least
-    /// two layers: WebGL2 makes a one-layer texture a plain 2D one, which an array
-    /// view cannot read.
+    /// (Re)create the array when the map size or the layers needed change (at least
+    /// two: [`Shape::layers`]).
     fn update_maps(&mut self, gpu: &Gpu, size: u32, count: u32) {
-        let layers = count.max(2);
-        if self.maps.as_ref().is_some_and(|m| m.size == size && m.layers >= layers) {
+        let shape = Shape::Layers(count);
+        if self.maps.as_ref().is_some_and(|m| m.maps.holds(shape, size)) {
             return;
         }
-        let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("cascade maps"),
-            size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: layers },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: SHADOW_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        });
-        let array = texture.create_view(&wgpu::TextureViewDescriptor {
-            dimension: Some(wgpu::TextureViewDimension::D2Array),
-            ..Default::default()
-        });
-        let layer_views = (0..layers)
-            .map(|k| {
-                texture.create_view(&wgpu::TextureViewDescriptor {
-                    dimension: Some(wgpu::TextureViewDimension::D2),
-                    base_array_layer: k,
-                    array_layer_count: Some(1),
-                    ..Default::default()
-                })
-            })
-            .collect();
+        let maps = MapTexture::depth(gpu, "cascade maps", shape, size);
         let bind_group = |uniforms: &wgpu::Buffer| {
-            gpu.textured_bind_group("cascades", &self.layout, uniforms, &array, &self.sampler)
+            gpu.textured_bind_group("cascades", &self.layout, uniforms, &maps.sampled, &self.sampler)
         };
-        self.maps = Some(Maps {
-            size,
-            layers,
-            layer_views,
-            bind_group: bind_group(&self.uniforms),
-            inset_bind_group: bind_group(&self.inset_uniforms),
-        });
+        let (bind_group, inset_bind_group) = (bind_group(&self.uniforms), bind_group(&self.inset_uniforms));
+        self.maps = Some(Maps { maps, bind_group, inset_bind_group });
     }
 
     /// Each occluder's bounding sphere, computed once per scene.
@@ -408,7 +328,7 @@ impl CascadedShadows {
 impl Lesson for CascadedShadows {
     /// The maps: layers × size² texels of 4 bytes (`Depth32Float`).
     fn memory_bytes(&self, _view: (u32, u32)) -> u64 {
-        self.maps.as_ref().map_or(0, |m| u64::from(m.layers) * u64::from(m.size).pow(2) * 4)
+        self.maps.as_ref().map_or(0, |m| m.maps.bytes())
     }
 
     /// Steps 1–3 submitted (the splits and fits on the CPU, each cascade's depth
@@ -430,12 +350,10 @@ impl Lesson for CascadedShadows {
 
         // Step 3: each cascade's depth, only the occluders in its box (the ground
         // casts onto nothing and is left out).
-        let mut depth = [0u8; (DEPTH_STRIDE as usize) * MAX_CASCADES as usize];
-        for (i, fit) in cascades.fits.iter().enumerate() {
-            let at = i * DEPTH_STRIDE as usize;
-            depth[at..at + 64].copy_from_slice(bytemuck::cast_slice(&fit.clip_from_world.to_cols_array()));
-        }
-        gpu.queue.write_buffer(&self.depth_uniforms, 0, &depth);
+        // An orthographic box: no depth range the shader scales by.
+        let views: Vec<LightView> =
+            cascades.fits.iter().map(|fit| LightView::new(fit.clip_from_world, 0.0, 1.0)).collect();
+        self.light_views.write(gpu, &views);
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("cascades") });
         let mut drawn = Drawn {
@@ -449,22 +367,10 @@ impl Lesson for CascadedShadows {
         for (i, fit) in cascades.fits.iter().enumerate().take(count as usize) {
             let (ranges, objects) = culled(fit, &bounds.occluders);
             drawn.draw_calls.push((ranges.len() as u32, objects));
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some(CASCADE_LABELS[i].en),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &maps.layer_views[i],
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: out.timestamps(CASCADE_LABELS[i]),
-                ..Default::default()
-            });
+            let target = LightTarget::depth(&maps.maps.layers[i]);
+            let mut pass = light_pass(&mut encoder, target, CASCADE_LABELS[i], out);
             pass.set_pipeline(&self.depth_pipeline);
-            pass.set_bind_group(0, &self.depth_bind_group, &[(i as u64 * DEPTH_STRIDE) as u32]);
+            self.light_views.bind(&mut pass, i);
             frame.scene_gpu.bind(&mut pass);
             for range in ranges {
                 pass.draw_indexed(range, 0, 0..1);
@@ -612,11 +518,12 @@ impl Lesson for CascadedShadows {
         lines.extend(figure_lines(&self.live, lang));
         if let Some(m) = &self.maps {
             let mib = self.memory_bytes((0, 0)) as f64 / (1024.0 * 1024.0);
+            let (layers, size) = (m.maps.layers.len(), m.maps.size);
             lines.push(match lang {
-                Lang::En if m.layers == 1 => format!("Map: 1 layer of {0}×{0}, {mib:.0} MiB", m.size),
-                Lang::En => format!("Maps: {} layers of {1}×{1}, {mib:.0} MiB", m.layers, m.size),
-                Lang::Ru if m.layers == 1 => format!("Карта: 1 слой {0}×{0}, {mib:.0} МиБ", m.size),
-                Lang::Ru => format!("Карты: {} слоя по {1}×{1}, {mib:.0} МиБ", m.layers, m.size),
+                Lang::En if layers == 1 => format!("Map: 1 layer of {size}×{size}, {mib:.0} MiB"),
+                Lang::En => format!("Maps: {layers} layers of {size}×{size}, {mib:.0} MiB"),
+                Lang::Ru if layers == 1 => format!("Карта: 1 слой {size}×{size}, {mib:.0} МиБ"),
+                Lang::Ru => format!("Карты: {layers} слоя по {size}×{size}, {mib:.0} МиБ"),
             });
         }
         lines
@@ -676,5 +583,15 @@ fn aspect_of(clip_from_world: Mat4) -> f32 {
         sy / sx
     } else {
         16.0 / 9.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_uniforms_are_the_shaders() {
+        crate::gpu::layout::check::<Uniforms>(&SHADER.full_source()).unwrap();
     }
 }

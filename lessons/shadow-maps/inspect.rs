@@ -3,7 +3,7 @@
 //! texel's centre: the first surface along the light's ray through it, its depth
 //! z/w in the light's clip space (1, the clear value, where the ray meets nothing).
 
-use super::{light_frustum, Filter, LightFrustum, Settings};
+use super::{Filter, LightFrustum, Settings};
 use crate::course::inspect::{f4, Explanation, Mark, Probe, Rays, Step};
 use glam::{Vec3, Vec4};
 
@@ -66,7 +66,7 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
     let s: Settings = probe.state.settings();
     let light = probe.state.common.light;
     let (point, face) = (probe.surface.point, probe.surface.normal);
-    let map = Map { frustum: light_frustum(probe.scene, light), size: s.map_size, rays: probe.rays };
+    let map = Map { frustum: LightFrustum::of_scene(probe.scene, light), size: s.map_size, rays: probe.rays };
     let mut e = Explanation::default();
     let to_light = (light - point).normalize();
     let cos_theta = face.dot(to_light);

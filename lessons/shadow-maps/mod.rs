@@ -16,9 +16,7 @@ mod render;
 
 pub use render::*;
 
-mod frustum;
-
-pub use frustum::{LightFrustum, MAX_FOV_DEGREES};
+pub use crate::truth::light_frustum::{LightFrustum, MAX_FOV_DEGREES};
 
 use crate::course::inspect::{Inspector, Verdict};
 use crate::course::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};

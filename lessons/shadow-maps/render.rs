@@ -3,55 +3,50 @@
 //! `mod.rs` beside it.
 
 use super::*;
+use crate::gpu::shadow_map::{self, light_pass, LightTarget, LightView, LightViews, MapTexture, Shape};
 use crate::gpu::{
-    draws, scene_depth, scene_targets, uniform_entry, Gpu, ImagePipeline, LineRenderer, LineVertex, Out,
-    Passes, PipelineSpec, Recorded, ScenePipeline, SceneVertex, COLOR_FORMAT,
+    draws, scene_depth, scene_targets, Gpu, ImagePipeline, LineRenderer, LineVertex, Out, Passes,
+    PipelineSpec, Recorded, ScenePipeline, SceneVertex, COLOR_FORMAT,
 };
 
-const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 const PREVIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// The inset's picture of the map is at most this many texels a side: the inset is a
 /// third of the view's height, and a picture the size of a 2048² map would cost more
 /// than the map itself. Up to this size it has the map's own texels.
 const PREVIEW_MAX: u32 = 256;
 
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Uniforms {
-    clip_from_world: [f32; 16],
-    light_clip_from_world: [f32; 16],
-    light_position: [f32; 4],
-    eye_position: [f32; 4],
-    light_axis: [f32; 4],
-    constant_bias: f32,
-    slope_bias: f32,
-    pcf_size: u32,
-    light_near: f32,
-    light_far: f32,
-    tan_half_fov: f32,
-    map_size: f32,
-    _pad: f32,
+crate::gpu_struct! {
+    /// The camera pass's uniforms, as the WGSL struct (checked by naga in the tests).
+    struct Uniforms {
+        clip_from_world: [f32; 16],
+        light_clip_from_world: [f32; 16],
+        light_position: [f32; 4],
+        eye_position: [f32; 4],
+        light_axis: [f32; 4],
+        constant_bias: f32,
+        slope_bias: f32,
+        pcf_size: u32,
+        tan_half_fov: f32,
+        map_size: f32,
+        _pad: [f32; 3],
+    }
 }
 
-// 208 bytes, as the WGSL struct: two matrices, three vec4s, two blocks of four scalars.
-const _: () = assert!(std::mem::size_of::<Uniforms>() == 208);
-
 struct ShadowMap {
-    size: u32,
-    view: wgpu::TextureView,
+    map: MapTexture,
     /// With the nearest and with the linear comparison sampler.
     bind_groups: [wgpu::BindGroup; 2],
     /// The light's view as an image (near bright, far dark) for the inset, drawn by
     /// its own pass at `min(size, PREVIEW_MAX)` texels a side, with its own depth.
-    preview_view: wgpu::TextureView,
-    preview_depth_view: wgpu::TextureView,
+    preview: MapTexture,
+    preview_depth: MapTexture,
     inset_bind_group: wgpu::BindGroup,
 }
 
 pub struct ShadowMaps {
     uniforms: wgpu::Buffer,
     layout: wgpu::BindGroupLayout,
-    depth_bind_group: wgpu::BindGroup,
+    light_views: LightViews,
     nearest: wgpu::Sampler,
     linear: wgpu::Sampler,
     depth_pipeline: wgpu::RenderPipeline,
@@ -70,56 +65,30 @@ impl ShadowMaps {
         let module = gpu.shader(SHADER);
         let uniforms = gpu.uniform_buffer("shadow-maps uniforms", std::mem::size_of::<Uniforms>());
 
-        // The depth pass sees only the uniforms: the map it writes cannot be bound too.
-        let depth_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadow depth"),
-            entries: &[uniform_entry(0)],
-        });
-        let depth_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadow depth"),
-            layout: &depth_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }],
-        });
-        let layout = crate::gpu::depth_map_layout(device, "shadow-maps", wgpu::TextureViewDimension::D2);
-        let nearest = crate::gpu::compare_sampler(device, "nearest compare", wgpu::FilterMode::Nearest);
-        let linear = crate::gpu::compare_sampler(device, "linear compare", wgpu::FilterMode::Linear);
-
-        let pipeline_layout = |label, bgl: &wgpu::BindGroupLayout| {
-            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some(label),
-                bind_group_layouts: &[Some(bgl)],
-                immediate_size: 0,
-            })
-        };
-        let depth_layout = pipeline_layout("shadow depth", &depth_layout);
-        let light_depth = wgpu::DepthStencilState {
-            format: SHADOW_FORMAT,
-            ..scene_depth(true, wgpu::CompareFunction::LessEqual)
-        };
-        let depth_pass = |label, vertex, fragment| {
-            gpu.pipeline(PipelineSpec {
-                label,
-                layout: &depth_layout,
-                module: &module,
-                vertex,
-                buffers: &[Some(SceneVertex::LAYOUT)],
-                fragment,
-                depth: light_depth.clone(),
-                primitive: Default::default(),
-            })
-        };
-        let depth_pipeline = depth_pass("shadow depth", "vs_depth", None);
+        // The light passes see only the light's view: the map they write cannot be
+        // bound too.
+        let light_views = LightViews::new(gpu, "shadow-maps light view");
+        let layout = shadow_map::camera_layout(device, "shadow-maps", Shape::Single);
+        let nearest = shadow_map::compare_sampler(device, "nearest compare", wgpu::FilterMode::Nearest);
+        let linear = shadow_map::compare_sampler(device, "linear compare", wgpu::FilterMode::Linear);
+        let depth_pipeline = light_views.pipeline(gpu, "shadow depth", &module, "vs_depth", None);
         let preview_target = [Some(wgpu::ColorTargetState {
             format: PREVIEW_FORMAT,
             blend: None,
             write_mask: wgpu::ColorWrites::ALL,
         })];
-        let depth_preview_pipeline = depth_pass(
+        let depth_preview_pipeline = light_views.pipeline(
+            gpu,
             "shadow depth + preview",
+            &module,
             "vs_depth_preview",
             Some(("fs_depth_preview", &preview_target)),
         );
-        let main_layout = pipeline_layout("shadow-maps", &layout);
+        let main_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shadow-maps"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
         let camera_spec = PipelineSpec {
             label: "shadow-maps camera",
             layout: &main_layout,
@@ -142,7 +111,7 @@ impl ShadowMaps {
         Self {
             uniforms,
             layout,
-            depth_bind_group,
+            light_views,
             depth_preview_pipeline,
             nearest,
             linear,
@@ -157,49 +126,19 @@ impl ShadowMaps {
 
     /// (Re)create the map when its size changes.
     fn update_map(&mut self, gpu: &Gpu, size: u32) {
-        if self.map.as_ref().is_none_or(|m| m.size != size) {
-            let texture_desc = wgpu::TextureDescriptor {
-                label: Some("shadow map"),
-                size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: SHADOW_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            };
-            let texture = gpu.device.create_texture(&texture_desc);
-            let view = texture.create_view(&Default::default());
-            let preview_size = size.min(PREVIEW_MAX);
-            let preview_desc = wgpu::TextureDescriptor {
-                size: wgpu::Extent3d { width: preview_size, height: preview_size, depth_or_array_layers: 1 },
-                ..texture_desc
-            };
-            let preview = gpu.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("shadow map preview"),
-                format: PREVIEW_FORMAT,
-                ..preview_desc
-            });
-            let preview_depth = gpu.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("shadow map preview depth"),
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                ..preview_desc
-            });
-            let preview_view = preview.create_view(&Default::default());
-            let bind_group = |sampler: &wgpu::Sampler| {
-                gpu.textured_bind_group("shadow-maps", &self.layout, &self.uniforms, &view, sampler)
-            };
-            let bind_groups = [bind_group(&self.nearest), bind_group(&self.linear)];
-            let inset_bind_group = self.inset.bind_group(gpu, &preview_view);
-            self.map = Some(ShadowMap {
-                size,
-                view,
-                bind_groups,
-                preview_view,
-                preview_depth_view: preview_depth.create_view(&Default::default()),
-                inset_bind_group,
-            });
+        if self.map.as_ref().is_some_and(|m| m.map.holds(Shape::Single, size)) {
+            return;
         }
+        let map = MapTexture::depth(gpu, "shadow map", Shape::Single, size);
+        let preview_size = size.min(PREVIEW_MAX);
+        let preview = MapTexture::new(gpu, "shadow map preview", PREVIEW_FORMAT, Shape::Single, preview_size);
+        let preview_depth = MapTexture::depth_buffer(gpu, "shadow map preview depth", preview_size);
+        let bind_group = |sampler: &wgpu::Sampler| {
+            gpu.textured_bind_group("shadow-maps", &self.layout, &self.uniforms, &map.sampled, sampler)
+        };
+        let bind_groups = [bind_group(&self.nearest), bind_group(&self.linear)];
+        let inset_bind_group = self.inset.bind_group(gpu, &preview.sampled);
+        self.map = Some(ShadowMap { map, bind_groups, preview, preview_depth, inset_bind_group });
     }
 }
 
@@ -229,37 +168,21 @@ impl ShadowMaps {
         out: Out<'_>,
         picture: bool,
     ) {
-        let preview = [Some(wgpu::RenderPassColorAttachment {
-            view: &map.preview_view,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color { r: 0.05, g: 0.05, b: 0.05, a: 1.0 }),
-                store: wgpu::StoreOp::Store,
-            },
-        })];
-        let (label, colors, depth, pipeline) = if picture {
+        let (label, target, pipeline) = if picture {
             let label = tr("inset picture", "картинка врезки");
-            (label, &preview[..], &map.preview_depth_view, &self.depth_preview_pipeline)
+            let background = wgpu::Color { r: 0.05, g: 0.05, b: 0.05, a: 1.0 };
+            let target = LightTarget {
+                depth: &map.preview_depth.sampled,
+                keep_depth: false,
+                color: Some((&map.preview.sampled, background)),
+            };
+            (label, target, &self.depth_preview_pipeline)
         } else {
-            (tr("shadow map", "карта теней"), &[][..], &map.view, &self.depth_pipeline)
+            (tr("shadow map", "карта теней"), LightTarget::depth(&map.map.layers[0]), &self.depth_pipeline)
         };
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some(label.en),
-            color_attachments: colors,
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: out.timestamps(label),
-            ..Default::default()
-        });
+        let mut pass = light_pass(encoder, target, label, out);
         pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, &self.depth_bind_group, &[]);
+        self.light_views.bind(&mut pass, 0);
         frame.scene_gpu.draw_all(&mut pass);
     }
 
@@ -269,7 +192,7 @@ impl ShadowMaps {
         let state = frame.state;
         let s: Settings = state.settings();
         let light = state.common.light;
-        let frustum = light_frustum(frame.scene, light);
+        let frustum = LightFrustum::of_scene(frame.scene, light);
         self.frustum = Some(frustum);
         let uniforms = Uniforms {
             clip_from_world: frame.clip_from_world.to_cols_array(),
@@ -280,13 +203,12 @@ impl ShadowMaps {
             constant_bias: s.bias,
             slope_bias: s.slope,
             pcf_size: s.pcf.max(1),
-            light_near: frustum.near,
-            light_far: frustum.far,
             tan_half_fov: (frustum.fov_y * 0.5).tan(),
             map_size: s.map_size as f32,
-            _pad: 0.0,
+            _pad: [0.0; 3],
         };
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        self.light_views.write(gpu, &[LightView::of_frustum(&frustum)]);
         if s.frustum {
             self.lines.set(gpu, frame.clip_from_world, &frustum_lines(&frustum, light));
         }
@@ -306,7 +228,7 @@ fn pcf_constant(pcf: bool) -> [(&'static str, f64); 1] {
 impl Lesson for ShadowMaps {
     /// The depth map: size² texels of 4 bytes (`Depth32Float`).
     fn memory_bytes(&self, _view: (u32, u32)) -> u64 {
-        self.map.as_ref().map_or(0, |m| u64::from(m.size) * u64::from(m.size) * 4)
+        self.map.as_ref().map_or(0, |m| m.map.bytes())
     }
 
     /// Step 1 into the map (and the inset's picture of it) submitted; step 2, the
@@ -353,20 +275,20 @@ impl Lesson for ShadowMaps {
     fn status(&self, lang: Lang) -> Vec<String> {
         let mut lines = Vec::new();
         if let Some(map) = &self.map {
-            let mib = (map.size as f64).powi(2) * 4.0 / (1024.0 * 1024.0);
+            let mib = map.map.bytes() as f64 / (1024.0 * 1024.0);
             // The inset's picture: an RGBA8 image and its depth, 4 + 4 bytes a texel.
-            let kib = (map.size.min(PREVIEW_MAX) as f64).powi(2) * 8.0 / 1024.0;
+            let kib = (map.preview.bytes() + map.preview_depth.bytes()) as f64 / 1024.0;
             lines.push(match lang {
                 Lang::En => {
                     format!(
                         "Map: {0}×{0} depth texels, {mib:.1} MiB (+ {kib:.0} KiB for the inset)",
-                        map.size
+                        map.map.size
                     )
                 }
                 Lang::Ru => {
                     format!(
                         "Карта: {0}×{0} текселей глубины, {mib:.1} МиБ (+ {kib:.0} КиБ на врезку)",
-                        map.size
+                        map.map.size
                     )
                 }
             });
@@ -397,15 +319,14 @@ impl Lesson for ShadowMaps {
     }
 }
 
-/// The light's view matrix for a state, as the lesson uses it (for the overview and tests).
-pub fn light_frustum(scene: &crate::truth::scene::Scene, light: Vec3) -> LightFrustum {
-    let points: Vec<Vec3> = scene.meshes.iter().flat_map(|m| m.positions.iter().copied()).collect();
-    LightFrustum::fit(light, &points)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_uniforms_are_the_shaders() {
+        crate::gpu::layout::check::<Uniforms>(&SHADER.full_source()).unwrap();
+    }
 
     #[test]
     fn the_shader_declares_the_pcf_override_the_pipelines_set() {

@@ -27,11 +27,11 @@ struct Uniforms {
     slope_bias: f32,
     // PCF's N (when the pipeline has PCF on).
     pcf_size: u32,
-    light_near: f32,
-    light_far: f32,
     tan_half_fov: f32,
     map_size: f32,
-    _pad: f32,
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
 };
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
@@ -42,9 +42,13 @@ struct Uniforms {
 
 // ---- Step 1: depth from the light -------------------------------------------------
 
+// The light's view (the prelude's LightView), bound alone in the light passes: the
+// map they write cannot be bound too.
+@group(0) @binding(3) var<uniform> light_view: LightView;
+
 @vertex
 fn vs_depth(v: SceneVertex) -> @builtin(position) @invariant vec4<f32> {
-    return u.light_clip_from_world * vec4<f32>(v.position, 1.0);
+    return light_view.clip_from_world * vec4<f32>(v.position, 1.0);
 }
 
 // The inset's picture of the map: the same view from the light, drawn as an image
@@ -58,14 +62,14 @@ struct DepthPreview {
 @vertex
 fn vs_depth_preview(v: SceneVertex) -> DepthPreview {
     var out: DepthPreview;
-    out.clip = u.light_clip_from_world * vec4<f32>(v.position, 1.0);
+    out.clip = light_view.clip_from_world * vec4<f32>(v.position, 1.0);
     out.distance = out.clip.w; // depth along the light's axis
     return out;
 }
 
 @fragment
 fn fs_depth_preview(in: DepthPreview) -> @location(0) vec4<f32> {
-    let t = clamp((in.distance - u.light_near) / (u.light_far - u.light_near), 0.0, 1.0);
+    let t = clamp((in.distance - light_view.near) / (light_view.far - light_view.near), 0.0, 1.0);
     return vec4<f32>(vec3<f32>(0.95 - 0.85 * t), 1.0); // display grey, not lit
 }
 

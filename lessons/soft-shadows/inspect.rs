@@ -8,7 +8,7 @@
 
 use super::{Method, Settings};
 use crate::course::inspect::{camera_ray, f4, Explanation, Mark, Probe, Rays, Step};
-use crate::course::lessons::shadow_maps::{light_frustum, LightFrustum};
+use crate::truth::light_frustum::LightFrustum;
 use glam::{Vec2, Vec3, Vec4};
 use std::cell::RefCell;
 
@@ -150,7 +150,7 @@ pub fn inspect(probe: &Probe<'_>) -> Explanation {
     let light = probe.state.common.light;
     let (point, face) = (probe.surface.point, probe.surface.normal);
     let map = Map {
-        frustum: light_frustum(probe.scene, light),
+        frustum: LightFrustum::of_scene(probe.scene, light),
         size: s.map_size,
         rays: probe.rays,
         across: Default::default(),

@@ -4,61 +4,61 @@
 
 use super::*;
 use crate::course::lesson::{Frame, Lesson};
-use crate::course::lessons::shadow_maps::{light_frustum, LightFrustum};
+use crate::gpu::shadow_map::{
+    light_pass, LightTarget, LightView, LightViews, MapTexture, Shape, MAP_DEPTH_FORMAT,
+};
 use crate::gpu::{
     draws, scene_depth, scene_targets, uniform_entry, Gpu, Out, Passes, PipelineSpec, Recorded,
     ScenePipeline, SceneVertex,
 };
 use crate::i18n::{Lang, Tr};
+use crate::truth::light_frustum::LightFrustum;
 
 /// Depth and depth² along the light's axis. Two 32-bit floats: VSM's variance is a
 /// difference of two close numbers, which half floats would round away. Not
 /// filterable everywhere, so the shader filters by hand (`textureLoad`).
 const MAP_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Float;
-const MAP_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-/// Bytes a map texel takes: the map, its blur copy (8 B each) and the light pass's
-/// depth buffer (4 B).
-const BYTES_PER_TEXEL: u64 = 8 + 8 + 4;
 
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Uniforms {
-    clip_from_world: [f32; 16],
-    light_clip_from_world: [f32; 16],
-    light_position: [f32; 4],
-    eye_position: [f32; 4],
-    light_axis: [f32; 4],
-    bias: f32,
-    slope_bias: f32,
-    light_near: f32,
-    light_far: f32,
-    tan_half_fov: f32,
-    map_size: f32,
-    light_size: f32,
-    pcf_radius: i32,
-    search_samples: u32,
-    filter_samples: u32,
-    blur_radius: i32,
-    min_variance: f32,
-    bleed: f32,
-    esm_c: f32,
-    _pad: [f32; 2],
+crate::gpu_struct! {
+    /// The camera and blur passes' uniforms, as the WGSL struct (checked by naga in
+    /// the tests).
+    struct Uniforms {
+        clip_from_world: [f32; 16],
+        light_clip_from_world: [f32; 16],
+        light_position: [f32; 4],
+        eye_position: [f32; 4],
+        light_axis: [f32; 4],
+        bias: f32,
+        slope_bias: f32,
+        light_near: f32,
+        light_far: f32,
+        tan_half_fov: f32,
+        map_size: f32,
+        light_size: f32,
+        pcf_radius: i32,
+        search_samples: u32,
+        filter_samples: u32,
+        blur_radius: i32,
+        min_variance: f32,
+        bleed: f32,
+        esm_c: f32,
+        _pad: [f32; 2],
+    }
 }
-
-// 240 bytes, as the WGSL struct: two matrices, three vec4s, sixteen scalars.
-const _: () = assert!(std::mem::size_of::<Uniforms>() == 240);
 
 struct Map {
     size: u32,
     /// The map (read by the camera pass) and its copy (the first blur's output).
-    views: [wgpu::TextureView; 2],
-    depth: wgpu::TextureView,
+    views: [MapTexture; 2],
+    /// The light pass's depth buffer (the blurs borrow it, untouched).
+    depth: MapTexture,
     /// Binding each of the two as `map`: [0] reads the map, [1] the copy.
     bind_groups: [wgpu::BindGroup; 2],
 }
 
 pub struct SoftShadows {
     uniforms: wgpu::Buffer,
+    light_views: LightViews,
     layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
     module: wgpu::ShaderModule,
@@ -98,21 +98,17 @@ impl SoftShadows {
             blend: None,
             write_mask: wgpu::ColorWrites::ALL,
         })];
-        let light_pipeline = gpu.pipeline(PipelineSpec {
-            label: "soft-shadows light",
-            layout: &pipeline_layout,
-            module: &module,
-            vertex: "vs_light",
-            buffers: &[Some(SceneVertex::LAYOUT)],
-            fragment: Some(("fs_light", &map_target)),
-            depth: wgpu::DepthStencilState {
-                format: MAP_DEPTH_FORMAT,
-                ..scene_depth(true, wgpu::CompareFunction::LessEqual)
-            },
-            primitive: Default::default(),
-        });
+        let light_views = LightViews::new(gpu, "soft-shadows light view");
+        let light_pipeline = light_views.pipeline(
+            gpu,
+            "soft-shadows light",
+            &module,
+            "vs_light",
+            Some(("fs_light", &map_target)),
+        );
         Self {
             uniforms,
+            light_views,
             layout,
             pipeline_layout,
             module,
@@ -176,29 +172,9 @@ impl SoftShadows {
         if self.map.as_ref().is_some_and(|m| m.size == size) {
             return;
         }
-        let desc = |label, format, usage| wgpu::TextureDescriptor {
-            label: Some(label),
-            size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage,
-            view_formats: &[],
-        };
-        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
-        let view = |label| {
-            gpu.device.create_texture(&desc(label, MAP_FORMAT, usage)).create_view(&Default::default())
-        };
-        let views = [view("soft-shadows map"), view("soft-shadows map copy")];
-        let depth = gpu
-            .device
-            .create_texture(&desc(
-                "soft-shadows map depth",
-                MAP_DEPTH_FORMAT,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
-            ))
-            .create_view(&Default::default());
+        let map = |label| MapTexture::new(gpu, label, MAP_FORMAT, Shape::Single, size);
+        let views = [map("soft-shadows map"), map("soft-shadows map copy")];
+        let depth = MapTexture::depth_buffer(gpu, "soft-shadows map depth", size);
         let bind_group = |view: &wgpu::TextureView| {
             gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("soft-shadows"),
@@ -209,8 +185,14 @@ impl SoftShadows {
                 ],
             })
         };
-        let bind_groups = [bind_group(&views[0]), bind_group(&views[1])];
+        let bind_groups = [bind_group(&views[0].sampled), bind_group(&views[1].sampled)];
         self.map = Some(Map { size, views, depth, bind_groups });
+    }
+}
+
+impl Map {
+    fn bytes(&self) -> u64 {
+        self.views.iter().chain([&self.depth]).map(MapTexture::bytes).sum()
     }
 }
 
@@ -250,16 +232,17 @@ fn blur_pass(
 }
 
 impl Lesson for SoftShadows {
-    /// The map, its blur copy and the light pass's depth: size² × 20 bytes.
+    /// The map, its blur copy (8 B a texel each) and the light pass's depth (4 B):
+    /// size² × 20 bytes.
     fn memory_bytes(&self, _view: (u32, u32)) -> u64 {
-        self.map.as_ref().map_or(0, |m| u64::from(m.size).pow(2) * BYTES_PER_TEXEL)
+        self.map.as_ref().map_or(0, Map::bytes)
     }
 
     fn render(&mut self, gpu: &Gpu, frame: &Frame<'_>, out: Out<'_>) -> Recorded {
         let state = frame.state;
         let s: Settings = state.settings();
         let light = state.common.light;
-        let frustum = light_frustum(frame.scene, light);
+        let frustum = LightFrustum::of_scene(frame.scene, light);
         self.frustum = Some(frustum);
         self.shown = Some(s);
         // PCSS of a point light has no penumbra to estimate: drawn hard (status).
@@ -288,6 +271,7 @@ impl Lesson for SoftShadows {
             _pad: [0.0; 2],
         };
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        self.light_views.write(gpu, &[LightView::of_frustum(&frustum)]);
         self.update_map(gpu, s.map_size);
         let filtered = matches!(method, Method::Vsm | Method::Esm) && blur > 0;
         let blurs =
@@ -300,40 +284,24 @@ impl Lesson for SoftShadows {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("soft-shadows") });
         {
             let label = tr("light: depth and depth²", "источник: глубина и её квадрат");
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some(label.en),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &map.views[0],
-                    depth_slice: None,
-                    resolve_target: None,
-                    // Nothing drawn is as far as the far plane: depth 1, depth² 1.
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color { r: 1.0, g: 1.0, b: 0.0, a: 1.0 }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &map.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: out.timestamps(label),
-                ..Default::default()
-            });
+            // Nothing drawn is as far as the far plane: depth 1, depth² 1.
+            let far = wgpu::Color { r: 1.0, g: 1.0, b: 0.0, a: 1.0 };
+            let target = LightTarget {
+                depth: &map.depth.layers[0],
+                keep_depth: false,
+                color: Some((&map.views[0].layers[0], far)),
+            };
+            let mut pass = light_pass(&mut encoder, target, label, out);
             pass.set_pipeline(&self.light_pipeline);
-            // The copy is bound (and unused): the map is this pass's target.
-            pass.set_bind_group(0, &map.bind_groups[1], &[]);
+            self.light_views.bind(&mut pass, 0);
             frame.scene_gpu.draw_all(&mut pass);
         }
         if let Some([across, down]) = &blurs {
             // Across: the map into its copy; down: the copy back into the map.
             blur_pass(
                 &mut encoder,
-                &map.views[1],
-                &map.depth,
+                &map.views[1].layers[0],
+                &map.depth.layers[0],
                 across,
                 &map.bind_groups[0],
                 out,
@@ -341,8 +309,8 @@ impl Lesson for SoftShadows {
             );
             blur_pass(
                 &mut encoder,
-                &map.views[0],
-                &map.depth,
+                &map.views[0].layers[0],
+                &map.depth.layers[0],
                 down,
                 &map.bind_groups[1],
                 out,
@@ -363,7 +331,7 @@ impl Lesson for SoftShadows {
 
     fn status(&self, lang: Lang) -> Vec<String> {
         let (Some(s), Some(map)) = (&self.shown, &self.map) else { return Vec::new() };
-        let mib = (map.size as f64).powi(2) * BYTES_PER_TEXEL as f64 / (1024.0 * 1024.0);
+        let mib = map.bytes() as f64 / (1024.0 * 1024.0);
         let mut lines = vec![match lang {
             Lang::En => {
                 format!("Map: {0}×{0} texels of depth and depth², {mib:.1} MiB with its blur copy", map.size)
@@ -403,5 +371,15 @@ impl Lesson for SoftShadows {
             );
         }
         lines
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_uniforms_are_the_shaders() {
+        crate::gpu::layout::check::<Uniforms>(&SHADER.full_source()).unwrap();
     }
 }

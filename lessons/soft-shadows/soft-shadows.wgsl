@@ -41,21 +41,26 @@ struct LightVaryings {
     @location(0) distance: f32,
 };
 
+// The light's view (the prelude's LightView), bound alone in the light pass.
+@group(0) @binding(3) var<uniform> light_view: LightView;
+
 @vertex
 fn vs_light(v: SceneVertex) -> LightVaryings {
     var out: LightVaryings;
-    out.clip = u.light_clip_from_world * vec4<f32>(v.position, 1.0);
+    out.clip = light_view.clip_from_world * vec4<f32>(v.position, 1.0);
     out.distance = out.clip.w; // along the light's axis
     return out;
 }
 
+// Depth along the light's axis, 0 at the near plane and 1 at the far one (the
+// camera pass's; the light pass scales by its view's range, the same numbers).
 fn scaled_depth(distance: f32) -> f32 {
     return (distance - u.light_near) / (u.light_far - u.light_near);
 }
 
 @fragment
 fn fs_light(in: LightVaryings) -> @location(0) vec4<f32> {
-    let d = scaled_depth(in.distance);
+    let d = (in.distance - light_view.near) / (light_view.far - light_view.near);
     return vec4<f32>(d, d * d, 0.0, 1.0);
 }
 

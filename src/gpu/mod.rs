@@ -3,12 +3,14 @@
 //! and drawing straight into the screen's pass ([`screen`]).
 
 mod image;
+pub mod layout;
 mod lines;
 pub mod pass;
 mod readback;
 mod scene_gpu;
 pub mod screen;
 pub mod shaders;
+pub mod shadow_map;
 mod target;
 mod timer;
 
@@ -443,42 +445,6 @@ pub fn scene_depth(write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthSt
         stencil: Default::default(),
         bias: Default::default(),
     }
-}
-
-/// The bind group layout of a pass that reads a depth map (the shadow-maps and
-/// cascades lessons' camera passes): its uniforms at 0, the map at 1 (a 2D texture
-/// or an array of them, as `dimension` says), a comparison sampler at 2.
-pub fn depth_map_layout(
-    device: &wgpu::Device,
-    label: &str,
-    dimension: wgpu::TextureViewDimension,
-) -> wgpu::BindGroupLayout {
-    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some(label),
-        entries: &[
-            uniform_entry(0),
-            texture_entry(1, wgpu::TextureSampleType::Depth, dimension),
-            wgpu::BindGroupLayoutEntry {
-                binding: 2,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-                count: None,
-            },
-        ],
-    })
-}
-
-/// A sampler that compares a point's depth with a depth map's (`LessEqual`: lit
-/// where the point is no farther from the light than what the map stores); `Linear`
-/// filtering averages the four nearest comparisons (2×2 PCF in hardware).
-pub fn compare_sampler(device: &wgpu::Device, label: &str, filter: wgpu::FilterMode) -> wgpu::Sampler {
-    device.create_sampler(&wgpu::SamplerDescriptor {
-        label: Some(label),
-        mag_filter: filter,
-        min_filter: filter,
-        compare: Some(wgpu::CompareFunction::LessEqual),
-        ..Default::default()
-    })
 }
 
 /// A lesson's inset (the light's map, the view from above): a square of `share` of

@@ -8,6 +8,7 @@ pub mod cascades;
 pub mod clip;
 pub mod depth_map;
 pub mod large_scene;
+pub mod light_frustum;
 pub mod lights;
 pub mod model;
 pub mod projection;

@@ -1,5 +1,7 @@
-//! The light's view for the shadow map: a perspective frustum from the point light
-//! that just holds the scene's bounding sphere. Pure math.
+//! The light's view for a shadow map: a perspective frustum from the point light
+//! that just holds the scene's casters and receivers. Pure math, shared by every
+//! lesson that renders one map from a point light (shadow maps, soft shadows; the
+//! overview's tile) and by their inspectors and tests.
 
 use glam::{Mat4, Vec3, Vec4};
 
@@ -58,6 +60,12 @@ impl LightFrustum {
         let far = far * 1.02;
         let light_clip_from_world = Mat4::perspective_rh(fov_y, 1.0, near, far) * view;
         Self { light_clip_from_world, axis: dir, near, far, fov_y, clipped }
+    }
+
+    /// The frustum that holds every vertex of `scene`'s meshes, seen from `light`.
+    pub fn of_scene(scene: &crate::truth::scene::Scene, light: Vec3) -> Self {
+        let points: Vec<Vec3> = scene.meshes.iter().flat_map(|m| m.positions.iter().copied()).collect();
+        Self::fit(light, &points)
     }
 
     /// The eight corners in world space: near quad, then far quad, each
