@@ -16,25 +16,26 @@ use wgpu::util::DeviceExt;
 /// view (entry points of their own: see the shader).
 type BuildPipelines = dyn Fn(&Gpu, bool) -> [ScenePipeline; 2];
 
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Uniforms {
-    clip_from_world: [f32; 16],
-    /// The lights *as baked* (w = 1 when on): the occluders' attached shadow.
-    light1: [f32; 4],
-    light2: [f32; 4],
-    eye_position: [f32; 4],
-    plane_point: [f32; 4],
-    /// w: the receiver's size.
-    tangent_u: [f32; 4],
-    /// w: the receiver's map side, texels.
-    tangent_v: [f32; 4],
-    /// x, y: the atlas's size in texels; z: the density the receiver's map has
-    /// (texels per world unit).
-    atlas: [f32; 4],
-    /// The pinned pixel's texel: x, y; z = 1 in the receiver's map, 2 in the
-    /// atlas, 0 for none.
-    pin: [f32; 4],
+crate::gpu_struct! {
+    /// What the lesson's passes read, as the WGSL struct (checked by naga in the tests).
+    struct Uniforms {
+        clip_from_world: [f32; 16],
+        /// The lights *as baked* (w = 1 when on): the occluders' attached shadow.
+        light1: [f32; 4],
+        light2: [f32; 4],
+        eye_position: [f32; 4],
+        plane_point: [f32; 4],
+        /// w: the receiver's size.
+        tangent_u: [f32; 4],
+        /// w: the receiver's map side, texels.
+        tangent_v: [f32; 4],
+        /// x, y: the atlas's size in texels; z: the density the receiver's map has
+        /// (texels per world unit).
+        atlas: [f32; 4],
+        /// The pinned pixel's texel: x, y; z = 1 in the receiver's map, 2 in the
+        /// atlas, 0 for none.
+        pin: [f32; 4],
+    }
 }
 
 /// An occluder vertex with its place in the atlas (texel coordinates over the
@@ -592,5 +593,15 @@ impl Lesson for LightMaps {
             ("lightmap_bytes", all as f64),
             ("atlas_bytes", atlas as f64),
         ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_uniforms_are_the_shaders() {
+        crate::gpu::layout::check::<Uniforms>(&SHADER.full_source()).unwrap();
     }
 }

@@ -15,15 +15,16 @@ const LIFT: f32 = 2e-3;
 /// Stencil value of the receiver's pixels; light sample k tags a pixel 254 − k.
 const RECEIVER_TAG: u32 = 255;
 
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Uniforms {
-    clip_from_world: [f32; 16],
-    light_position: [f32; 4],
-    eye_position: [f32; 4],
-    sample_alpha: f32,
-    sample_weight: f32,
-    _pad: [f32; 2],
+crate::gpu_struct! {
+    /// What the lesson's passes read, as the WGSL struct (checked by naga in the tests).
+    struct Uniforms {
+        clip_from_world: [f32; 16],
+        light_position: [f32; 4],
+        eye_position: [f32; 4],
+        sample_alpha: f32,
+        sample_weight: f32,
+        _pad: [f32; 2],
+    }
 }
 
 /// The flattened occluders for one state, on the CPU.
@@ -368,5 +369,15 @@ impl Lesson for ProjectedShadows {
             });
         }
         lines
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_uniforms_are_the_shaders() {
+        crate::gpu::layout::check::<Uniforms>(&SHADER.full_source()).unwrap();
     }
 }

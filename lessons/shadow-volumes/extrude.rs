@@ -23,19 +23,20 @@ const SIDES: u64 = 0;
 const CAPS: u64 = ARGS_BYTES;
 const LINES: u64 = 2 * ARGS_BYTES;
 
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Uniforms {
-    clip_from_world: [f32; 16],
-    /// xyz: the light; w: the inset.
-    light: [f32; 4],
-    vertices: u32,
-    triangles: u32,
-    caps: u32,
-    caps_first: u32,
-    lines_first: u32,
-    capacity: u32,
-    pad: [u32; 2],
+crate::gpu_struct! {
+    /// What the lesson's passes read, as the WGSL struct (checked by naga in the tests).
+    struct Extrude {
+        clip_from_world: [f32; 16],
+        /// xyz: the light; w: the inset.
+        light: [f32; 4],
+        vertices: u32,
+        triangles: u32,
+        caps: u32,
+        caps_first: u32,
+        lines_first: u32,
+        capacity: u32,
+        _pad: [u32; 2],
+    }
 }
 
 /// The scene's occluders on the GPU, and the room their volumes may need.
@@ -129,7 +130,7 @@ impl GpuVolumes {
             extrude_pipeline: pipeline("cs_extrude"),
             layout,
             silhouette: silhouette(),
-            uniforms: gpu.uniform_buffer("extrude", std::mem::size_of::<Uniforms>()),
+            uniforms: gpu.uniform_buffer("extrude", std::mem::size_of::<Extrude>()),
             args,
             meshes: None,
             key: None,
@@ -243,7 +244,7 @@ impl GpuVolumes {
         let key = (light, caps, clip_from_world);
         if self.key != Some(key) {
             self.key = Some(key);
-            let uniforms = Uniforms {
+            let uniforms = Extrude {
                 clip_from_world: clip_from_world.to_cols_array(),
                 light: light.extend(inset).to_array(),
                 vertices: m.vertices,
@@ -252,7 +253,7 @@ impl GpuVolumes {
                 caps_first: m.caps_first,
                 lines_first: m.lines_first,
                 capacity: m.capacity,
-                pad: [0; 2],
+                _pad: [0; 2],
             };
             gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
             // Each draw appends from nothing, at the start of its region.
@@ -366,4 +367,14 @@ fn counts(bytes: &[u8]) -> Counts {
     let args = 3 * ARGS_BYTES as usize;
     let coverage = bytes[args..].chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]));
     Counts { sides: word(0) / 3, caps: word(5) / 3, overdraw: coverage.sum() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_uniforms_are_the_shaders() {
+        crate::gpu::layout::check::<Extrude>(&SHADER.full_source()).unwrap();
+    }
 }

@@ -25,8 +25,8 @@ struct Extrude {
     caps_first: u32,
     lines_first: u32,
     capacity: u32,
-    pad0: u32,
-    pad1: u32,
+    _pad0: u32,
+    _pad1: u32,
 };
 
 // wgpu's DrawIndexedIndirectArgs; `count` is the index count the shader appends to.

@@ -14,13 +14,14 @@ use wgpu::util::DeviceExt;
 /// of the 24-bit depth buffer at 10 units from the camera, far below a pixel.
 const VOLUME_INSET: f32 = 2e-3;
 
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Uniforms {
-    clip_from_world: [f32; 16],
-    light_position: [f32; 4],
-    eye_position: [f32; 4],
-    overlay_color: [f32; 4],
+crate::gpu_struct! {
+    /// What the lesson's passes read, as the WGSL struct (checked by naga in the tests).
+    struct Uniforms {
+        clip_from_world: [f32; 16],
+        light_position: [f32; 4],
+        eye_position: [f32; 4],
+        overlay_color: [f32; 4],
+    }
 }
 
 /// The fraction of the screen a homogeneous triangle covers, clipped to the view
@@ -466,6 +467,11 @@ impl Lesson for ShadowVolumes {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_uniforms_are_the_shaders() {
+        crate::gpu::layout::check::<Uniforms>(&SHADER.full_source()).unwrap();
+    }
 
     #[test]
     fn the_inside_view_is_inside_the_volume_and_above_the_plane() {

@@ -10,13 +10,14 @@ use crate::gpu::{
 use web_time::Instant;
 use wgpu::util::DeviceExt;
 
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Uniforms {
-    clip_from_world: [f32; 16],
-    light1: [f32; 4],
-    light2: [f32; 4],
-    eye_position: [f32; 4],
+crate::gpu_struct! {
+    /// What the lesson's passes read, as the WGSL struct (checked by naga in the tests).
+    struct Uniforms {
+        clip_from_world: [f32; 16],
+        light1: [f32; 4],
+        light2: [f32; 4],
+        eye_position: [f32; 4],
+    }
 }
 
 /// The lights of a state: position, and whether it is on.
@@ -205,5 +206,15 @@ impl Lesson for VertexShadows {
 
     fn timings(&self) -> Vec<(&'static str, f64)> {
         vec![("visibility_ms", self.last_ms)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_uniforms_are_the_shaders() {
+        crate::gpu::layout::check::<Uniforms>(&SHADER.full_source()).unwrap();
     }
 }
