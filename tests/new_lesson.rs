@@ -1,10 +1,10 @@
-//! What a seventh lesson needs, proven by one: a settings struct, a shader, a type
+//! What a new lesson needs, proven by one: a settings struct, a shader, a type
 //! that implements `Lesson` (one render path), and a `LessonDesc` row that writes
 //! only what differs from the defaults. This one ("unshadowed") lights
 //! the scene with no shadows at all, so against the ray-traced truth it must miss
 //! every cast shadow and invent none: the machinery (settings table, pipelines,
 //! mask, measurement, overview tile, the screen's pass) works for a lesson the
-//! registry never saw.
+//! registry never saw. A lesson with a shadow map: `tests/new_map_lesson.rs`.
 
 mod common;
 

@@ -191,6 +191,7 @@ pub static DESC: LessonDesc = LessonDesc {
     shaders: &[SHADER],
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
+    figures: crate::lesson_figures!["light-maps-texels.svg"],
     card: CARD,
     exercises: EXERCISES,
     overview: Some(OverviewEntry {

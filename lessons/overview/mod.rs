@@ -9,7 +9,10 @@
 //! The error figures come from the same `Truth` and `MaskStats::compare` as every
 //! lesson's own tests (`measure`), on the same states: one code path, not two.
 
+#[cfg(not(target_arch = "wasm32"))]
+mod command;
 mod inspect;
+mod plot_ui;
 mod render;
 pub mod sweep;
 pub mod tradeoff;
@@ -83,7 +86,15 @@ pub static DESC: LessonDesc = LessonDesc {
     inspect: Some(crate::course::inspect::Inspector::Views(inspect::inspect)),
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
+    figures: crate::lesson_figures!["tradeoff.svg"],
     card: CARD,
+    // The trade-off plot takes the view's place while `plot` is on.
+    panel: Some(crate::course::panel::PanelDesc {
+        shown: |state| Settings::plot_of(state).is_some(),
+        create: plot_ui::panel,
+    }),
+    #[cfg(not(target_arch = "wasm32"))]
+    command: Some(command::COMMAND),
     ..LessonDesc::new(
         "overview",
         tr("Overview: all five compared", "Обзор: все пять рядом"),

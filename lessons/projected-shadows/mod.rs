@@ -144,6 +144,7 @@ pub static DESC: LessonDesc = LessonDesc {
     on_screen: false,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
+    figures: crate::lesson_figures!["projected-shadows.svg", "projected-hanging.svg"],
     card: CARD,
     exercises: EXERCISES,
     overview: Some(OverviewEntry {

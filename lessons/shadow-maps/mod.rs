@@ -165,6 +165,7 @@ pub static DESC: LessonDesc = LessonDesc {
     shaders: &[SHADER],
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
+    figures: crate::lesson_figures!["shadow-maps.svg", "shadow-maps-acne.svg"],
     card: CARD,
     exercises: EXERCISES,
     overview: Some(OverviewEntry {

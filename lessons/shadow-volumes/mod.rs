@@ -223,6 +223,7 @@ pub static DESC: LessonDesc = LessonDesc {
     on_screen: false,
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
+    figures: crate::lesson_figures!["shadow-volumes.svg", "shadow-volumes-counting.svg"],
     card: CARD,
     exercises: EXERCISES,
     overview: Some(OverviewEntry {

@@ -189,6 +189,7 @@ pub static DESC: LessonDesc = LessonDesc {
     resolution: Some("map-size"),
     area_light: Some(area_light),
     view_only: &["heatmap"],
+    heatmap: Some(Settings::heatmap_of),
     // `bash .ci/bench`: each method at map 2048 (at 1280×720 there), GPU time per pass.
     bench_res: &[2048],
     bench_states: &["method=hard", "method=pcf", "method=pcss", "method=vsm", "method=esm"],

@@ -136,6 +136,7 @@ pub static DESC: LessonDesc = LessonDesc {
     shaders: &[SHADER],
     text_en: crate::lesson_text!("en.md"),
     text_ru: crate::lesson_text!("ru.md"),
+    figures: crate::lesson_figures!["vertex-shadows.svg"],
     card: CARD,
     exercises: EXERCISES,
     overview: Some(OverviewEntry {

@@ -122,6 +122,20 @@ macro_rules! lesson_text {
     };
 }
 
+/// A lesson's figures for the desktop app's text panel: SVG files beside its
+/// `mod.rs`, by name, embedded in the native build only (the site serves the files
+/// themselves; the wasm has no text panel).
+#[macro_export]
+macro_rules! lesson_figures {
+    ($($file:literal),* $(,)?) => {
+        if cfg!(target_arch = "wasm32") {
+            &[]
+        } else {
+            &[$(($file, include_bytes!($file) as &[u8])),*]
+        }
+    };
+}
+
 /// Where a lesson stands in the course: one of the lecture's (its five techniques and
 /// their comparison, in the lecture's order), or one past it. The landing page, the
 /// decks, the tests and the benchmark read it from the registry
@@ -178,6 +192,9 @@ pub struct LessonDesc {
     pub on_screen: bool,
     pub text_en: &'static str,
     pub text_ru: &'static str,
+    /// The SVG figures its texts show (`![…](../figures/NAME.svg)`), by file name
+    /// ([`lesson_figures!`](crate::lesson_figures)): the desktop app draws them.
+    pub figures: &'static [(&'static str, &'static [u8])],
     /// How the technique appears as a tile of the overview; `None`: it does not.
     pub overview: Option<OverviewEntry>,
     /// How the lesson appears on the course's landing page.
@@ -194,6 +211,17 @@ pub struct LessonDesc {
     /// lesson's error heatmap), not the shadows: the probe's figure of a state holds
     /// whatever they are, so turning one on measures nothing again.
     pub view_only: &'static [&'static str],
+    /// Whether the signed error against the area light's truth is painted over the
+    /// view in this state (the soft-shadows lesson's heatmap): the shell measures
+    /// the view and paints it; `None`: never.
+    pub heatmap: Option<fn(&State) -> bool>,
+    /// A panel that takes the view's place in some states (the overview's trade-off
+    /// plot), drawn by the shell: [`crate::course::panel`].
+    pub panel: Option<crate::course::panel::PanelDesc>,
+    /// A subcommand of the CLI the lesson brings (the overview's `tradeoff`):
+    /// [`crate::course::command`].
+    #[cfg(not(target_arch = "wasm32"))]
+    pub command: Option<crate::course::command::LessonCommand>,
     /// The scene the lesson's receiver asks for: the lecture's demo, or the cascades
     /// lesson's large scene. Called only when the receiver changes.
     pub scene: fn(ReceiverDesc) -> Scene,
@@ -282,12 +310,17 @@ impl LessonDesc {
             on_screen: true,
             text_en: "",
             text_ru: "",
+            figures: &[],
             overview: None,
             card: Card { thumbnail: "", outcome: Tr::new("", ""), pros: &[], cons: &[] },
             exercises: &[],
             inspect: None,
             area_light: None,
             view_only: &[],
+            heatmap: None,
+            panel: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            command: None,
             scene: Scene::demo,
             sun: None,
             view: None,
@@ -295,6 +328,16 @@ impl LessonDesc {
             models: true,
             demo_only: &[],
         }
+    }
+
+    /// Whether the lesson paints its error heatmap over the view in `state`.
+    pub fn heatmap_on(&self, state: &State) -> bool {
+        self.heatmap.is_some_and(|on| on(state))
+    }
+
+    /// Whether the lesson's panel takes the view's place in `state`.
+    pub fn panel_shown(&self, state: &State) -> bool {
+        self.panel.as_ref().is_some_and(|panel| (panel.shown)(state))
     }
 
     /// The lesson's text as a reader sees it: its `{{fig:KEY}}` markers replaced by

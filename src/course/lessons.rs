@@ -62,6 +62,12 @@ pub fn techniques() -> impl Iterator<Item = &'static LessonDesc> {
     LESSONS.iter().copied().filter(|d| d.overview.is_some())
 }
 
+/// The lesson whose state holds every technique's tile (the overview): the state
+/// `shadowlab compare` measures each technique in.
+pub fn comparison() -> &'static LessonDesc {
+    &overview::DESC
+}
+
 /// The registry as JSON, for what is not Rust and must not keep a list of its own
 /// (`web/bench.mjs`, the browser tests): printed by `shadowlab lessons --json` and
 /// written by the site's build as `dist/lessons.json`. One object per lesson, in

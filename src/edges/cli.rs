@@ -82,14 +82,18 @@ usage:
                     [--size WxH] [--set key=value]... [--frames N]
                                                  each technique's time and error against the
                                                  ray tracer, one line each (keys: shadowlab lessons, overview)
-  shadowlab tradeoff [--size WxH] [--light X,Y,Z] [--camera X,Y,Z] [--set key=value]... --out FILE
-                                                 every technique's knob swept: cost against error
-                                                 (FILE.csv: one line per state; FILE.svg: the plot)
   shadowlab inspect --lesson ID --pixel X,Y [--size WxH] [--json] [STATE as for render]
                                                  why this pixel is lit or in shadow: the technique's
                                                  arithmetic there and the ray tracer's answer, as
                                                  key=value lines (visibility=, truth=, verdict=)
 ";
+
+/// The lesson whose own subcommand is `name`, and the command.
+fn lesson_command(
+    name: &str,
+) -> Option<(&'static crate::course::lesson::LessonDesc, &'static crate::course::command::LessonCommand)> {
+    LESSONS.iter().find_map(|d| Some((*d, d.command.as_ref().filter(|c| c.name == name)?)))
+}
 
 /// A usage error: exit code 2.
 #[derive(Debug)]
@@ -168,7 +172,10 @@ pub enum Command {
         /// (`Some(false)`: the WebGL2 paths); `None`: as the app would.
         compute: Option<bool>,
     },
-    Tradeoff {
+    /// A lesson's own subcommand ([`crate::course::command`]).
+    Lesson {
+        /// The lesson's id.
+        lesson: &'static str,
         settings: Vec<(String, String)>,
         size: (u32, u32),
         out: PathBuf,
@@ -307,19 +314,18 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
             done(&flags)?;
             Command::App { lesson, lang, model }
         }
-        "tradeoff" => {
+        name if lesson_command(name).is_some() => {
+            let (desc, command) = lesson_command(name).expect("matched");
             let out = PathBuf::from(
                 take_flag(&mut flags, "--out")
-                    .ok_or_else(|| usage("tradeoff needs --out FILE.csv or FILE.svg"))?,
+                    .ok_or_else(|| usage(format!("{name} needs --out FILE ({})", command.format_list())))?,
             );
-            commands::tradeoff_format(&out)?;
-            let size = take_flag(&mut flags, "--size")
-                .map(|s| parse_size(&s))
-                .transpose()?
-                .unwrap_or(crate::course::lessons::overview::tradeoff::SIZE);
+            command.format_of(&out).map_err(usage)?;
+            let size =
+                take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or(command.size);
             let settings = take_settings(&mut flags)?;
             done(&flags)?;
-            Command::Tradeoff { settings, size, out }
+            Command::Lesson { lesson: desc.id, settings, size, out }
         }
         "compare" => {
             let frames = take_frames(&mut flags)?;
@@ -453,7 +459,19 @@ fn take_settings(flags: &mut Vec<(String, String)>) -> anyhow::Result<Vec<(Strin
 /// Run a parsed non-app command.
 pub fn run(command: &Command) -> anyhow::Result<()> {
     match command {
-        Command::Help => say_raw!("{USAGE}"),
+        Command::Help => {
+            say_raw!("{USAGE}");
+            // The lessons' own subcommands, from the registry.
+            for (desc, command) in LESSONS.iter().filter_map(|d| Some((*d, d.command.as_ref()?))) {
+                say!(
+                    "  shadowlab {} [--size WxH] [--light X,Y,Z] [--camera X,Y,Z] [--set key=value]... --out FILE",
+                    command.name
+                );
+                for line in command.help.lines().chain([format!("({} lesson)", desc.id).as_str()]) {
+                    say!("{:49}{}", "", line.trim());
+                }
+            }
+        }
         Command::Lessons { json: false } => lessons(),
         Command::Lessons { json: true } => say!("{}", crate::course::lessons::json()),
         Command::Shader { lesson, with_prelude } => shader(lesson, *with_prelude)?,
@@ -491,7 +509,7 @@ pub fn run(command: &Command) -> anyhow::Result<()> {
         Command::Scaling { frames, size, lesson, compute } => {
             scaling(*frames, *size, lesson.as_deref(), *compute)?
         }
-        Command::Tradeoff { settings, size, out } => tradeoff(settings, *size, out)?,
+        Command::Lesson { lesson, settings, size, out } => lesson_command_run(lesson, settings, *size, out)?,
         Command::Inspect { lesson, pixel, size, settings, json } => {
             inspect(lesson, *pixel, *size, settings, *json)?
         }

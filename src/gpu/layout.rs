@@ -83,8 +83,9 @@ macro_rules! gpu_struct {
 /// Whether `T` and the WGSL struct named `T::NAME` in `wgsl` (a whole module, the
 /// prelude included) have the same fields in the same places: names, offsets, sizes
 /// and scalar kinds of every field not named `_…`, and the same total size. The
-/// message lists every difference.
-#[cfg(test)]
+/// message lists every difference. Native only (the tests'; the wasm has no naga
+/// of its own).
+#[cfg(not(target_arch = "wasm32"))]
 pub fn check<T: GpuStruct>(wgsl: &str) -> Result<(), String> {
     let module = naga::front::wgsl::parse_str(wgsl).map_err(|e| e.emit_to_string(wgsl))?;
     let (_, ty) = module

@@ -2,21 +2,10 @@
 //! SVG): embedded in the binary, rendered with resvg at the panel's width, labels
 //! in the app's own Ubuntu font, cached as egui textures.
 
-/// Every figure a lesson's text shows (`![…](../figures/NAME.svg)`), by file name.
-pub const FIGURES: &[(&str, &[u8])] = &[
-    ("vertex-shadows.svg", include_bytes!("../../lessons/vertex-shadows/vertex-shadows.svg")),
-    ("projected-shadows.svg", include_bytes!("../../lessons/projected-shadows/projected-shadows.svg")),
-    ("projected-hanging.svg", include_bytes!("../../lessons/projected-shadows/projected-hanging.svg")),
-    ("shadow-volumes.svg", include_bytes!("../../lessons/shadow-volumes/shadow-volumes.svg")),
-    (
-        "shadow-volumes-counting.svg",
-        include_bytes!("../../lessons/shadow-volumes/shadow-volumes-counting.svg"),
-    ),
-    ("shadow-maps.svg", include_bytes!("../../lessons/shadow-maps/shadow-maps.svg")),
-    ("shadow-maps-acne.svg", include_bytes!("../../lessons/shadow-maps/shadow-maps-acne.svg")),
-    ("light-maps-texels.svg", include_bytes!("../../lessons/light-maps/light-maps-texels.svg")),
-    ("tradeoff.svg", include_bytes!("../../lessons/overview/tradeoff.svg")),
-];
+/// Every lesson's figures (`LessonDesc::figures`), by file name.
+pub fn figures() -> impl Iterator<Item = &'static (&'static str, &'static [u8])> {
+    crate::LESSONS.iter().flat_map(|desc| desc.figures)
+}
 
 /// The figure's file name in a text's image link (`../figures/NAME.svg`).
 pub fn name_of(url: &str) -> &str {
@@ -55,7 +44,7 @@ pub fn render(svg: &[u8], width: u32) -> Result<(u32, u32, Vec<u8>), String> {
 /// panel's width changes.
 pub fn figure_ui(ui: &mut egui::Ui, url: &str) {
     let name = name_of(url);
-    let Some((_, svg)) = FIGURES.iter().find(|(n, _)| *n == name) else {
+    let Some((_, svg)) = figures().find(|(n, _)| *n == name) else {
         ui.weak(format!("(figure {name} is not in the app)"));
         return;
     };
@@ -93,8 +82,8 @@ mod tests {
                     let rest = &desc.text(lang)[i + 2..];
                     let url = &rest[..rest.find(')').unwrap()];
                     assert!(
-                        FIGURES.iter().any(|(n, _)| *n == name_of(url)),
-                        "{}: {url} is not in FIGURES",
+                        figures().any(|(n, _)| *n == name_of(url)),
+                        "{}: {url} is in no lesson's figures",
                         desc.id
                     );
                 }
@@ -102,7 +91,7 @@ mod tests {
         }
         let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/out/figures");
         std::fs::create_dir_all(&out).unwrap();
-        for (name, svg) in FIGURES {
+        for (name, svg) in figures() {
             let (w, h, rgba) = render(svg, 320).unwrap_or_else(|e| panic!("{name}: {e}"));
             // For a look: what the desktop app draws.
             image::save_buffer(out.join(name.replace(".svg", ".png")), &rgba, w, h, image::ColorType::Rgba8)

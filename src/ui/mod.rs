@@ -16,4 +16,3 @@ pub mod schedule;
 pub mod shader_editor;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod tex;
-pub mod tradeoff_ui;

@@ -8,7 +8,7 @@ use super::*;
 /// against the ray tracer through `measure` (the tests' code path).
 pub fn compare(settings: &[(String, String)], frames: usize, (w, h): (u32, u32)) -> anyhow::Result<()> {
     let gpu = headless_gpu()?;
-    let overview = state_from(&gpu, "overview", settings)?;
+    let overview = state_from(&gpu, lessons::comparison().id, settings)?;
     let target = Target::new(&gpu, w, h).map_err(|e| usage(format!("--size: {e}")))?;
     say!(
         "# adapter: {} ({:?}); size {w}x{h}; frame_ms = median of {frames} frames, render + GPU wait",
@@ -34,69 +34,27 @@ pub fn compare(settings: &[(String, String)], frames: usize, (w, h): (u32, u32))
     Ok(())
 }
 
-/// What `shadowlab tradeoff --out FILE` writes, by the file's extension: a usage
-/// error (exit 2, one line) for any other.
-pub fn tradeoff_format(out: &std::path::Path) -> anyhow::Result<bool> {
-    match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("csv") => Ok(false),
-        Some("svg") => Ok(true),
-        _ => Err(usage(format!("--out: expected a .csv or .svg file, got `{}`", out.display()))),
-    }
-}
-
-/// `shadowlab tradeoff`: every technique's knob swept on the overview's state
-/// (the plot's [`Sweep`](crate::course::lessons::overview::sweep::Sweep), run to
-/// the end), written as CSV or as the plot in SVG. The file is opened first, so
-/// an unwritable path fails before the sweep.
-pub fn tradeoff(
+/// A lesson's own subcommand (`shadowlab tradeoff`, the overview's), run on the
+/// lesson's state with `settings`: the file is opened first, so an unwritable path
+/// fails before the work.
+pub fn lesson_command_run(
+    lesson: &str,
     settings: &[(String, String)],
-    (w, h): (u32, u32),
+    size: (u32, u32),
     out: &std::path::Path,
 ) -> anyhow::Result<()> {
-    use crate::course::lessons::overview::{sweep::Sweep, tradeoff};
-    let svg = tradeoff_format(out)?;
+    let desc = lessons::find(lesson).context("a lesson checked by the parser")?;
+    let command = desc.command.as_ref().context("a lesson command checked by the parser")?;
+    let format = command.format_of(out).map_err(usage)?;
     let mut file = std::fs::File::create(out)
         .map_err(|e| usage(format!("--out: cannot write `{}`: {e}", out.display())))?;
     let gpu = headless_gpu()?;
-    let overview = state_from(&gpu, "overview", settings)?;
-    let mut sweep = Sweep::new((w, h));
-    let start = Instant::now();
-    while sweep.stopped().is_none() && sweep.problem.is_none() {
-        sweep.update(&gpu, &overview, None);
-        if let Err(e) = gpu.device.poll(wgpu::PollType::wait_indefinitely()) {
-            anyhow::bail!("waiting for the GPU: {e}");
-        }
-    }
-    if let Some(problem) = &sweep.problem {
-        anyhow::bail!("{problem}");
-    }
-    let points: Vec<tradeoff::Point> = sweep.points().map(|(_, p)| p.clone()).collect();
-    let text = if svg {
-        let caption = format!(
-            "Measured by `shadowlab tradeoff` at {w}x{h} on {} ({:?}{}), in the overview's {}.",
-            gpu.adapter_info.name,
-            gpu.adapter_info.backend,
-            if gpu.adapter_info.device_type == wgpu::DeviceType::Cpu { ", a software GPU" } else { "" },
-            if settings.is_empty() {
-                "default state".to_string()
-            } else {
-                let set: Vec<String> = settings.iter().map(|(k, v)| format!("{k}={v}")).collect();
-                format!("state {}", set.join(" "))
-            }
-        );
-        tradeoff::svg(&points, tradeoff::Axis::Time, &caption, sweep.timed_on_gpu())
-    } else {
-        tradeoff::csv(&points)
-    };
+    let state = state_from(&gpu, desc.id, settings)?;
+    let run = crate::course::command::Run { size, format, settings: settings.to_vec() };
+    let output = (command.run)(&gpu, &state, &run).map_err(anyhow::Error::msg)?;
     use std::io::Write as _;
-    file.write_all(text.as_bytes()).with_context(|| format!("writing {}", out.display()))?;
-    eprintln!(
-        "tradeoff: {} states in {:.1} s on {} -> {}",
-        points.len(),
-        start.elapsed().as_secs_f64(),
-        gpu.adapter_info.name,
-        out.display()
-    );
+    file.write_all(output.text.as_bytes()).with_context(|| format!("writing {}", out.display()))?;
+    eprintln!("{}: {} -> {}", command.name, output.summary, out.display());
     Ok(())
 }
 
@@ -173,7 +131,7 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
     let mut color = read_texture_rgba8(&gpu, &target.color)?;
     // The soft-shadows heatmap: the signed error against the area light's truth,
     // traced at the image's size (as the app paints it over the view, from its probe).
-    if crate::course::lessons::soft_shadows::Settings::heatmap_of(&stage.state) {
+    if stage.desc().heatmap_on(&stage.state) {
         let mask = read_texture_rgba8(&gpu, target.mask()?)?;
         let state = stage.state.clone();
         let truth = crate::truth::reference::Truth::trace(state.tracer(stage.scene(&gpu), w, h));

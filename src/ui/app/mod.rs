@@ -142,12 +142,13 @@ pub struct App {
     /// "Show the wrong pixels": the probe's comparison of the view painted over it.
     pub(super) show_wrong: bool,
     wrong_texture: Option<(u64, egui::TextureHandle)>,
-    /// The overview's trade-off plot: its measurements, while it is shown.
-    sweep: Option<crate::course::lessons::overview::sweep::Sweep>,
+    /// The lesson's panel while it takes the view's place (the overview's plot),
+    /// with the id of the lesson that made it.
+    panel: Option<(&'static str, Box<dyn crate::course::panel::ViewPanel>)>,
     /// When the pointer last moved over the app (or a button or wheel was used)
-    /// while the plot was shown: its sweep waits while the student interacts.
+    /// while a panel was shown: its work waits while the student interacts.
     plot_input: Option<web_time::Instant>,
-    /// The sweep's slice of each frame.
+    /// The panel's work's slice of each frame.
     sweep_pacer: crate::ui::schedule::Pacer,
     /// What the host was last told of the plot: its points' places, its progress,
     /// the state it shows.
@@ -229,7 +230,7 @@ impl App {
             heat_texture: None,
             show_wrong: false,
             wrong_texture: None,
-            sweep: None,
+            panel: None,
             reported_plot: Default::default(),
             plot_input: None,
             sweep_pacer: Default::default(),

@@ -109,8 +109,7 @@ impl App {
     /// (shown with the controls, or over the view).
     pub(super) fn probing(&self) -> bool {
         let soft = self.stage.desc().area_light.is_some()
-            && (self.show_controls
-                || crate::course::lessons::soft_shadows::Settings::heatmap_of(&self.stage.state));
+            && (self.show_controls || self.stage.desc().heatmap_on(&self.stage.state));
         soft || self.show_wrong || (self.tab == Tab::Shader && self.show_controls && self.editor.is_some())
     }
 
@@ -157,12 +156,13 @@ impl App {
     }
 
     pub(super) fn viewport_ui(&mut self, ui: &mut egui::Ui) {
-        // The overview's trade-off plot takes the view's place (its tiles are not drawn).
-        if let Some(axis) = crate::course::lessons::overview::Settings::plot_of(&self.stage.state) {
-            self.plot_ui(ui, axis);
+        // A lesson's panel takes the view's place (the overview's trade-off plot: its
+        // tiles are not drawn).
+        if self.stage.desc().panel_shown(&self.stage.state) {
+            self.panel_ui(ui);
             return;
         }
-        self.sweep = None;
+        self.panel = None;
         let size = ui.available_size();
         let ppp = ui.ctx().pixels_per_point().min(RENDER_MAX_PPP);
         let max = self.gpu.max_texture_size() as f32;
@@ -335,13 +335,19 @@ impl App {
         }
     }
 
-    /// The trade-off plot: a few of its measurements this frame, then the plot; a
-    /// click on a point sets the overview (or opens the lesson) in its state.
-    fn plot_ui(&mut self, ui: &mut egui::Ui, axis: crate::course::lessons::overview::tradeoff::Axis) {
-        use crate::ui::tradeoff_ui::Click;
-        let sweep = self.sweep.get_or_insert_with(Default::default);
-        // While the student moves the pointer, drags or scrolls, the sweep waits
-        // (`INTERACTING` after the last of it), so those frames cost the plot alone.
+    /// The lesson's panel in the view's place: a slice of this frame for its work
+    /// while the student is not interacting, then the panel; what a click in it asks
+    /// for is applied as a control's change is.
+    fn panel_ui(&mut self, ui: &mut egui::Ui) {
+        use crate::course::panel::Ask;
+        let desc = self.stage.desc();
+        let Some(panel_desc) = &desc.panel else { return };
+        if self.panel.as_ref().is_none_or(|(id, _)| *id != desc.id) {
+            self.panel = Some((desc.id, (panel_desc.create)()));
+        }
+        let Some((_, panel)) = &mut self.panel else { return };
+        // While the student moves the pointer, drags or scrolls, the work waits
+        // (`INTERACTING` after the last of it), so those frames cost the panel alone.
         let now = web_time::Instant::now();
         if ui.input(|i| {
             i.pointer.is_moving() || i.pointer.any_down() || i.smooth_scroll_delta() != egui::Vec2::ZERO
@@ -350,54 +356,41 @@ impl App {
         }
         let resting =
             self.plot_input.is_none_or(|t| now.duration_since(t) >= crate::ui::schedule::INTERACTING);
-        // Its slice of a frame: what the overview gives its truth after a change, then
+        // Its slice of a frame: what the lesson gives its truth after a change, then
         // the time the last frame took to show (`schedule::Pacer`). On SwiftShader an
-        // egui frame of the plot takes about 60 ms to show; a fixed 12 ms slice left
-        // the sweep a sixth of the time (3 min for the 65 states on WebGPU).
+        // egui frame of the overview's plot takes about 60 ms to show; a fixed 12 ms
+        // slice left its sweep a sixth of the time (3 min for the 65 states on WebGPU).
         if resting {
-            sweep.update(&self.gpu, &self.stage.state, Some(self.sweep_pacer.budget(now)));
+            panel.work(&self.gpu, &self.stage.state, self.sweep_pacer.budget(now));
             self.sweep_pacer.worked(now, now.elapsed());
-            if sweep.busy() {
+            if panel.busy() {
                 ui.ctx().request_repaint();
             } else {
                 self.sweep_pacer.pause();
             }
         } else {
             self.sweep_pacer.pause();
-            if sweep.busy() {
+            if panel.busy() {
                 ui.ctx().request_repaint_after(crate::ui::schedule::INTERACTING);
             }
         }
         // The "Show controls" button sits over the view's top left while they are hidden.
         let indent = if self.show_controls { 0.0 } else { 150.0 };
-        let shown = crate::ui::tradeoff_ui::show(ui, sweep, &self.stage.state, axis, self.lang, indent);
-        if shown.cancel {
-            sweep.cancel();
-        }
-        if shown.again {
-            sweep.restart(&self.gpu, &self.stage.state);
-        }
-        let progress = match sweep.stopped() {
-            Some(crate::course::lessons::overview::sweep::Stopped::Done) => "done".to_string(),
-            Some(crate::course::lessons::overview::sweep::Stopped::Cancelled) => "cancelled".to_string(),
-            None => {
-                let (done, total) = sweep.progress();
-                format!("{done}/{total}")
-            }
-        };
-        if (&self.reported_plot.0, &self.reported_plot.1) != (&shown.positions, &progress) {
-            self.host.plot(&shown.positions, &progress);
+        let shown = panel.ui(ui, &self.gpu, &self.stage.state, self.lang, indent);
+        if (&self.reported_plot.0, &self.reported_plot.1) != (&shown.positions, &shown.progress) {
+            self.host.plot(&shown.positions, &shown.progress);
             self.reported_plot.0 = shown.positions;
-            self.reported_plot.1 = progress;
+            self.reported_plot.1 = shown.progress;
         }
-        match shown.click {
-            Some(Click::Overview(key, value)) => {
-                if let Err(e) = self.stage.state.apply(key, &value.to_string()) {
-                    self.message = Message::Error(e.to_string());
-                }
+        match shown.ask {
+            Some(Ask::Change(change)) => {
+                self.message = match self.stage.state.change(change) {
+                    Ok(note) => note.map_or(Message::None, Message::Note),
+                    Err(e) => Message::Error(e.to_string()),
+                };
                 ui.ctx().request_repaint();
             }
-            Some(Click::Lesson(state)) => {
+            Some(Ask::Open(state)) => {
                 if self.host.open_lesson(&state) {
                     return;
                 }
@@ -408,7 +401,7 @@ impl App {
             }
             None => {}
         }
-        // The plot is this lesson's picture: the page hears of each state it shows
+        // The panel is this lesson's picture: the page hears of each state it shows
         // (`data-frame`, `data-state`) as it does of a drawn frame's.
         if self.reported_plot.2.as_ref() != Some(&self.stage.state) {
             self.frames += 1;
@@ -517,8 +510,7 @@ impl App {
     /// pixels (red: too dark, blue: too light, grey: within 0.02); a note while the
     /// view is measured.
     fn heatmap_ui(&mut self, ui: &egui::Ui, rect: egui::Rect) {
-        use crate::course::lessons::soft_shadows::Settings;
-        if !Settings::heatmap_of(&self.stage.state) {
+        if !self.stage.desc().heatmap_on(&self.stage.state) {
             return;
         }
         // Only the current view's: an earlier one's would not line up with it.

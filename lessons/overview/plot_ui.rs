@@ -1,31 +1,65 @@
-//! The overview's trade-off plot (`plot=1`): the sweep's points ([`Sweep`]) drawn
-//! with egui_plot on log axes, a curve per technique and variant, the Pareto front
-//! dashed, the overview's current state of each technique ringed; hovering a point
-//! shows its state and figures, clicking it sets the overview (or, for a variant
-//! the overview has no control for, opens the lesson) in that state.
+//! The overview's trade-off plot (`plot=1`), the panel that takes the view's place
+//! ([`PlotPanel`], declared in the overview's row): the sweep's points ([`Sweep`])
+//! drawn with egui_plot on log axes, a curve per technique and variant, the Pareto
+//! front dashed, the overview's current state of each technique ringed; hovering a
+//! point shows its state and figures, clicking it sets the overview (or, for a
+//! variant the overview has no control for, opens the lesson) in that state.
 
+use super::sweep::{Stopped, Sweep};
+use super::tradeoff::{colour, curve_index, pareto_front, Axis, Point, PointSpec, CURVES, ERROR_FLOOR_PCT};
 use crate::course::lesson::State;
-use crate::course::lessons::overview::sweep::{Stopped, Sweep};
-use crate::course::lessons::overview::tradeoff::{
-    colour, curve_index, pareto_front, Axis, Point, CURVES, ERROR_FLOOR_PCT,
-};
+use crate::course::panel::{Ask, PanelOut, ViewPanel};
+use crate::course::state::Change;
+use crate::gpu::Gpu;
 use crate::i18n::{tr, Lang, Tr};
 use egui_plot::{GridInput, GridMark, Line, LineStyle, MarkerShape, Plot, PlotPoints, Points};
 
-/// What a click on a point asks for.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Click {
-    /// Set the overview's key (its copy of the technique's knob) to the value.
-    Overview(&'static str, u32),
-    /// Open the point's lesson in its state (a variant the overview cannot show).
-    Lesson(State),
+/// The plot as the overview's panel: its sweep, kept while the plot is shown.
+#[derive(Default)]
+pub struct PlotPanel {
+    sweep: Sweep,
+}
+
+/// A new panel, for the overview's row.
+pub fn panel() -> Box<dyn ViewPanel> {
+    Box::new(PlotPanel::default())
+}
+
+impl ViewPanel for PlotPanel {
+    fn work(&mut self, gpu: &Gpu, state: &State, budget: web_time::Duration) {
+        self.sweep.update(gpu, state, Some(budget));
+    }
+
+    fn busy(&self) -> bool {
+        self.sweep.busy()
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, gpu: &Gpu, state: &State, lang: Lang, indent: f32) -> PanelOut {
+        let axis = super::Settings::plot_of(state).unwrap_or(Axis::Time);
+        let shown = show(ui, &self.sweep, state, axis, lang, indent);
+        if shown.cancel {
+            self.sweep.cancel();
+        }
+        if shown.again {
+            self.sweep.restart(gpu, state);
+        }
+        let progress = match self.sweep.stopped() {
+            Some(Stopped::Done) => "done".to_string(),
+            Some(Stopped::Cancelled) => "cancelled".to_string(),
+            None => {
+                let (done, total) = self.sweep.progress();
+                format!("{done}/{total}")
+            }
+        };
+        PanelOut { ask: shown.click, positions: shown.positions, progress }
+    }
 }
 
 /// What the plot drew: a click's wish, and where each point is on the screen (the
 /// page's tests find them by it: `technique variant knob=value@x,y`).
 #[derive(Default)]
 pub struct Shown {
-    pub click: Option<Click>,
+    pub click: Option<Ask>,
     pub cancel: bool,
     pub again: bool,
     pub positions: Vec<String>,
@@ -212,10 +246,10 @@ pub fn show(ui: &mut egui::Ui, sweep: &Sweep, state: &State, axis: Axis, lang: L
                 )
             });
             ui.weak(match (&action, en) {
-                (Click::Overview(..), true) => "click: set the overview to this state",
-                (Click::Overview(..), false) => "щелчок: поставить обзор в это состояние",
-                (Click::Lesson(_), true) => "click: open the lesson in this state",
-                (Click::Lesson(_), false) => "щелчок: открыть урок в этом состоянии",
+                (Ask::Change(..), true) => "click: set the overview to this state",
+                (Ask::Change(..), false) => "щелчок: поставить обзор в это состояние",
+                (Ask::Open(_), true) => "click: open the lesson in this state",
+                (Ask::Open(_), false) => "щелчок: открыть урок в этом состоянии",
             });
         });
         if response.clicked() {
@@ -226,13 +260,13 @@ pub fn show(ui: &mut egui::Ui, sweep: &Sweep, state: &State, axis: Axis, lang: L
 }
 
 /// Whether the point is the overview's own state of its technique (its ring).
-fn is_current(spec: &crate::course::lessons::overview::tradeoff::PointSpec, overview: &State) -> bool {
+fn is_current(spec: &PointSpec, overview: &State) -> bool {
     spec.desc.tile_state(overview, spec.state.max_texture).is_some_and(|tile| tile == spec.state)
 }
 
 /// A click on the point: set the overview's copy of the knob where the overview in
 /// that state is the point's state; else open the lesson.
-fn click_for(spec: &crate::course::lessons::overview::tradeoff::PointSpec, overview: &State) -> Click {
+fn click_for(spec: &PointSpec, overview: &State) -> Ask {
     let key = spec
         .desc
         .overview
@@ -240,13 +274,14 @@ fn click_for(spec: &crate::course::lessons::overview::tradeoff::PointSpec, overv
         .and_then(|e| e.shared.iter().find(|(_, k)| *k == spec.knob))
         .map(|(s, _)| s.key);
     if let Some(key) = key {
+        let value = crate::state::params::Value::Int(spec.value as i32);
         let mut moved = overview.clone();
-        moved.set_value(key, crate::state::params::Value::Int(spec.value as i32));
+        moved.set_value(key, value);
         if spec.desc.tile_state(&moved, spec.state.max_texture).is_some_and(|tile| tile == spec.state) {
-            return Click::Overview(key, spec.value);
+            return Ask::Change(Change::Setting(key, value));
         }
     }
-    Click::Lesson(spec.state.clone())
+    Ask::Open(spec.state.clone())
 }
 
 fn ui_text_colour() -> egui::Color32 {
@@ -293,6 +328,12 @@ fn bytes(n: u64) -> String {
     }
 }
 
+/// The overview's map size set to `n`, as a click asks for it.
+#[cfg(test)]
+fn sm_map_size(n: i32) -> Ask {
+    Ask::Change(Change::Setting("sm-map-size", crate::state::params::Value::Int(n)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -311,16 +352,16 @@ mod tests {
     #[test]
     fn a_click_sets_the_overview_where_it_can_show_the_state() {
         let overview = State::new(crate::course::lessons::find("overview").unwrap(), 8192);
-        let plan = crate::course::lessons::overview::tradeoff::plan(&overview, 8192);
+        let plan = super::super::tradeoff::plan(&overview, 8192);
         let find = |variant: &str, value: u32| {
             plan.iter()
                 .find(|p| p.desc.id == "shadow-maps" && p.curve().variant == variant && p.value == value)
         };
         // The tile's own filter (2×2): the overview's `sm-map-size`, which is its `res`.
-        assert_eq!(click_for(find("2x2", 64).unwrap(), &overview), Click::Overview("sm-map-size", 64));
+        assert_eq!(click_for(find("2x2", 64).unwrap(), &overview), sm_map_size(64));
         // PCF: the overview has no filter control, so the lesson opens.
         assert!(
-            matches!(click_for(find("pcf", 64).unwrap(), &overview), Click::Lesson(s) if s.id() == "shadow-maps")
+            matches!(click_for(find("pcf", 64).unwrap(), &overview), Ask::Open(s) if s.id() == "shadow-maps")
         );
         // The overview's default map size is ringed on the 2×2 curve only.
         let ringed: Vec<_> = plan
@@ -339,7 +380,6 @@ mod tests {
 #[cfg(test)]
 mod widget_tests {
     use super::*;
-    use crate::course::lessons::overview::sweep::Sweep;
     use egui_kittest::Harness;
 
     #[test]
@@ -358,7 +398,7 @@ mod widget_tests {
             .with_size(egui::vec2(900.0, 600.0))
             .with_context_setup(|ctx| ctx.set_fonts(crate::ui::fonts::embedded()))
             .build_ui_state(
-                move |ui, got: &mut (Option<Click>, Vec<String>)| {
+                move |ui, got: &mut (Option<Ask>, Vec<String>)| {
                     let shown = show(ui, &sweep, &overview, Axis::Time, Lang::En, 0.0);
                     if shown.click.is_some() {
                         got.0 = shown.click;
@@ -389,6 +429,6 @@ mod widget_tests {
             modifiers: Default::default(),
         });
         harness.run();
-        assert_eq!(harness.state().0, Some(Click::Overview("sm-map-size", 64)));
+        assert_eq!(harness.state().0, Some(sm_map_size(64)));
     }
 }
