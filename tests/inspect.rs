@@ -362,7 +362,8 @@ fn overview_pick_is_every_tiles_mask_at_the_same_spot() {
         let area = inspection.area;
         let within = (inspection.pixel.0 - area.x, inspection.pixel.1 - area.y);
         let explanation = inspection.explanation.as_ref().unwrap();
-        assert_eq!(inspection.views.len(), 6, "five techniques and the reference");
+        let techniques = shadowlab::course::lessons::techniques().count();
+        assert_eq!(inspection.views.len(), techniques + 1, "each technique's tile and the reference");
         for view in inspection.views.iter().filter(|v| v.id != "reference") {
             assert_eq!(view.area.size(), area.size(), "tiles share one size");
             let (x, y) = (view.area.x + within.0, view.area.y + within.1);

@@ -63,6 +63,7 @@ static DESC: LessonDesc = LessonDesc {
             "brightness",
         )],
         tile: |_| {},
+        variants: &[],
     }),
     ..LessonDesc::new(
         "unshadowed",

@@ -226,6 +226,7 @@ pub static DESC: LessonDesc = LessonDesc {
             let s = Settings { light2_on: false, ..state.settings() };
             state.set_settings(&s);
         },
+        variants: &[],
     }),
     ..LessonDesc::new(
         "light-maps",

@@ -1,7 +1,7 @@
 //! # Overview: the lecture's comparison table, measured
 //!
-//! What the learner should see: the same scene and light rendered by all five
-//! techniques at once, beside a ray-traced reference, with each technique's time
+//! What the learner should see: the same scene and light rendered by every
+//! technique at once, beside a ray-traced reference, with each technique's time
 //! and its share of wrong pixels; the heatmap paints the wrong pixels (red: false
 //! shadow, blue: missed shadow). Move the light: every tile follows except the
 //! light map, until it is re-baked.
@@ -64,8 +64,8 @@ impl Settings {
 const CARD: Card = Card {
     thumbnail: "",
     outcome: tr(
-        "Weigh the five against each other: the same scene, each one's error against the ray tracer and its GPU time.",
-        "Сравнить все пять: одна сцена, ошибка каждого метода относительно трассировки лучей и его время на GPU.",
+        "Weigh the techniques against each other: the same scene, each one's error against the ray tracer and its GPU time.",
+        "Сравнить методы между собой: одна сцена, ошибка каждого метода относительно трассировки лучей и его время на GPU.",
     ),
     pros: &[],
     cons: &[],
@@ -97,7 +97,7 @@ pub static DESC: LessonDesc = LessonDesc {
     command: Some(command::COMMAND),
     ..LessonDesc::new(
         "overview",
-        tr("Overview: all five compared", "Обзор: все пять рядом"),
+        tr("Overview: the techniques compared", "Обзор: методы рядом"),
         specs,
         |gpu| Box::new(Overview::new(gpu)),
     )

@@ -6,7 +6,7 @@
 //! variant the overview has no control for, opens the lesson) in that state.
 
 use super::sweep::{Stopped, Sweep};
-use super::tradeoff::{colour, curve_index, pareto_front, Axis, Point, PointSpec, CURVES, ERROR_FLOOR_PCT};
+use super::tradeoff::{colour, curve_index, curves, pareto_front, Axis, Point, PointSpec, ERROR_FLOOR_PCT};
 use crate::course::lesson::State;
 use crate::course::panel::{Ask, PanelOut, ViewPanel};
 use crate::course::state::Change;
@@ -164,7 +164,7 @@ pub fn show(ui: &mut egui::Ui, sweep: &Sweep, state: &State, axis: Axis, lang: L
                         .radius(2.5),
                 );
             }
-            for (index, curve) in CURVES.iter().enumerate() {
+            for (index, curve) in curves().iter().enumerate() {
                 let mut members: Vec<&(usize, &Point)> =
                     points.iter().filter(|(_, p)| curve_index(p) == index).collect();
                 if members.is_empty() {

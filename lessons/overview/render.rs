@@ -508,23 +508,19 @@ mod tests {
         }
     }
 
+    /// Each technique's shared settings, in registry order, its resolution first;
+    /// then the overview's own.
     #[test]
     fn the_controls_come_from_the_registry_in_order() {
         let keys: Vec<&str> = specs().iter().map(|s| s.key).collect();
-        assert_eq!(
-            keys,
-            [
-                "vs-cells",
-                "ps-samples",
-                "sv-segments",
-                "sm-map-size",
-                "lm-texels",
-                "lm-rebake",
-                "lm-baked-light",
-                "heatmap",
-                "plot",
-                "plot-x"
-            ]
-        );
+        let mut expected = Vec::new();
+        for desc in crate::course::lessons::techniques() {
+            let shared = desc.overview.as_ref().unwrap().shared;
+            assert_eq!(Some(shared[0].1), desc.resolution, "{}: the tile's resolution first", desc.id);
+            expected.extend(shared.iter().map(|(spec, _)| spec.key));
+        }
+        expected.extend(["heatmap", "plot", "plot-x"]);
+        assert_eq!(keys, expected);
+        assert!(keys.starts_with(&["vs-cells", "ps-samples", "sv-segments", "sm-map-size", "lm-texels"]));
     }
 }

@@ -3,7 +3,7 @@
 //! pixels, and the Pareto front of the points. This file is the pure part: which
 //! states are measured ([`plan`]), the front ([`pareto_front`]) and the figures'
 //! forms (CSV, SVG). The GPU side that measures them a few at a time is
-//! [`super::sweep`]; the plot itself is `src/ui/tradeoff_ui.rs`.
+//! [`super::sweep`]; the plot itself is [`super::plot_ui`].
 
 use crate::course::lesson::{LessonDesc, State};
 use crate::course::lessons;
@@ -16,22 +16,31 @@ pub struct Curve {
     pub lesson: &'static str,
     /// The variant's name in the CSV and the legend ("" where it has one only).
     pub variant: &'static str,
-    /// The settings (`key`, `value`) that make the variant, over the tile's state.
-    pub set: &'static [(&'static str, &'static str)],
+    /// The settings (`key`, value) that make the variant, over the tile's state.
+    pub set: &'static [(&'static str, Value)],
 }
 
-/// Every curve, in the registry's order; the variants where they change the answer
-/// (the filters of a shadow map, the volumes' counting).
-pub const CURVES: &[Curve] = &[
-    Curve { lesson: "vertex-shadows", variant: "", set: &[] },
-    Curve { lesson: "projected-shadows", variant: "", set: &[] },
-    Curve { lesson: "shadow-volumes", variant: "z-pass", set: &[("method", "zpass")] },
-    Curve { lesson: "shadow-volumes", variant: "z-fail", set: &[("method", "zfail")] },
-    Curve { lesson: "shadow-maps", variant: "none", set: &[("filter", "none")] },
-    Curve { lesson: "shadow-maps", variant: "2x2", set: &[("filter", "hardware")] },
-    Curve { lesson: "shadow-maps", variant: "pcf", set: &[("filter", "pcf")] },
-    Curve { lesson: "light-maps", variant: "", set: &[] },
-];
+/// Every curve, in the registry's order: each technique's variants where they
+/// change the answer (`OverviewEntry::variants`: the filters of a shadow map, the
+/// volumes' counting), one curve where it declares none.
+pub fn curves() -> &'static [Curve] {
+    static CURVES: std::sync::LazyLock<Vec<Curve>> = std::sync::LazyLock::new(|| {
+        lessons::techniques()
+            .flat_map(|desc| {
+                let variants = desc.overview.as_ref().map_or(&[][..], |entry| entry.variants);
+                let one = Curve { lesson: desc.id, variant: "", set: &[] };
+                let each = variants.iter().map(|v| Curve { lesson: desc.id, variant: v.name, set: v.set });
+                let each: Vec<Curve> = each.collect();
+                if each.is_empty() {
+                    vec![one]
+                } else {
+                    each
+                }
+            })
+            .collect()
+    });
+    &CURVES
+}
 
 /// The sweep stops texture knobs at this side: a 4096² depth map is 64 MB, the
 /// next one 256 MB, more than a phone's browser gives a page.
@@ -44,7 +53,7 @@ pub const SIZE: (u32, u32) = (480, 270);
 /// A state to measure: one value of one curve's knob.
 #[derive(Clone)]
 pub struct PointSpec {
-    /// Index into [`CURVES`].
+    /// Index into [`curves`].
     pub curve: usize,
     pub desc: &'static LessonDesc,
     /// The lesson's key of the knob (`map-size`, `cells`, ...).
@@ -55,7 +64,7 @@ pub struct PointSpec {
 
 impl PointSpec {
     pub fn curve(&self) -> &'static Curve {
-        &CURVES[self.curve]
+        &curves()[self.curve]
     }
 }
 
@@ -82,14 +91,14 @@ pub fn knob_values(min: u32, max: u32) -> Vec<u32> {
 /// comes first: the first value of every curve, then the second of every curve, and
 /// so on, so the plot has all its curves early.
 pub fn plan(overview: &State, max_texture: u32) -> Vec<PointSpec> {
-    let mut curves: Vec<Vec<PointSpec>> = Vec::new();
-    for (index, curve) in CURVES.iter().enumerate() {
+    let mut per_curve: Vec<Vec<PointSpec>> = Vec::new();
+    for (index, curve) in curves().iter().enumerate() {
         let Some(desc) = lessons::find(curve.lesson) else { continue };
         let Some(spec) = desc.resolution_spec() else { continue };
         let Kind::Size { min, texture, .. } = spec.kind else { continue };
         let Some(mut tile) = desc.tile_state(overview, max_texture) else { continue };
         for (key, value) in curve.set {
-            if let Err(e) = tile.apply(key, value) {
+            if let Err(e) = tile.change(crate::course::state::Change::Setting(key, *value)) {
                 log::warn!("trade-off plot, {}: {key}={value}: {e}", curve.lesson);
             }
         }
@@ -103,10 +112,10 @@ pub fn plan(overview: &State, max_texture: u32) -> Vec<PointSpec> {
                 PointSpec { curve: index, desc, knob: spec.key, value, state }
             })
             .collect();
-        curves.push(points);
+        per_curve.push(points);
     }
-    let longest = curves.iter().map(Vec::len).max().unwrap_or(0);
-    let mut iters: Vec<_> = curves.into_iter().map(Vec::into_iter).collect();
+    let longest = per_curve.iter().map(Vec::len).max().unwrap_or(0);
+    let mut iters: Vec<_> = per_curve.into_iter().map(Vec::into_iter).collect();
     let mut out = Vec::new();
     for _ in 0..longest {
         out.extend(iters.iter_mut().filter_map(Iterator::next));
@@ -213,7 +222,7 @@ pub fn csv(points: &[Point]) -> String {
 /// The error axis is logarithmic; an error below this (%) is drawn on it.
 pub const ERROR_FLOOR_PCT: f64 = 0.01;
 
-/// A curve's colour (RGB), by its index in [`CURVES`].
+/// A curve's colour (RGB), by its index in [`curves`].
 pub fn colour(curve: usize) -> [u8; 3] {
     const COLOURS: [[u8; 3]; 8] = [
         [31, 119, 180],
@@ -228,9 +237,9 @@ pub fn colour(curve: usize) -> [u8; 3] {
     COLOURS[curve % COLOURS.len()]
 }
 
-/// The index in [`CURVES`] of a point's curve.
+/// The index in [`curves`] of a point's curve.
 pub fn curve_index(p: &Point) -> usize {
-    CURVES.iter().position(|c| c.lesson == p.technique && c.variant == p.variant).unwrap_or(0)
+    curves().iter().position(|c| c.lesson == p.technique && c.variant == p.variant).unwrap_or(0)
 }
 
 /// The plot as a standalone SVG (the landing pages' figure): log x (time in ms, or
@@ -311,7 +320,7 @@ pub fn svg(points: &[Point], axis: Axis, caption: &str, timed_on_gpu: bool) -> S
         top + ph / 2.0
     ));
     // A line per curve, in knob order, then its points.
-    for (index, _) in CURVES.iter().enumerate() {
+    for (index, _) in curves().iter().enumerate() {
         let mut members: Vec<usize> =
             (0..points.len()).filter(|&i| curve_index(&points[i]) == index).collect();
         if members.is_empty() {
@@ -346,10 +355,10 @@ pub fn svg(points: &[Point], axis: Axis, caption: &str, timed_on_gpu: bool) -> S
             ly - 4.0,
             left + pw + 26.0,
             ly,
-            if CURVES[index].variant.is_empty() {
-                CURVES[index].lesson.to_string()
+            if curves()[index].variant.is_empty() {
+                curves()[index].lesson.to_string()
             } else {
-                format!("{} {}", CURVES[index].lesson, CURVES[index].variant)
+                format!("{} {}", curves()[index].lesson, curves()[index].variant)
             }
         ));
     }
@@ -362,7 +371,7 @@ pub fn svg(points: &[Point], axis: Axis, caption: &str, timed_on_gpu: bool) -> S
             front.join(" ")
         ));
     }
-    let ly = top + 14.0 + CURVES.len() as f64 * 18.0;
+    let ly = top + 14.0 + curves().len() as f64 * 18.0;
     s.push_str(&format!(
         "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"#000\" stroke-dasharray=\"5 4\"/><text x=\"{:.1}\" y=\"{:.1}\">Pareto front</text>\n",
         left + pw + 10.0,
@@ -430,7 +439,7 @@ mod tests {
     fn the_plan_covers_every_curve_with_its_knob() {
         let overview = State::new(lessons::find("overview").unwrap(), 8192);
         let plan = plan(&overview, 8192);
-        for (index, curve) in CURVES.iter().enumerate() {
+        for (index, curve) in curves().iter().enumerate() {
             let points: Vec<&PointSpec> = plan.iter().filter(|p| p.curve == index).collect();
             assert!(points.len() >= 7, "{}: {} points", curve.lesson, points.len());
             for p in &points {
@@ -439,14 +448,13 @@ mod tests {
                 // The point keeps the overview's light and camera.
                 assert_eq!(p.state.common.light, overview.common.light);
                 for (key, value) in curve.set {
-                    let spec = p.desc.specs().iter().find(|s| s.key == *key).unwrap();
-                    assert_eq!(spec.format(p.state.value(key).unwrap()), *value);
+                    assert_eq!(p.state.value(key), Some(*value), "{}: {key}", curve.lesson);
                 }
             }
         }
         // The texture knobs stop at MAX_TEXTURE_KNOB; the cheap ends come first.
         assert!(plan.iter().filter(|p| p.knob == "map-size").all(|p| p.value <= MAX_TEXTURE_KNOB));
-        assert!(plan[..CURVES.len()].iter().enumerate().all(|(i, p)| p.curve == i));
+        assert!(plan[..curves().len()].iter().enumerate().all(|(i, p)| p.curve == i));
         // A small device caps the map.
         assert!(super::plan(&overview, 1024).iter().all(|p| p.knob != "map-size" || p.value <= 1024));
     }

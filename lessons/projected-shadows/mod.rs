@@ -158,6 +158,7 @@ pub static DESC: LessonDesc = LessonDesc {
             "samples",
         )],
         tile: |_| {},
+        variants: &[],
     }),
     ..LessonDesc::new(
         "projected-shadows",

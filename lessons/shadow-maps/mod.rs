@@ -19,7 +19,7 @@ pub use render::*;
 pub use crate::truth::light_frustum::{LightFrustum, MAX_FOV_DEGREES};
 
 use crate::course::inspect::{Inspector, Verdict};
-use crate::course::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry};
+use crate::course::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, Variant};
 use crate::course::lesson::{Check, Exercise, Part};
 use crate::gpu::shaders::Shader;
 use crate::i18n::{tr, Lang};
@@ -182,6 +182,12 @@ pub static DESC: LessonDesc = LessonDesc {
             let s = Settings { inset: false, frustum: false, ..state.settings() };
             state.set_settings(&s);
         },
+        // The plot draws each filter: they change the answer at every map size.
+        variants: &[
+            Variant { name: "none", set: &[("filter", Filter::None.as_value())] },
+            Variant { name: "2x2", set: &[("filter", Filter::Hardware.as_value())] },
+            Variant { name: "pcf", set: &[("filter", Filter::Pcf.as_value())] },
+        ],
     }),
     ..LessonDesc::new(
         "shadow-maps",

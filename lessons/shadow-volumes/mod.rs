@@ -26,7 +26,7 @@ pub use render::*;
 
 use crate::course::inspect::{Inspector, Verdict};
 use crate::course::lesson::{Card, Claim, Frame, Lesson, LessonDesc, OverviewEntry, State};
-use crate::course::lesson::{Check, Exercise, Part};
+use crate::course::lesson::{Check, Exercise, Part, Variant};
 use crate::gpu::shaders::Shader;
 use crate::i18n::{tr, Lang};
 use crate::state::params::Spec;
@@ -237,6 +237,11 @@ pub static DESC: LessonDesc = LessonDesc {
             "segments",
         )],
         tile: |_| {},
+        // The plot draws both countings: z-pass fails once the eye is inside a volume.
+        variants: &[
+            Variant { name: "z-pass", set: &[("method", Method::ZPass.as_value())] },
+            Variant { name: "z-fail", set: &[("method", Method::ZFail.as_value())] },
+        ],
     }),
     ..LessonDesc::new(
         "shadow-volumes",

@@ -153,6 +153,7 @@ pub static DESC: LessonDesc = LessonDesc {
             let s = Settings { light2_on: false, wireframe: false, ..state.settings() };
             state.set_settings(&s);
         },
+        variants: &[],
     }),
     ..LessonDesc::new(
         "vertex-shadows",

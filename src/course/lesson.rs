@@ -280,6 +280,17 @@ pub struct OverviewEntry {
     pub shared: &'static [(Spec, &'static str)],
     /// The state as a tile: teaching overlays and second lights off.
     pub tile: fn(&mut State),
+    /// The technique's variants the trade-off plot draws as curves of their own
+    /// (a shadow map's filters, the volumes' counting), each the settings that make
+    /// it over the tile's state; empty: one curve, the tile's state.
+    pub variants: &'static [Variant],
+}
+
+/// A variant of a technique on the overview's trade-off plot: its name in the CSV
+/// and the legend, and the settings (`key`, typed value) that make it.
+pub struct Variant {
+    pub name: &'static str,
+    pub set: &'static [(&'static str, crate::state::params::Value)],
 }
 
 impl LessonDesc {

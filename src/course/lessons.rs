@@ -72,8 +72,10 @@ pub fn comparison() -> &'static LessonDesc {
 /// (`web/bench.mjs`, the browser tests): printed by `shadowlab lessons --json` and
 /// written by the site's build as `dist/lessons.json`. One object per lesson, in
 /// teaching order: `id`, `part` (`lecture` or `beyond`), `title` (`en`, `ru`),
-/// `technique` (a tile of the overview), `models` (takes a loaded model), and
-/// `resolution` (the key `res` sets with its `min`, `max` and `default`, or null).
+/// `technique` (a tile of the overview), `models` (takes a loaded model),
+/// `resolution` (the key `res` sets with its `min`, `max` and `default`, or null),
+/// and `variants` (a technique's curves on the trade-off plot, by name; empty: one
+/// curve; null: not a technique).
 #[cfg(not(target_arch = "wasm32"))]
 pub fn json() -> String {
     use crate::i18n::Lang;
@@ -94,6 +96,8 @@ pub fn json() -> String {
                 "technique": d.overview.is_some(),
                 "models": d.models,
                 "resolution": resolution,
+                // The trade-off plot's curves of a technique: its variants' names.
+                "variants": d.overview.as_ref().map(|e| e.variants.iter().map(|v| v.name).collect::<Vec<_>>()),
             })
         })
         .collect();

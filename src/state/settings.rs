@@ -85,6 +85,14 @@ macro_rules! choice {
             const ALL: &'static [Self] = &[$($name::$variant),+];
         }
 
+        impl $name {
+            /// The option as a setting's value (typed, usable in a `const`).
+            #[allow(dead_code)]
+            pub const fn as_value(self) -> $crate::state::params::Value {
+                $crate::state::params::Value::Choice(self as usize)
+            }
+        }
+
         impl $crate::state::settings::SettingValue for $name {
             fn from_value(value: $crate::state::params::Value) -> Option<Self> {
                 match value {

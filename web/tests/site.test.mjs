@@ -26,6 +26,11 @@ assert.ok(fs.existsSync(path.join(dist, 'index.html')), 'dist/ is missing: run `
 const registry = JSON.parse(execFileSync(bin, ['lessons', '--json'], { encoding: 'utf8' }));
 const lessons = registry.map((l) => l.id);
 const techniques = registry.filter((l) => l.technique).map((l) => l.id);
+// The trade-off plot's curves, `technique knob` or `technique variant` as the page
+// names its points.
+const curves = registry
+  .filter((l) => l.technique)
+  .flatMap((l) => (l.variants.length ? l.variants.map((v) => `${l.id} ${v}`) : [`${l.id} ${l.resolution.key}`]));
 const IFRAME = '<!doctype html><link rel="icon" href="data:,"><title>slides</title><h1>A slide</h1><iframe id="embed" src="/embed.html?lesson=shadow-maps&light=1,6,1&scale=1.25" width="720" height="405"></iframe>';
 
 let base, server;
@@ -373,10 +378,14 @@ for (const backend of ['webgpu', 'webgl2']) {
     await page.waitForFunction(() => document.getElementById('lesson-canvas').dataset.plotProgress === 'done', null, { timeout: 400_000 });
     console.log(`${backend}: the trade-off sweep took ${((Date.now() - started) / 1000).toFixed(1)} s`);
     const points = (await attr(page, 'data-plot')).split(';');
-    assert.equal(points.length, 65, points.join('\n'));
-    for (const curve of ['vertex-shadows cells', 'projected-shadows samples', 'shadow-volumes z-pass', 'shadow-volumes z-fail', 'shadow-maps none', 'shadow-maps 2x2', 'shadow-maps pcf', 'light-maps texels']) {
-      assert.ok(points.some((p) => p.startsWith(curve)), `${curve} is plotted`);
+    // Every curve the registry declares, each with the seven or more values of its
+    // knob the plan gives it (src/course/lessons/overview/tradeoff.rs's unit test), and
+    // no point of another.
+    assert.ok(curves.length >= 8, `the registry's curves: ${curves}`);
+    for (const curve of curves) {
+      assert.ok(points.filter((p) => p.startsWith(`${curve} `) || p.startsWith(`${curve}=`)).length >= 7, `${curve} is plotted`);
     }
+    assert.ok(points.every((p) => curves.some((c) => p.startsWith(c))), points.join('\n'));
     const canvas = await page.$('#lesson-canvas');
     await canvas.scrollIntoViewIfNeeded();
     await canvas.screenshot({ path: path.join(out, `tradeoff-${backend}.png`) });
