@@ -1,6 +1,6 @@
 //! The projected-shadows lesson against the ray-traced truth, on lavapipe, 640×360,
 //! default view. The projection formulas themselves are unit-tested in
-//! src/truth/projection.rs against an independent ray–plane intersection.
+//! crates/truth/src/projection.rs against an independent ray–plane intersection.
 
 mod common;
 

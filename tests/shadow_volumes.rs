@@ -1,6 +1,6 @@
 //! The shadow-volumes lesson against the ray-traced truth, on lavapipe, 640×360, and
 //! its two paths (the GPU's extrusion, the CPU's) against each other.
-//! The silhouette and watertightness tests are unit tests in src/truth/silhouette.rs.
+//! The silhouette and watertightness tests are unit tests in crates/truth/src/silhouette.rs.
 
 mod common;
 

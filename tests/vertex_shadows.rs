@@ -1,6 +1,6 @@
 //! The vertex-shadows lesson against the ray-traced truth, on lavapipe, 640×360,
 //! default view, on the receiver (the tessellation knob is the receiver's).
-//! The visibility routine itself is tested against brute force in src/truth/visibility.rs.
+//! The visibility routine itself is tested against brute force in crates/truth/src/visibility.rs.
 
 mod common;
 

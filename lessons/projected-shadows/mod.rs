@@ -27,6 +27,16 @@ use crate::state::params::Spec;
 use crate::state::settings::Settings as _;
 use crate::truth::lights::{light_samples, AREA_RADIUS};
 use crate::truth::projection::{clip_to_shadow_slab, project, Formula};
+
+crate::choice! {
+    impl Formula {
+        General = ("general", tr("3: plane through C with normal N", "3: плоскость через C с нормалью N")),
+        Origin = ("origin", tr("2: plane through the origin (corrected)", "2: плоскость через начало координат (исправленная)")),
+        Xz = ("xz", tr("1: the plane XZ", "1: плоскость XZ")),
+        Matrix = ("matrix", tr("Blinn's 4×4 matrix", "матрица 4×4 Блинна")),
+        Slide = ("slide", tr("2 as printed on the slide (wrong)", "2 как на слайде (ошибочная)")),
+    }
+}
 use crate::truth::scene::{ReceiverDesc, Role, Scene};
 use glam::Vec3;
 

@@ -28,6 +28,13 @@ use crate::gpu::shaders::Shader;
 use crate::i18n::tr;
 use crate::state::settings::Settings as _;
 pub use crate::truth::area::LightShape;
+
+crate::choice! {
+    impl LightShape {
+        Disc = ("disc", tr("disc", "диск")),
+        Square = ("square", tr("square", "квадрат")),
+    }
+}
 use crate::truth::area::{AreaLight, REFERENCE_SAMPLES};
 use crate::truth::scene::ReceiverDesc;
 

@@ -170,9 +170,17 @@ impl State {
     }
 
     /// Set one of the lesson's own values as data (already valid: taken from a state
-    /// of the same kind); an unknown key changes nothing.
+    /// of the same kind); an unknown key changes nothing, and so does a value of
+    /// another kind than the setting's (a bool for a size): it would read back as the
+    /// default, so it is refused, with a warning, where a change would be refused
+    /// with its error.
     pub fn set_value(&mut self, key: &str, value: Value) {
-        if let Some(slot) = self.index(key).and_then(|i| self.values.get_mut(i)) {
+        let Some(i) = self.index(key) else { return };
+        if self.desc().specs()[i].check(value).is_none() {
+            log::warn!("{}: {key} takes {}, not {value}", self.id(), self.desc().specs()[i].describe());
+            return;
+        }
+        if let Some(slot) = self.values.get_mut(i) {
             *slot = value;
         }
     }
@@ -593,6 +601,18 @@ mod tests {
     /// The registry is the one list of lessons: each id is its folder's name under
     /// `lessons/` (which holds its texts), no id twice, the lecture's lessons first
     /// and in the lecture's order, and what the JSON gives the scripts is the same.
+    #[test]
+    fn a_value_of_another_kind_is_refused_not_read_as_the_default() {
+        let mut state = State::new(crate::course::lessons::find("shadow-maps").unwrap(), 8192);
+        state.set_value("map-size", Value::Int(256));
+        assert_eq!(state.value("map-size"), Some(Value::Int(256)));
+        state.set_value("map-size", Value::Bool(true));
+        assert_eq!(state.value("map-size"), Some(Value::Int(256)), "unchanged");
+        let e = state.change(Change::Setting("map-size", Value::Float(0.5))).unwrap_err();
+        assert!(e.to_string().contains("map-size"), "{e}");
+        assert_eq!(state.value("map-size"), Some(Value::Int(256)));
+    }
+
     #[test]
     fn the_registry_is_the_course() {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("lessons");

@@ -70,27 +70,16 @@ pub trait Choice: Copy + PartialEq + 'static {
 /// Declare an enum of options: `Variant = ("key", tr("English", "Русский"))`.
 /// The variants are numbered from 0 in order (`as u32` gives the number the
 /// shaders see).
+///
+/// `choice! { impl Name { Variant = ("key", label), ... } }` makes an enum declared
+/// elsewhere a setting's options (the truth's `Formula` and `LightShape`, which know
+/// nothing of settings): its keys and labels are the lesson's.
 #[macro_export]
 macro_rules! choice {
-    ($(#[$meta:meta])* $vis:vis enum $name:ident {
-        $($(#[$vmeta:meta])* $variant:ident = ($key:literal, $label:expr)),+ $(,)?
-    }) => {
-        $(#[$meta])*
-        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-        #[repr(u32)]
-        $vis enum $name { $($(#[$vmeta])* $variant),+ }
-
+    (impl $name:ident { $($variant:ident = ($key:literal, $label:expr)),+ $(,)? }) => {
         impl $crate::state::settings::Choice for $name {
             const OPTIONS: &'static [(&'static str, $crate::i18n::Tr)] = &[$(($key, $label)),+];
             const ALL: &'static [Self] = &[$($name::$variant),+];
-        }
-
-        impl $name {
-            /// The option as a setting's value (typed, usable in a `const`).
-            #[allow(dead_code)]
-            pub const fn as_value(self) -> $crate::state::params::Value {
-                $crate::state::params::Value::Choice(self as usize)
-            }
         }
 
         impl $crate::state::settings::SettingValue for $name {
@@ -103,6 +92,25 @@ macro_rules! choice {
                 }
             }
             fn to_value(self) -> $crate::state::params::Value {
+                let all = <Self as $crate::state::settings::Choice>::ALL;
+                $crate::state::params::Value::Choice(all.iter().position(|v| *v == self).unwrap_or(0))
+            }
+        }
+    };
+    ($(#[$meta:meta])* $vis:vis enum $name:ident {
+        $($(#[$vmeta:meta])* $variant:ident = ($key:literal, $label:expr)),+ $(,)?
+    }) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        #[repr(u32)]
+        $vis enum $name { $($(#[$vmeta])* $variant),+ }
+
+        $crate::choice!(impl $name { $($variant = ($key, $label)),+ });
+
+        impl $name {
+            /// The option as a setting's value (typed, usable in a `const`).
+            #[allow(dead_code)]
+            pub const fn as_value(self) -> $crate::state::params::Value {
                 $crate::state::params::Value::Choice(self as usize)
             }
         }

@@ -144,11 +144,11 @@ impl BenchFrame {
         for i in 0..WARM_UP + frames {
             let start = Instant::now();
             if self.motion == Motion::MovingLight {
-                // Through `apply`, as the key does, so what follows the light (a
+                // A typed change, as the key makes it, so what follows the light (a
                 // re-bake) follows it here too; the step is timed with the frame.
                 let moved =
                     light + glam::Vec3::X * if i % 2 == 0 { crate::state::params::LIGHT_STEP } else { 0.0 };
-                if let Err(e) = self.stage.state.apply("light", &crate::state::params::format_vec3(moved)) {
+                if let Err(e) = self.stage.state.change(crate::course::state::Change::Light(moved)) {
                     log::warn!("bench: cannot move the light: {e}");
                 }
             }

@@ -68,7 +68,7 @@ pub fn web_source_chars(root: &std::path::Path) -> std::io::Result<std::collecti
     const DESKTOP_ONLY: [&str; 7] =
         ["markdown.rs", "tex.rs", "cli.rs", "cli/commands.rs", "export.rs", "measure.rs", "main.rs"];
     let mut chars = std::collections::BTreeMap::new();
-    let mut stack = vec![root.join("src"), root.join("lessons")];
+    let mut stack = vec![root.join("src"), root.join("crates"), root.join("lessons")];
     while let Some(dir) = stack.pop() {
         for entry in std::fs::read_dir(&dir)? {
             let path = entry?.path();

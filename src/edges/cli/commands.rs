@@ -390,9 +390,9 @@ pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize,
     let mut times = Vec::with_capacity(frames);
     for i in 0..frames + 3 {
         if moving {
-            // Through `apply`, so what follows the light (a re-bake) follows it here too.
+            // A typed change, so what follows the light (a re-bake) follows it here too.
             let moved = light + glam::Vec3::X * if i % 2 == 0 { 0.05 } else { -0.05 };
-            if let Err(e) = stage.state.apply("light", &crate::state::params::format_vec3(moved)) {
+            if let Err(e) = stage.state.change(crate::course::state::Change::Light(moved)) {
                 log::warn!("bench: cannot move the light: {e}");
             }
         }
@@ -417,7 +417,7 @@ pub fn time_frames(gpu: &Gpu, stage: &mut Stage, target: &Target, frames: usize,
         timer.poll();
     }
     // The light we started from was valid, so this only puts it back.
-    let _ = stage.state.apply("light", &crate::state::params::format_vec3(light));
+    let _ = stage.state.change(crate::course::state::Change::Light(light));
     crate::ui::bench::median(&mut times)
 }
 

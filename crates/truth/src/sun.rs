@@ -2,8 +2,8 @@
 //! rays are parallel, so every point asks the same direction, and the shadow ray
 //! runs to infinity instead of stopping at a light's position. Pure glam.
 
-use crate::truth::raycast::Bvh;
-use crate::truth::visibility::EPSILON;
+use crate::raycast::Bvh;
+use crate::visibility::EPSILON;
 use glam::Vec3;
 
 /// Where the sun stands: `azimuth` in degrees around the vertical, 0 toward +X and
@@ -32,7 +32,7 @@ impl Sun {
 /// Whether the sun (unit `toward`) reaches `point` on a surface with outward
 /// `normal`: the surface faces it and nothing in `bvh` lies along the ray from the
 /// point toward it, however far. The directional twin of
-/// [`crate::truth::visibility::light_reaches`], with the same offset off the surface.
+/// [`crate::visibility::light_reaches`], with the same offset off the surface.
 pub fn sun_reaches(bvh: &Bvh, point: Vec3, normal: Vec3, toward: Vec3) -> bool {
     if normal.dot(toward) <= 0.0 {
         return false; // the surface faces away from the sun: attached shadow

@@ -10,25 +10,25 @@ use std::sync::{Arc, OnceLock};
 /// The bunny's file (Stanford 3D Scanning Repository, via npm `bunny` 1.0.1,
 /// public domain): 1 839 vertices, 3 674 triangles.
 #[cfg(not(target_arch = "wasm32"))]
-pub const BUNNY_GLB: &[u8] = include_bytes!("../../../lessons/models/bunny.glb");
+pub const BUNNY_GLB: &[u8] = include_bytes!("../../../../lessons/models/bunny.glb");
 
 /// The bunny file's hash: a dropped copy of it is known as the bundled bunny.
 pub const BUNNY_HASH: u64 =
-    shadowlab_model_loader::fnv1a(include_bytes!("../../../lessons/models/bunny.glb"));
+    shadowlab_model_loader::fnv1a(include_bytes!("../../../../lessons/models/bunny.glb"));
 
 /// One bundled sample: its URL name and what the panel says of it.
 pub struct Sample {
     pub name: &'static str,
     /// What the model is called once loaded.
     pub title: &'static str,
-    pub label: crate::i18n::Tr,
+    pub label: shadowlab_i18n::Tr,
     /// Its file's hash, where it is a file (`lessons/models/<name>.glb`, which the
     /// site serves as `models/<name>.glb`); `None`: generated here.
     pub hash: Option<u64>,
     build: fn() -> Result<Model, ModelError>,
 }
 
-use crate::i18n::Tr;
+use shadowlab_i18n::Tr;
 
 pub const SAMPLES: &[Sample] = &[
     Sample {

@@ -3,28 +3,27 @@
 //! the slide's erroneous second one (kept to show what goes wrong), and Blinn's 4×4
 //! matrix (J. Blinn, "Me and my (fake) shadow", IEEE CG&A 1988). Pure glam.
 
-use crate::i18n::tr;
-use crate::truth::scene::Plane;
+use crate::scene::Plane;
 use glam::{Mat4, Vec3, Vec4};
 
-crate::choice! {
-    /// Which formula projects the points (the options of the lesson's `formula`).
-    pub enum Formula {
-        /// Formula 3: onto the plane through C with normal N.
-        /// B = L + (A − L)·(N·(C − L))/(N·(A − L)).
-        General = ("general", tr("3: plane through C with normal N", "3: плоскость через C с нормалью N")),
-        /// Formula 2, corrected: onto a plane through the origin with normal N.
-        /// B = L + (A − L)·t, t = −(N·L)/(N·(A − L)).
-        Origin = ("origin", tr("2: plane through the origin (corrected)", "2: плоскость через начало координат (исправленная)")),
-        /// Formula 1: onto the plane XZ. V = A − L, W = V·(h1 + h2)/h2, B = L + W.
-        Xz = ("xz", tr("1: the plane XZ", "1: плоскость XZ")),
-        /// The same projection as one homogeneous 4×4 matrix: M = (P·L)·I − L·P^T.
-        Matrix = ("matrix", tr("Blinn's 4×4 matrix", "матрица 4×4 Блинна")),
-        /// Formula 2 as the slide prints it: W = (A − L)·(N·A)/|N|. Wrong: its points
-        /// are not on the plane, and flipping N (the same plane) moves them. Shown to
-        /// see what goes wrong.
-        Slide = ("slide", tr("2 as printed on the slide (wrong)", "2 как на слайде (ошибочная)")),
-    }
+/// Which formula projects the points (the options of the projected-shadows
+/// lesson's `formula`, which gives them their keys and labels).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Formula {
+    /// Formula 3: onto the plane through C with normal N.
+    /// B = L + (A − L)·(N·(C − L))/(N·(A − L)).
+    General,
+    /// Formula 2, corrected: onto a plane through the origin with normal N.
+    /// B = L + (A − L)·t, t = −(N·L)/(N·(A − L)).
+    Origin,
+    /// Formula 1: onto the plane XZ. V = A − L, W = V·(h1 + h2)/h2, B = L + W.
+    Xz,
+    /// The same projection as one homogeneous 4×4 matrix: M = (P·L)·I − L·P^T.
+    Matrix,
+    /// Formula 2 as the slide prints it: W = (A − L)·(N·A)/|N|. Wrong: its points
+    /// are not on the plane, and flipping N (the same plane) moves them. Shown to
+    /// see what goes wrong.
+    Slide,
 }
 
 /// Formula 1. `None` when A is not below L (h2 ≤ 0: the ray never comes down).
@@ -96,8 +95,8 @@ pub fn project(formula: Formula, a: Vec3, l: Vec3, plane: &Plane) -> Option<Vec3
 pub fn clip_to_shadow_slab(tri: [Vec3; 3], plane: &Plane, light: Vec3, margin: f32) -> Vec<Vec3> {
     let top = plane.signed_distance(light) - margin;
     // Keep s(p) ≥ margin (above the receiver), then s(p) ≤ top (below the light).
-    let above = crate::truth::clip::clip_polygon(&tri, |p| plane.signed_distance(p) - margin);
-    let poly = crate::truth::clip::clip_polygon(&above, |p| top - plane.signed_distance(p));
+    let above = crate::clip::clip_polygon(&tri, |p| plane.signed_distance(p) - margin);
+    let poly = crate::clip::clip_polygon(&above, |p| top - plane.signed_distance(p));
     if poly.len() < 3 {
         Vec::new()
     } else {
@@ -123,7 +122,7 @@ fn ray_plane(l: Vec3, a: Vec3, plane: &Plane) -> Option<Vec3> {
 mod tests {
     use super::*;
 
-    use crate::truth::clip::TestRng as Rng;
+    use crate::clip::TestRng as Rng;
 
     fn close(a: Vec3, b: Vec3) -> bool {
         (a - b).length() <= 1e-3 * (1.0 + a.length())

@@ -63,7 +63,7 @@ impl LightFrustum {
     }
 
     /// The frustum that holds every vertex of `scene`'s meshes, seen from `light`.
-    pub fn of_scene(scene: &crate::truth::scene::Scene, light: Vec3) -> Self {
+    pub fn of_scene(scene: &crate::scene::Scene, light: Vec3) -> Self {
         let points: Vec<Vec3> = scene.meshes.iter().flat_map(|m| m.positions.iter().copied()).collect();
         Self::fit(light, &points)
     }
@@ -107,7 +107,7 @@ mod tests {
     }
 
     fn scene_points() -> Vec<Vec3> {
-        let scene = crate::truth::scene::Scene::demo(Default::default());
+        let scene = crate::scene::Scene::demo(Default::default());
         scene.meshes.iter().flat_map(|m| m.positions.iter().copied()).collect()
     }
 

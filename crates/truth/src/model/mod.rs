@@ -9,7 +9,7 @@
 pub mod gltf;
 pub mod samples;
 
-use crate::truth::scene::{Mesh, Plane, Role};
+use crate::mesh::{Mesh, Plane, Role};
 use glam::{Mat4, Vec3};
 use std::sync::Arc;
 

@@ -10,6 +10,7 @@ pub mod depth_map;
 pub mod large_scene;
 pub mod light_frustum;
 pub mod lights;
+pub mod mesh;
 pub mod model;
 pub mod projection;
 pub mod raycast;

@@ -8,16 +8,15 @@
 //! The sun (a directional light) is the tracer's third kind: one direction for
 //! every point. Pure glam.
 
-use crate::i18n::tr;
-use crate::truth::raycast::Bvh;
+use crate::raycast::Bvh;
 use glam::{Vec2, Vec3};
 
-crate::choice! {
-    /// The emitting surface's outline.
-    pub enum LightShape {
-        Disc = ("disc", tr("disc", "диск")),
-        Square = ("square", tr("square", "квадрат")),
-    }
+/// The emitting surface's outline (the soft-shadows lesson's `light-shape`, which
+/// gives the options their keys and labels).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightShape {
+    Disc,
+    Square,
 }
 
 /// How the reference counts the light's surface: `REFERENCE_SAMPLES` cells
@@ -94,12 +93,12 @@ impl AreaLight {
     /// The share of `samples` (this light's) that `point`, on a surface with
     /// geometric normal `normal` seen from `viewer`, sees: 0 in the umbra, 1 fully lit.
     pub fn visibility(&self, bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3, samples: &[Vec3]) -> f32 {
-        let n = crate::truth::visibility::facing_viewer(normal, point, viewer);
+        let n = crate::visibility::facing_viewer(normal, point, viewer);
         let seen = samples
             .iter()
             .filter(|s| {
                 (self.size <= 0.0 || self.facing.dot(point - **s) > 0.0)
-                    && crate::truth::visibility::light_reaches(bvh, point, n, **s)
+                    && crate::visibility::light_reaches(bvh, point, n, **s)
             })
             .count();
         seen as f32 / samples.len().max(1) as f32
@@ -120,7 +119,7 @@ pub struct SampledLight {
     pub samples: Vec<Vec3>,
     /// The sun's unit direction (from the ground toward it), for a directional
     /// light: then every point asks that one direction, to infinity
-    /// ([`crate::truth::sun::sun_reaches`]), and `light` is only where it stands,
+    /// ([`crate::sun::sun_reaches`]), and `light` is only where it stands,
     /// [`SUN_DISTANCE`] away along it, for what reads a light's position.
     pub sun: Option<Vec3>,
 }
@@ -156,8 +155,8 @@ impl SampledLight {
     pub fn visibility(&self, bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3) -> f32 {
         match self.sun {
             Some(toward) => {
-                let n = crate::truth::visibility::facing_viewer(normal, point, viewer);
-                f32::from(u8::from(crate::truth::sun::sun_reaches(bvh, point, n, toward)))
+                let n = crate::visibility::facing_viewer(normal, point, viewer);
+                f32::from(u8::from(crate::sun::sun_reaches(bvh, point, n, toward)))
             }
             None => self.light.visibility(bvh, point, normal, viewer, &self.samples),
         }

@@ -2,9 +2,9 @@
 //! light maps, and the samples that stand for an area light (projected shadows,
 //! light maps). Pure glam.
 
-use crate::i18n::{tr, Tr};
-use crate::truth::scene::Plane;
+use crate::scene::Plane;
 use glam::Vec3;
+use shadowlab_i18n::{tr, Tr};
 
 /// Where the second light starts, in the lessons that have one.
 pub const LIGHT2: Vec3 = Vec3::new(-4.0, 6.0, -1.5);

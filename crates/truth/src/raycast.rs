@@ -253,7 +253,7 @@ impl BvhBuild {
 mod tests {
     use super::*;
 
-    use crate::truth::clip::TestRng;
+    use crate::clip::TestRng;
 
     fn brute_closest(tris: &[[Vec3; 3]], o: Vec3, d: Vec3) -> Option<f32> {
         tris.iter()

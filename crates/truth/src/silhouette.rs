@@ -4,7 +4,7 @@
 //! Robust Stenciled Shadow Volumes for Hardware-Accelerated Rendering", 2002).
 //! Pure glam.
 
-use crate::truth::scene::Mesh;
+use crate::scene::Mesh;
 use glam::{Vec3, Vec4};
 use std::collections::HashMap;
 
@@ -194,7 +194,7 @@ pub fn shadow_volume(mesh: &Adjacency, light: Vec3, inset: f32) -> Volume {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::truth::scene::{box_mesh, torus, uv_sphere, Role};
+    use crate::scene::{box_mesh, torus, uv_sphere, Role};
 
     fn meshes() -> Vec<Mesh> {
         vec![box_mesh(Vec3::new(0.6, 0.4, 0.5)), uv_sphere(0.8, 32, 16), torus(0.85, 0.28, 40, 16)]
@@ -265,7 +265,7 @@ mod tests {
         doubled.indices.extend(first);
         assert_eq!(Adjacency::new(&doubled).topology, Topology { open_edges: 0, non_manifold_edges: 3 });
         // The receiver's two triangles: four open sides, the diagonal paired.
-        let quad = crate::truth::scene::receiver_mesh(&Default::default());
+        let quad = crate::scene::receiver_mesh(&Default::default());
         assert_eq!(quad.role, Role::Receiver);
         assert_eq!(Adjacency::new(&quad).topology.open_edges, 4, "the receiver is open");
         // An open edge is never a silhouette: the open sphere's silhouette skips it.

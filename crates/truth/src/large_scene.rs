@@ -6,8 +6,8 @@
 //! triangles in world space for the ray tracer and `scene.json`. Pure glam, and
 //! its own small random generator, so the layout is the same on every platform.
 
-use crate::truth::cascades::ViewFrustum;
-use crate::truth::scene::{box_mesh, receiver_mesh, Mesh, Plane, ReceiverDesc, Scene};
+use crate::cascades::ViewFrustum;
+use crate::scene::{box_mesh, receiver_mesh, Mesh, Plane, ReceiverDesc, Scene};
 use glam::{Mat4, Quat, Vec3};
 
 /// The ground's side, metres.
@@ -350,9 +350,9 @@ impl Layout {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::truth::area::SampledLight;
-    use crate::truth::reference::{Tracer, Truth, TruthMesh};
-    use crate::truth::sun::Sun;
+    use crate::area::SampledLight;
+    use crate::reference::{Tracer, Truth, TruthMesh};
+    use crate::sun::Sun;
 
     #[test]
     fn the_layout_is_seeded_large_and_clear_of_the_path() {
@@ -379,7 +379,7 @@ mod tests {
             }
         }
         // Nothing stands on the walker's path, at any point of it.
-        let bvh = crate::truth::raycast::Bvh::new(scene.occluders().flat_map(Mesh::triangles).collect());
+        let bvh = crate::raycast::Bvh::new(scene.occluders().flat_map(Mesh::triangles).collect());
         for k in 0..500 {
             let p = path_point(k as f32 / 500.0) + Vec3::Y * EYE_HEIGHT;
             assert!(
@@ -455,7 +455,7 @@ mod tests {
         let level = Vec3::new(toward.x, 0.0, toward.z).normalize();
         let length = scale.y / sun.elevation.to_radians().tan();
         let light = SampledLight::sun(toward);
-        let bvh = crate::truth::raycast::Bvh::new(scene.meshes.iter().flat_map(Mesh::triangles).collect());
+        let bvh = crate::raycast::Bvh::new(scene.meshes.iter().flat_map(Mesh::triangles).collect());
         let viewer = at + Vec3::new(0.0, 30.0, 1.0);
         let inside = at - level * (length * 0.8);
         let past = at - level * (length + 0.6);

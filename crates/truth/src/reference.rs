@@ -2,9 +2,9 @@
 //! triangles a lesson draws (the same data `scene.json` holds), with the pixel
 //! centres the GPU uses. Every technique's test compares its mask with this.
 
-use crate::truth::area::{SampledLight, LIT_AT};
-use crate::truth::raycast::{Bvh, BvhBuild};
-use crate::truth::scene::{Role, Scene};
+use crate::area::{SampledLight, LIT_AT};
+use crate::raycast::{Bvh, BvhBuild};
+use crate::scene::{Role, Scene};
 use glam::{Mat4, Vec3, Vec4};
 
 /// World-space triangles grouped by mesh, as drawn.
@@ -44,8 +44,8 @@ pub struct Truth {
 /// `normal` (either orientation) seen from `viewer`: the shared shadow-ray test,
 /// on the side of the surface the viewer sees.
 pub fn light_visible(bvh: &Bvh, point: Vec3, normal: Vec3, viewer: Vec3, light: Vec3) -> bool {
-    let n = crate::truth::visibility::facing_viewer(normal, point, viewer);
-    crate::truth::visibility::light_reaches(bvh, point, n, light)
+    let n = crate::visibility::facing_viewer(normal, point, viewer);
+    crate::visibility::light_reaches(bvh, point, n, light)
 }
 
 impl Truth {
@@ -424,7 +424,7 @@ pub fn soft_heatmap(mask_rgba: &[u8], truth: &Truth) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::truth::scene::ReceiverDesc;
+    use crate::scene::ReceiverDesc;
 
     /// A light straight above the sphere: the receiver point under the sphere is in
     /// shadow, a far corner is lit, the sphere's top is lit and its bottom is not.

@@ -5,7 +5,7 @@
 //! bars (wrong pixels, shimmer) can be measured against the ray tracer without a
 //! GPU, and the pixel inspector can redo a lookup. Pure glam.
 
-use crate::truth::cascades::{Cascades, LightFit};
+use crate::cascades::{Cascades, LightFit};
 use glam::{Vec2, Vec3};
 
 /// One map: the fit it was drawn with and its texels, row by row from the top.
@@ -130,9 +130,9 @@ impl CascadeMaps {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::truth::cascades::{fit, Fit};
-    use crate::truth::raycast::Bvh;
-    use crate::truth::sun::sun_reaches;
+    use crate::cascades::{fit, Fit};
+    use crate::raycast::Bvh;
+    use crate::sun::sun_reaches;
 
     /// A floating square over a ground: the map's verdicts over the ground agree
     /// with the ray tracer's except within a texel or two of the shadow's edge.

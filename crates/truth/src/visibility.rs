@@ -3,8 +3,8 @@
 //! against the scene's triangles through a BVH, on the CPU, so these lessons also
 //! run on WebGL2. Pure Rust + glam.
 
-use crate::truth::raycast::Bvh;
-use crate::truth::scene::{receiver_mesh, ReceiverDesc, Role, Scene};
+use crate::raycast::Bvh;
+use crate::scene::{receiver_mesh, ReceiverDesc, Role, Scene};
 use glam::Vec3;
 
 /// How far the ray starts off the surface, along the normal: against self-hits
@@ -70,9 +70,9 @@ impl Occlusion {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::truth::scene::Plane;
+    use crate::scene::Plane;
 
-    use crate::truth::clip::TestRng as Rng;
+    use crate::clip::TestRng as Rng;
 
     /// The same query with no acceleration: every triangle, every time.
     fn visible_brute_force(triangles: &[[Vec3; 3]], point: Vec3, normal: Vec3, light: Vec3) -> bool {
@@ -81,9 +81,9 @@ mod tests {
         }
         let origin = point + normal * EPSILON;
         let dir = light - origin;
-        !triangles.iter().any(|t| {
-            crate::truth::raycast::intersect_triangle(origin, dir, t, 0.0).is_some_and(|s| s < LIGHT_END)
-        })
+        !triangles
+            .iter()
+            .any(|t| crate::raycast::intersect_triangle(origin, dir, t, 0.0).is_some_and(|s| s < LIGHT_END))
     }
 
     /// The BVH query equals brute force, on random scenes: random receivers, random
@@ -101,7 +101,7 @@ mod tests {
             let mut scene = Scene::demo(receiver);
             // Replace the occluders with a random soup.
             scene.meshes.truncate(1);
-            let mut soup = crate::truth::scene::box_mesh(Vec3::splat(0.1));
+            let mut soup = crate::scene::box_mesh(Vec3::splat(0.1));
             soup.positions.clear();
             soup.normals.clear();
             soup.indices.clear();
