@@ -5,7 +5,7 @@
 
 use super::*;
 use crate::course::lesson::{Frame, Lesson};
-use crate::gpu::shadow_map::{self, light_pass, LightTarget, LightView, LightViews, MapTexture, Shape};
+use crate::gpu::shadow_map::{self, LightView, LightViews, MapTexture, Shape};
 use crate::gpu::{
     draws, scene_depth, scene_targets, Gpu, ImagePipeline, LineRenderer, LineVertex, Out, Passes,
     PipelineSpec, Recorded, ScenePipeline, SceneVertex, Target, COLOR_FORMAT,
@@ -364,18 +364,25 @@ impl Lesson for CascadedShadows {
                 .then_some(drawn_count(&s)),
             ..Drawn::default()
         };
-        for (i, fit) in cascades.fits.iter().enumerate().take(count as usize) {
-            let (ranges, objects) = culled(fit, &bounds.occluders);
-            drawn.draw_calls.push((ranges.len() as u32, objects));
-            let target = LightTarget::depth(&maps.maps.layers[i]);
-            let mut pass = light_pass(&mut encoder, target, CASCADE_LABELS[i], out);
-            pass.set_pipeline(&self.depth_pipeline);
-            self.light_views.bind(&mut pass, i);
-            frame.scene_gpu.bind(&mut pass);
-            for range in ranges {
-                pass.draw_indexed(range, 0, 0..1);
-            }
-        }
+        let scene = &frame.scene_gpu;
+        let label = |i: usize| CASCADE_LABELS[i];
+        shadow_map::render_layers(
+            &mut encoder,
+            &maps.maps,
+            count as usize,
+            &self.light_views,
+            &self.depth_pipeline,
+            label,
+            out,
+            |pass, i| {
+                let (ranges, objects) = culled(&cascades.fits[i], &bounds.occluders);
+                drawn.draw_calls.push((ranges.len() as u32, objects));
+                scene.bind(pass);
+                for range in ranges {
+                    pass.draw_indexed(range, 0, 0..1);
+                }
+            },
+        );
 
         let flags = if s.colors { TINT } else { 0 } | if s.heatmap { HEATMAP } else { 0 };
         let eye = picture_eye(state, aspect);

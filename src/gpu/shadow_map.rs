@@ -309,6 +309,29 @@ pub fn light_pass<'e>(
     })
 }
 
+/// The first `count` layers of a depth map, one light pass each: layer k cleared,
+/// drawn with `pipeline` and view k of `views` (as written for the frame), timed as
+/// `label(k)`; `draw(pass, k)` draws layer k's casters (all of them, or those in
+/// its frustum). The cascades' maps and a point light's cube faces.
+#[allow(clippy::too_many_arguments)]
+pub fn render_layers(
+    encoder: &mut wgpu::CommandEncoder,
+    map: &MapTexture,
+    count: usize,
+    views: &LightViews,
+    pipeline: &wgpu::RenderPipeline,
+    label: impl Fn(usize) -> Tr,
+    out: Out<'_>,
+    mut draw: impl FnMut(&mut wgpu::RenderPass<'_>, usize),
+) {
+    for (k, layer) in map.layers.iter().enumerate().take(count.min(MAX_LIGHT_VIEWS)) {
+        let mut pass = light_pass(encoder, LightTarget::depth(layer), label(k), out);
+        pass.set_pipeline(pipeline);
+        views.bind(&mut pass, k);
+        draw(&mut pass, k);
+    }
+}
+
 /// The bind group layout of a camera pass that reads a depth map: its uniforms at
 /// 0, the map at 1 (as `shape` lays it out), a comparison sampler at 2.
 pub fn camera_layout(device: &wgpu::Device, label: &str, shape: Shape) -> wgpu::BindGroupLayout {

@@ -97,9 +97,105 @@ impl LightFrustum {
         [(0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4), (0, 4), (1, 5), (2, 6), (3, 7)];
 }
 
+/// A point light's six 90° views into a cube map, in WebGPU's face order (+x, −x,
+/// +y, −y, +z, −z): face k's `clip_from_world` puts a point where sampling the cube
+/// along (point − light) reads it back. Each face's right and up are those of the
+/// cube-map face table (WebGPU samples cubes as Vulkan does, by OpenGL's table: +x
+/// looks along +x with −z to its right and +y up, and so on), so the picture's rows
+/// run as the texture's do (NDC y up is row 0). Three of the bases are mirror
+/// images: a light pass into a cube must not cull by winding (the shared light
+/// passes do not).
+pub fn cube_faces(light: Vec3, near: f32, far: f32) -> [Mat4; 6] {
+    // (forward, right, up) per face, from the table's (major axis, sc, tc): right is
+    // sc's axis, up is minus tc's (t grows down the texture, NDC y up).
+    const FACES: [(Vec3, Vec3, Vec3); 6] = [
+        (Vec3::X, Vec3::NEG_Z, Vec3::Y),
+        (Vec3::NEG_X, Vec3::Z, Vec3::Y),
+        (Vec3::Y, Vec3::X, Vec3::NEG_Z),
+        (Vec3::NEG_Y, Vec3::X, Vec3::Z),
+        (Vec3::Z, Vec3::X, Vec3::Y),
+        (Vec3::NEG_Z, Vec3::NEG_X, Vec3::Y),
+    ];
+    let projection = Mat4::perspective_rh(std::f32::consts::FRAC_PI_2, 1.0, near, far);
+    FACES.map(|(forward, right, up)| {
+        let view = Mat4::from_cols(
+            Vec4::new(right.x, up.x, -forward.x, 0.0),
+            Vec4::new(right.y, up.y, -forward.y, 0.0),
+            Vec4::new(right.z, up.z, -forward.z, 0.0),
+            Vec4::new(-right.dot(light), -up.dot(light), forward.dot(light), 1.0),
+        );
+        projection * view
+    })
+}
+
+/// The cube face a direction samples, by its largest component (ties to x, then y).
+pub fn cube_face_of(dir: Vec3) -> usize {
+    let a = dir.abs();
+    if a.x >= a.y && a.x >= a.z {
+        usize::from(dir.x < 0.0)
+    } else if a.y >= a.z {
+        2 + usize::from(dir.y < 0.0)
+    } else {
+        4 + usize::from(dir.z < 0.0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The face and (s, t) the cube-map face table gives a direction (the Vulkan
+    /// specification's "Cube Map Face Selection", OpenGL's table): written out
+    /// here apart from `cube_faces`, as the sampler computes it.
+    fn table(r: Vec3) -> (usize, f32, f32) {
+        let face = cube_face_of(r);
+        let (ma, sc, tc) = match face {
+            0 => (r.x, -r.z, -r.y),
+            1 => (r.x, r.z, -r.y),
+            2 => (r.y, r.x, r.z),
+            3 => (r.y, r.x, -r.z),
+            4 => (r.z, r.x, -r.y),
+            _ => (r.z, -r.x, -r.y),
+        };
+        (face, 0.5 * (sc / ma.abs() + 1.0), 0.5 * (tc / ma.abs() + 1.0))
+    }
+
+    #[test]
+    fn each_face_puts_a_point_where_the_cube_is_sampled_for_it() {
+        let light = Vec3::new(0.4, 1.5, -0.3);
+        let faces = cube_faces(light, 0.05, 40.0);
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
+        };
+        let mut seen = [0; 6];
+        for _ in 0..600 {
+            let dir = Vec3::new(next(), next(), next());
+            if dir.length() < 0.1 {
+                continue;
+            }
+            let point = light + dir.normalize() * 3.0;
+            let (face, s, t) = table(dir);
+            seen[face] += 1;
+            let clip = faces[face] * point.extend(1.0);
+            let ndc = clip.truncate() / clip.w;
+            // Texture coordinates of the rendered point: x right, row 0 at NDC y = +1.
+            let (u, v) = (0.5 * (ndc.x + 1.0), 0.5 * (1.0 - ndc.y));
+            assert!(
+                (u - s).abs() < 1e-4 && (v - t).abs() < 1e-4,
+                "{dir}: face {face} ({u}, {v}) ≠ ({s}, {t})"
+            );
+            assert!((0.0..=1.0).contains(&ndc.z), "{dir}: depth {}", ndc.z);
+            // On every other face the point is outside the picture or behind the eye.
+            for (k, other) in faces.iter().enumerate().filter(|(k, _)| *k != face) {
+                let c = *other * point.extend(1.0);
+                let inside = c.w > 0.0 && c.x.abs() < c.w * 0.999 && c.y.abs() < c.w * 0.999;
+                assert!(!inside, "{dir}: drawn on face {k} too");
+            }
+        }
+        assert!(seen.iter().all(|&n| n > 50), "every face tried: {seen:?}");
+    }
 
     fn ndc(m: Mat4, p: Vec3) -> Vec3 {
         let c = m * p.extend(1.0);
