@@ -107,7 +107,7 @@ fn num(row: &HashMap<String, String>, key: &str) -> f64 {
 fn compare_is_parseable_plausible_and_the_lessons_own() {
     let gpu = gpu();
     let rows = compare(&["--frames", "3", "--size", "320x180"]);
-    assert_eq!(rows.len(), 5);
+    assert_eq!(rows.len(), techniques().count());
     let s = state(&gpu, "overview", &[]);
     for desc in techniques() {
         let id = desc.id;

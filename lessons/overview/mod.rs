@@ -97,7 +97,7 @@ pub static DESC: LessonDesc = LessonDesc {
     command: Some(command::COMMAND),
     ..LessonDesc::new(
         "overview",
-        tr("Overview: the techniques compared", "Обзор: методы рядом"),
+        tr("Overview: the techniques compared", "Обзор: сравнение методов"),
         specs,
         |gpu| Box::new(Overview::new(gpu)),
     )

@@ -21,8 +21,9 @@ impl Grid {
 
     /// The grid whose tiles are largest in a `width × height` view, and their size.
     /// A tile's aspect is kept between 4:3 and 16:9 (a cell outside that range gets a
-    /// tile of the nearest aspect inside it), so a wide view gets 3 × 2, a squarer or
-    /// taller one 2 × 3, and the tiles use the height they are given.
+    /// tile of the nearest aspect inside it), so with the course's six tiles a wide
+    /// view gets 3 × 2, a squarer or taller one 2 × 3, and the tiles use the height
+    /// they are given.
     pub fn for_view(tiles: u32, width: u32, height: u32) -> (Self, (u32, u32)) {
         let mut best: Option<(u64, Self, (u32, u32))> = None;
         for cols in 1..=tiles.max(1) {
