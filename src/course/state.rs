@@ -177,7 +177,7 @@ impl State {
     pub fn set_value(&mut self, key: &str, value: Value) {
         let Some(i) = self.index(key) else { return };
         if self.desc().specs()[i].check(value).is_none() {
-            log::warn!("{}: {key} takes {}, not {value}", self.id(), self.desc().specs()[i].describe());
+            log::warn!("{}: {key} is refused a value of another kind", self.id());
             return;
         }
         if let Some(slot) = self.values.get_mut(i) {

@@ -166,12 +166,32 @@ impl MapTexture {
 
     /// Bytes of GPU memory: size² texels a layer.
     pub fn bytes(&self) -> u64 {
-        let texel = self
-            .format
-            .block_copy_size(None)
-            .or_else(|| self.format.block_copy_size(Some(wgpu::TextureAspect::DepthOnly)))
-            .unwrap_or(4);
-        u64::from(self.size).pow(2) * self.layers.len() as u64 * u64::from(texel)
+        u64::from(self.size).pow(2) * self.layers.len() as u64 * texel_bytes(self.format)
+    }
+}
+
+/// Bytes a texel of a map takes, for the formats maps are made in (depth, moments,
+/// pictures). Written out rather than asked of `TextureFormat::block_copy_size`,
+/// whose table of every format would be the page's to download.
+pub fn texel_bytes(format: wgpu::TextureFormat) -> u64 {
+    use wgpu::TextureFormat as F;
+    match format {
+        F::R8Unorm => 1,
+        F::Rg8Unorm | F::R16Float | F::Depth16Unorm => 2,
+        F::Rg16Float
+        | F::R32Float
+        | F::Rgba8Unorm
+        | F::Bgra8Unorm
+        | F::Rgba8UnormSrgb
+        | F::Bgra8UnormSrgb => 4,
+        F::Depth32Float | F::Depth24Plus | F::Depth24PlusStencil8 => 4,
+        F::Rg32Float | F::Rgba16Float | F::Depth32FloatStencil8 => 8,
+        F::Rgba32Float => 16,
+        // Not a map format the course uses: counted as four bytes, said in the log.
+        _ => {
+            log::warn!("texel_bytes: not a map format here; counted as 4 bytes");
+            4
+        }
     }
 }
 
@@ -233,7 +253,7 @@ impl LightViews {
 
     /// Bind view `k` (as written by [`write`](Self::write)) for the pass's draws.
     pub fn bind(&self, pass: &mut wgpu::RenderPass<'_>, k: usize) {
-        assert!(k < MAX_LIGHT_VIEWS, "light view {k} of {MAX_LIGHT_VIEWS}");
+        debug_assert!(k < MAX_LIGHT_VIEWS, "light view {k} of {MAX_LIGHT_VIEWS}");
         pass.set_bind_group(0, &self.bind_group, &[(k as u64 * VIEW_STRIDE) as u32]);
     }
 
@@ -379,5 +399,30 @@ mod tests {
         assert_eq!(Shape::Layers(4).layers(), 4);
         assert_eq!(Shape::Cube.layers(), 6);
         assert_eq!(Shape::Cube.dimension(), wgpu::TextureViewDimension::Cube);
+    }
+
+    #[test]
+    fn the_texel_sizes_are_wgpus() {
+        use wgpu::TextureFormat as F;
+        for format in [
+            F::R8Unorm,
+            F::Rg8Unorm,
+            F::R16Float,
+            F::Rg16Float,
+            F::R32Float,
+            F::Rgba8Unorm,
+            F::Bgra8Unorm,
+            F::Rgba8UnormSrgb,
+            F::Bgra8UnormSrgb,
+            F::Rg32Float,
+            F::Rgba16Float,
+            F::Rgba32Float,
+        ] {
+            assert_eq!(Some(texel_bytes(format) as u32), format.block_copy_size(None), "{format:?}");
+        }
+        for format in [F::Depth16Unorm, F::Depth32Float] {
+            let depth = format.block_copy_size(Some(wgpu::TextureAspect::DepthOnly));
+            assert_eq!(Some(texel_bytes(format) as u32), depth, "{format:?}");
+        }
     }
 }
