@@ -120,11 +120,7 @@ impl OneMap {
         let sampler = shadow_map::compare_sampler(&gpu.device, "one-map", wgpu::FilterMode::Nearest);
         let light_views = LightViews::new(gpu, "one-map light view");
         let depth = light_views.pipeline(gpu, "one-map depth", &module, "vs_depth", None);
-        let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("one-map"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let pipeline_layout = gpu.pipeline_layout("one-map", &layout);
         let camera = gpu.scene_pipeline(PipelineSpec {
             label: "one-map camera",
             layout: &pipeline_layout,

@@ -249,11 +249,7 @@ fn sample_cube(gpu: &shadowlab::gpu::Gpu, map: &MapTexture, dirs: &[Vec3]) -> Ve
             wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(&sampler) },
         ],
     });
-    let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("cube sample"),
-        bind_group_layouts: &[Some(&layout)],
-        immediate_size: 0,
-    });
+    let pipeline_layout = gpu.pipeline_layout("cube sample", &layout);
     let pipeline = gpu.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("cube sample"),
         layout: Some(&pipeline_layout),

@@ -119,11 +119,7 @@ impl CascadedShadows {
         let layout = shadow_map::camera_layout(device, "cascades", Shape::Layers(2));
         let sampler = shadow_map::compare_sampler(device, "cascades compare", wgpu::FilterMode::Nearest);
         let depth_pipeline = light_views.pipeline(gpu, "cascades depth", &module, "vs_depth", None);
-        let main_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("cascades"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let main_layout = gpu.pipeline_layout("cascades", &layout);
         let camera = gpu.scene_pipeline(PipelineSpec {
             label: "cascades camera",
             layout: &main_layout,

@@ -163,11 +163,7 @@ impl LightMaps {
             })
         };
         let samplers = [sampler(wgpu::FilterMode::Linear), sampler(wgpu::FilterMode::Nearest)];
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("light-maps"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let pipeline_layout = gpu.pipeline_layout("light-maps", &layout);
         let build = move |gpu: &Gpu, density: bool| {
             let pipeline = |vertex: &str, layout_of: wgpu::VertexBufferLayout<'static>, entry: &str| {
                 let spec = PipelineSpec {

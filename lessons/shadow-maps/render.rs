@@ -84,11 +84,7 @@ impl ShadowMaps {
             "vs_depth_preview",
             Some(("fs_depth_preview", &preview_target)),
         );
-        let main_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("shadow-maps"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let main_layout = gpu.pipeline_layout("shadow-maps", &layout);
         let camera_spec = PipelineSpec {
             label: "shadow-maps camera",
             layout: &main_layout,

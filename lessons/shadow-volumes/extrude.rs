@@ -100,11 +100,7 @@ impl GpuVolumes {
             label: Some("extrude"),
             entries: &entries,
         });
-        let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("extrude"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let pipeline_layout = gpu.pipeline_layout("extrude", &layout);
         let pipeline = |entry| {
             gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                 label: Some(entry),

@@ -88,11 +88,7 @@ impl SoftShadows {
                 ),
             ],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("soft-shadows"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let pipeline_layout = gpu.pipeline_layout("soft-shadows", &layout);
         let map_target = [Some(wgpu::ColorTargetState {
             format: MAP_FORMAT,
             blend: None,

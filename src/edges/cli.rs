@@ -179,6 +179,8 @@ pub enum Command {
         settings: Vec<(String, String)>,
         size: (u32, u32),
         out: PathBuf,
+        /// One of the command's formats: `out`'s extension.
+        format: &'static str,
     },
     Compare {
         settings: Vec<(String, String)>,
@@ -314,19 +316,6 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
             done(&flags)?;
             Command::App { lesson, lang, model }
         }
-        name if lesson_command(name).is_some() => {
-            let (desc, command) = lesson_command(name).expect("matched");
-            let out = PathBuf::from(
-                take_flag(&mut flags, "--out")
-                    .ok_or_else(|| usage(format!("{name} needs --out FILE ({})", command.format_list())))?,
-            );
-            command.format_of(&out).map_err(usage)?;
-            let size =
-                take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or(command.size);
-            let settings = take_settings(&mut flags)?;
-            done(&flags)?;
-            Command::Lesson { lesson: desc.id, settings, size, out }
-        }
         "compare" => {
             let frames = take_frames(&mut flags)?;
             let size = take_flag(&mut flags, "--size")
@@ -413,7 +402,22 @@ pub fn parse(args: &[String]) -> anyhow::Result<Command> {
             done(&flags)?;
             Command::Bench { lesson, frames, size, shader, model }
         }
-        other => return Err(usage(format!("unknown command `{other}`; try `shadowlab --help`"))),
+        // A lesson's own subcommand ([`crate::course::command`]), or none.
+        name => {
+            let Some((desc, command)) = lesson_command(name) else {
+                return Err(usage(format!("unknown command `{name}`; try `shadowlab --help`")));
+            };
+            let out = PathBuf::from(
+                take_flag(&mut flags, "--out")
+                    .ok_or_else(|| usage(format!("{name} needs --out FILE ({})", command.format_list())))?,
+            );
+            let format = command.format_of(&out).map_err(usage)?;
+            let size =
+                take_flag(&mut flags, "--size").map(|s| parse_size(&s)).transpose()?.unwrap_or(command.size);
+            let settings = take_settings(&mut flags)?;
+            done(&flags)?;
+            Command::Lesson { lesson: desc.id, settings, size, out, format }
+        }
     };
     Ok(command)
 }
@@ -509,7 +513,9 @@ pub fn run(command: &Command) -> anyhow::Result<()> {
         Command::Scaling { frames, size, lesson, compute } => {
             scaling(*frames, *size, lesson.as_deref(), *compute)?
         }
-        Command::Lesson { lesson, settings, size, out } => lesson_command_run(lesson, settings, *size, out)?,
+        Command::Lesson { lesson, settings, size, out, format } => {
+            lesson_command_run(lesson, settings, *size, out, format)?
+        }
         Command::Inspect { lesson, pixel, size, settings, json } => {
             inspect(lesson, *pixel, *size, settings, *json)?
         }

@@ -73,11 +73,7 @@ impl ImagePipeline {
         let nearest = make_sampler(wgpu::FilterMode::Nearest);
         let linear = smooth.then(|| make_sampler(wgpu::FilterMode::Linear));
         let module = gpu.shader(crate::gpu::shaders::IMAGE);
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("image"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let pipeline_layout = gpu.pipeline_layout("image", &layout);
         let pipeline = build(device, &pipeline_layout, &module, "fs_image", format, depth.clone());
         let smooth =
             smooth.then(|| build(device, &pipeline_layout, &module, "fs_image_smooth", format, depth));

@@ -202,6 +202,15 @@ impl Gpu {
         }
     }
 
+    /// The pipeline layout of one bind group (group 0): every pipeline here has one.
+    pub fn pipeline_layout(&self, label: &str, layout: &wgpu::BindGroupLayout) -> wgpu::PipelineLayout {
+        self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(label),
+            bind_group_layouts: &[Some(layout)],
+            immediate_size: 0,
+        })
+    }
+
     /// A uniform buffer of `size` bytes bound alone at group 0, binding 0, with the
     /// pipeline layout that has just that group (the lessons that need nothing else).
     pub fn uniform_binding(&self, label: &str, size: usize) -> UniformBinding {
@@ -215,11 +224,7 @@ impl Gpu {
             layout: &layout,
             entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
         });
-        let pipeline_layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some(label),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let pipeline_layout = self.pipeline_layout(label, &layout);
         UniformBinding { buffer, bind_group, pipeline_layout }
     }
 

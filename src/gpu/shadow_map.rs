@@ -234,11 +234,7 @@ impl LightViews {
                 }),
             }],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some(label),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let pipeline_layout = gpu.pipeline_layout(label, &layout);
         Self { buffer, bind_group, pipeline_layout }
     }
 

@@ -35,17 +35,17 @@ pub fn compare(settings: &[(String, String)], frames: usize, (w, h): (u32, u32))
 }
 
 /// A lesson's own subcommand (`shadowlab tradeoff`, the overview's), run on the
-/// lesson's state with `settings`: the file is opened first, so an unwritable path
+/// lesson's state with `settings`, writing `format` (the parser's reading of `out`): the file is opened first, so an unwritable path
 /// fails before the work.
 pub fn lesson_command_run(
     lesson: &str,
     settings: &[(String, String)],
     size: (u32, u32),
     out: &std::path::Path,
+    format: &'static str,
 ) -> anyhow::Result<()> {
     let desc = lessons::find(lesson).context("a lesson checked by the parser")?;
     let command = desc.command.as_ref().context("a lesson command checked by the parser")?;
-    let format = command.format_of(out).map_err(usage)?;
     let mut file = std::fs::File::create(out)
         .map_err(|e| usage(format!("--out: cannot write `{}`: {e}", out.display())))?;
     let gpu = headless_gpu()?;

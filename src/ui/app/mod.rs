@@ -147,12 +147,12 @@ pub struct App {
     panel: Option<(&'static str, Box<dyn crate::course::panel::ViewPanel>)>,
     /// When the pointer last moved over the app (or a button or wheel was used)
     /// while a panel was shown: its work waits while the student interacts.
-    plot_input: Option<web_time::Instant>,
+    panel_input: Option<web_time::Instant>,
     /// The panel's work's slice of each frame.
-    sweep_pacer: crate::ui::schedule::Pacer,
-    /// What the host was last told of the plot: its points' places, its progress,
-    /// the state it shows.
-    reported_plot: (Vec<String>, String, Option<State>),
+    panel_pacer: crate::ui::schedule::Pacer,
+    /// What the host was last told of the panel: its items' places, its work's
+    /// progress, the state it shows.
+    reported_panel: (Vec<String>, String, Option<State>),
     /// The pixel inspector: pick mode and the pinned pixel.
     inspector: inspector::Inspector,
     /// Where the toggle button and the light's dot were drawn this frame.
@@ -231,9 +231,9 @@ impl App {
             show_wrong: false,
             wrong_texture: None,
             panel: None,
-            reported_plot: Default::default(),
-            plot_input: None,
-            sweep_pacer: Default::default(),
+            reported_panel: Default::default(),
+            panel_input: None,
+            panel_pacer: Default::default(),
             inspector: Default::default(),
             exercises: Default::default(),
             toggle: None,

@@ -352,24 +352,24 @@ impl App {
         if ui.input(|i| {
             i.pointer.is_moving() || i.pointer.any_down() || i.smooth_scroll_delta() != egui::Vec2::ZERO
         }) {
-            self.plot_input = Some(now);
+            self.panel_input = Some(now);
         }
         let resting =
-            self.plot_input.is_none_or(|t| now.duration_since(t) >= crate::ui::schedule::INTERACTING);
+            self.panel_input.is_none_or(|t| now.duration_since(t) >= crate::ui::schedule::INTERACTING);
         // Its slice of a frame: what the lesson gives its truth after a change, then
         // the time the last frame took to show (`schedule::Pacer`). On SwiftShader an
         // egui frame of the overview's plot takes about 60 ms to show; a fixed 12 ms
         // slice left its sweep a sixth of the time (3 min for the 65 states on WebGPU).
         if resting {
-            panel.work(&self.gpu, &self.stage.state, self.sweep_pacer.budget(now));
-            self.sweep_pacer.worked(now, now.elapsed());
+            panel.work(&self.gpu, &self.stage.state, self.panel_pacer.budget(now));
+            self.panel_pacer.worked(now, now.elapsed());
             if panel.busy() {
                 ui.ctx().request_repaint();
             } else {
-                self.sweep_pacer.pause();
+                self.panel_pacer.pause();
             }
         } else {
-            self.sweep_pacer.pause();
+            self.panel_pacer.pause();
             if panel.busy() {
                 ui.ctx().request_repaint_after(crate::ui::schedule::INTERACTING);
             }
@@ -377,10 +377,10 @@ impl App {
         // The "Show controls" button sits over the view's top left while they are hidden.
         let indent = if self.show_controls { 0.0 } else { 150.0 };
         let shown = panel.ui(ui, &self.gpu, &self.stage.state, self.lang, indent);
-        if (&self.reported_plot.0, &self.reported_plot.1) != (&shown.positions, &shown.progress) {
+        if (&self.reported_panel.0, &self.reported_panel.1) != (&shown.positions, &shown.progress) {
             self.host.plot(&shown.positions, &shown.progress);
-            self.reported_plot.0 = shown.positions;
-            self.reported_plot.1 = shown.progress;
+            self.reported_panel.0 = shown.positions;
+            self.reported_panel.1 = shown.progress;
         }
         match shown.ask {
             Some(Ask::Change(change)) => {
@@ -403,10 +403,10 @@ impl App {
         }
         // The panel is this lesson's picture: the page hears of each state it shows
         // (`data-frame`, `data-state`) as it does of a drawn frame's.
-        if self.reported_plot.2.as_ref() != Some(&self.stage.state) {
+        if self.reported_panel.2.as_ref() != Some(&self.stage.state) {
             self.frames += 1;
             self.host.rendered(self.frames, &self.stage.state);
-            self.reported_plot.2 = Some(self.stage.state.clone());
+            self.reported_panel.2 = Some(self.stage.state.clone());
         }
     }
 
